@@ -1,0 +1,6 @@
+# Google Benchmark micro-benchmarks (*_benchmark.cpp, one executable); end-to-end comparisons against
+# SPIN are scripts and tools in this folder too.
+file(GLOB PGCD_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp")
+add_executable(pgcd_bench ${PGCD_BENCH_SOURCES})
+target_link_libraries(pgcd_bench PRIVATE pgcd_checker benchmark::benchmark_main)
+target_compile_definitions(pgcd_bench PRIVATE PGCD_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")

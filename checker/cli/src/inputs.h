@@ -1,0 +1,30 @@
+// Loading the inputs of a command: NAME=FILE arguments, source files and their programs.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pgcd/checker/system.h"
+#include "pgcd/frontend/ast.h"
+#include "pgcd/frontend/diagnostics.h"
+
+namespace pgcd::cli {
+
+struct LoadedSystem {
+  std::deque<frontend::Program> programs;  // a deque: SystemSpec points into it
+  checker::SystemSpec system;
+};
+
+enum class LoadStatus { Ok, UsageError, ParseError };
+
+// Splits NAME=FILE; nullopt when malformed (no '=', an empty name or file).
+std::optional<std::pair<std::string, std::string>> split_binding(const std::string& arg);
+
+// Reads and parses every NAME=FILE. A malformed argument or an unreadable file is a usage error
+// (`error` says which); syntax errors go to `diags`.
+LoadStatus load_system(const std::vector<std::string>& args, LoadedSystem& out, frontend::Diagnostics& diags,
+                       std::string& error);
+
+}  // namespace pgcd::cli

@@ -1,0 +1,127 @@
+#include "options.h"
+
+#include <boost/program_options.hpp>
+#include <charconv>
+#include <sstream>
+
+namespace pgcd::cli {
+
+namespace po = boost::program_options;
+
+namespace {
+
+po::options_description visible_options() {
+  po::options_description commands("Commands (exactly one)");
+  commands.add_options()
+      ("help,h", "print this help and exit")
+      ("version", "print the version and exit")
+      ("parse", "parse FILE... and print the canonical form (or the diagnostics)")
+      ("deadlock", "check NAME=FILE... for deadlocks and Zeno cycles; list the motion-primitive combinations")
+      ("emit-promela", "print the Promela model of NAME=FILE... (for SPIN)")
+      ("collisions", "check the geometric verification conditions (not implemented yet)");
+  po::options_description opts("Options");
+  opts.add_options()
+      ("abstract-data", "every condition except literal true/false is nondeterministic (the paper's abstraction)")
+      ("json", "print exactly one JSON object on stdout")
+      ("max-states", po::value<std::string>()->value_name("N"), "stop with verdict unknown after N states (default 10000000)")
+      ("max-memory", po::value<std::string>()->value_name("MiB"), "stop with verdict unknown above this memory (default 8192)")
+      ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none)")
+      ("quiet,q", "no progress line on stderr");
+  po::options_description all;
+  all.add(commands).add(opts);
+  return all;
+}
+
+}  // namespace
+
+std::string help_text() {
+  std::ostringstream s;
+  s << "usage: pgcd-mc --deadlock NAME=FILE [NAME=FILE...] [options]\n"
+       "       pgcd-mc --parse FILE...\n"
+       "       pgcd-mc --emit-promela NAME=FILE... [--abstract-data]\n"
+       "\n"
+       "Verifies PGCD robot programs (ICCPS 2019): processes that exchange synchronous messages and run\n"
+       "motion primitives. NAME is the process name that send(NAME, ...) refers to.\n"
+       "\n"
+    << visible_options()
+    << "\nExit codes: 0 ok, 1 deadlock or Zeno cycle, 2 usage or input error, 3 unknown.\n";
+  return s.str();
+}
+
+std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error) {
+  po::options_description all = visible_options();
+  all.add_options()("input", po::value<std::vector<std::string>>(), "inputs");
+  po::positional_options_description pos;
+  pos.add("input", -1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    error = e.what();
+    return std::nullopt;
+  }
+
+  Options o;
+  int commands = 0;
+  auto pick = [&](const char* name, Command c) {
+    if (vm.count(name)) {
+      o.command = c;
+      ++commands;
+    }
+  };
+  pick("help", Command::Help);
+  pick("version", Command::Version);
+  pick("parse", Command::Parse);
+  pick("deadlock", Command::Deadlock);
+  pick("emit-promela", Command::EmitPromela);
+  pick("collisions", Command::Collisions);
+  if (o.command == Command::Help || vm.count("help")) {
+    o.command = Command::Help;
+    return o;
+  }
+  if (vm.count("version")) {
+    o.command = Command::Version;
+    return o;
+  }
+  if (commands > 1) {
+    error = "give only one of --parse, --deadlock, --emit-promela, --collisions";
+    return std::nullopt;
+  }
+  if (vm.count("input")) o.inputs = vm["input"].as<std::vector<std::string>>();
+  o.abstract_data = vm.count("abstract-data") > 0;
+  o.json = vm.count("json") > 0;
+  o.quiet = vm.count("quiet") > 0;
+  // Parsed by hand: lexical_cast would accept "-1" for an unsigned type and wrap it around.
+  auto count = [&](const char* name, std::uint64_t& dst) {
+    if (!vm.count(name)) return true;
+    const std::string& t = vm[name].as<std::string>();
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), dst);
+    if (ec != std::errc() || end != t.data() + t.size() || t.empty()) {
+      error = std::string("the argument ('") + t + "') for option '--" + name + "' is invalid";
+      return false;
+    }
+    return true;
+  };
+  if (!count("max-states", o.max_states) || !count("max-memory", o.max_memory_mib)) return std::nullopt;
+  if (vm.count("time-limit")) o.time_limit_seconds = vm["time-limit"].as<double>();
+  if (o.time_limit_seconds < 0) {
+    error = "--time-limit must not be negative";
+    return std::nullopt;
+  }
+  if (o.max_states == 0) {
+    error = "--max-states must be at least 1";
+    return std::nullopt;
+  }
+  if (o.command == Command::None && o.inputs.empty()) {
+    error = "no command given";
+    return std::nullopt;
+  }
+  if (o.command != Command::None && o.command != Command::Collisions && o.inputs.empty()) {
+    error = "no input files";
+    return std::nullopt;
+  }
+  return o;
+}
+
+}  // namespace pgcd::cli

@@ -1,0 +1,31 @@
+// The command-line options of pgcd-mc, parsed with Boost.program_options.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pgcd::cli {
+
+enum class Command { None, Help, Version, Parse, Deadlock, EmitPromela, Collisions };
+
+struct Options {
+  Command command = Command::None;
+  std::vector<std::string> inputs;  // FILE (--parse) or NAME=FILE (--deadlock, --emit-promela)
+  bool abstract_data = false;
+  bool json = false;
+  bool quiet = false;
+  std::uint64_t max_states = 10'000'000;
+  std::uint64_t max_memory_mib = 8192;
+  double time_limit_seconds = 0.0;
+};
+
+// Parses `args` (without the program name). On a usage error returns nullopt and sets `error` to a
+// one-line message.
+std::optional<Options> parse_options(const std::vector<std::string>& args, std::string& error);
+
+// The --help text.
+std::string help_text();
+
+}  // namespace pgcd::cli

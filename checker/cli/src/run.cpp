@@ -1,0 +1,135 @@
+// The commands of pgcd-mc. Each loads its inputs, calls the library, and prints the result; the only
+// decisions made here are exit codes and output formats.
+#include "pgcd/cli/run.h"
+
+#include <unistd.h>
+
+#include <iostream>
+
+#include "inputs.h"
+#include "json_report.h"
+#include "options.h"
+#include "pgcd/checker/check.h"
+#include "pgcd/checker/promela.h"
+#include "pgcd/frontend/parser.h"
+#include "pgcd/frontend/printer.h"
+#include "text_report.h"
+
+namespace pgcd::cli {
+
+namespace {
+
+int usage_error(std::ostream& err, const std::string& message) {
+  err << "pgcd-mc: " << message << "\n" << "try 'pgcd-mc --help'\n";
+  return kExitInputError;
+}
+
+int run_parse(const Options& o, std::ostream& out, std::ostream& err) {
+  int status = kExitOk;
+  for (const auto& path : o.inputs) {
+    std::string why;
+    auto file = frontend::read_source_file(path, &why);
+    if (!file) return usage_error(err, "cannot read '" + path + "': " + why);
+    frontend::Diagnostics diags;
+    auto program = frontend::parse_program(file, diags);
+    diags.print(err);
+    if (!program) {
+      status = kExitInputError;
+      continue;
+    }
+    if (o.inputs.size() > 1) out << "# " << path << "\n";
+    out << frontend::print_program(*program);
+  }
+  return status;
+}
+
+int run_deadlock(const Options& o, std::ostream& out, std::ostream& err, bool err_is_terminal) {
+  LoadedSystem loaded;
+  frontend::Diagnostics diags;
+  std::string error;
+  const LoadStatus st = load_system(o.inputs, loaded, diags, error);
+  if (st == LoadStatus::UsageError) return usage_error(err, error);
+  if (st == LoadStatus::ParseError) {
+    diags.print(err);
+    if (o.json) out << json_input_error("syntax errors", diags) << "\n";
+    return kExitInputError;
+  }
+  checker::CheckOptions co;
+  co.data = o.abstract_data ? checker::DataSemantics::Abstract : checker::DataSemantics::Tracked;
+  co.max_states = o.max_states;
+  co.max_memory_mib = o.max_memory_mib;
+  co.time_limit_seconds = o.time_limit_seconds;
+  co.progress = err_is_terminal && !o.quiet;
+  const checker::CheckResult r = checker::check_communication(loaded.system, co, diags);
+  diags.print(err);
+  if (diags.has_errors()) {
+    if (o.json) out << json_input_error("input errors", diags) << "\n";
+    return kExitInputError;
+  }
+  if (o.json) out << json_report(r) << "\n";
+  else print_text_report(r, out);
+  switch (r.verdict) {
+    case checker::Verdict::Ok: return kExitOk;
+    case checker::Verdict::Deadlock:
+    case checker::Verdict::Zeno: return kExitViolation;
+    case checker::Verdict::Unknown: break;
+  }
+  return kExitUnknown;
+}
+
+int run_emit_promela(const Options& o, std::ostream& out, std::ostream& err) {
+  LoadedSystem loaded;
+  frontend::Diagnostics diags;
+  std::string error;
+  const LoadStatus st = load_system(o.inputs, loaded, diags, error);
+  if (st == LoadStatus::UsageError) return usage_error(err, error);
+  if (st == LoadStatus::ParseError) {
+    diags.print(err);
+    return kExitInputError;
+  }
+  const auto model = checker::emit_promela(
+      loaded.system, o.abstract_data ? checker::DataSemantics::Abstract : checker::DataSemantics::Tracked, diags);
+  diags.print(err);
+  if (!model) return kExitInputError;
+  out << *model;
+  return kExitOk;
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_terminal) {
+  std::string error;
+  const auto opts = parse_options(args, error);
+  if (!opts) return usage_error(err, error);
+  const Options& o = *opts;
+  switch (o.command) {
+    case Command::Help: out << help_text(); return kExitOk;
+    case Command::Version: out << "pgcd-mc " << PGCD_VERSION << "\n"; return kExitOk;
+    case Command::Parse: return run_parse(o, out, err);
+    case Command::Deadlock: return run_deadlock(o, out, err, err_is_terminal);
+    case Command::EmitPromela: return run_emit_promela(o, out, err);
+    case Command::Collisions:
+    case Command::None:
+      // The model-file form (a single argument without a command) is the geometric check too. Neither
+      // exists yet, and no verdict may be claimed for it.
+      if (o.command == Command::None) {
+        for (const auto& a : o.inputs)
+          if (split_binding(a)) return usage_error(err, "no command given (did you mean --deadlock?)");
+      }
+      err << "pgcd-mc: --collisions is not implemented yet\n";
+      return kExitUnknown;
+  }
+  return kExitInputError;
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    return run(args, std::cout, std::cerr, isatty(STDERR_FILENO) != 0);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "pgcd-mc: out of memory (try a smaller --max-memory or --max-states)\n";
+    return kExitUnknown;
+  }
+}
+
+}  // namespace pgcd::cli

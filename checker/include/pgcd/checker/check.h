@@ -1,0 +1,32 @@
+// The communication check of SEMANTICS.md §3-4: explores the product of the processes' control-flow
+// automata and reports deadlocks, Zeno cycles, warnings and the set of motion-primitive combinations.
+#pragma once
+
+#include <cstdint>
+
+#include "pgcd/checker/check_result.h"
+#include "pgcd/checker/system.h"
+#include "pgcd/frontend/diagnostics.h"
+
+namespace pgcd::checker {
+
+enum class DataSemantics {
+  Tracked,   // default: exactly tracked locals decide conditions (SEMANTICS §3 "Data")
+  Abstract,  // --abstract-data: every condition except literal true/false is nondeterministic
+};
+
+struct CheckOptions {
+  DataSemantics data = DataSemantics::Tracked;
+  std::uint64_t max_states = 10'000'000;
+  std::uint64_t max_memory_mib = 8192;
+  double time_limit_seconds = 0.0;  // 0: none
+  bool progress = false;            // print a progress line on stderr about once a second
+};
+
+// Runs the check. Input errors that only show when the processes are put together (a send to an
+// unknown process, duplicate process names) go to `diags` as errors, and the result is Unknown;
+// a message label that no receive can take is a warning in both `diags` and the result.
+CheckResult check_communication(const SystemSpec& system, const CheckOptions& options,
+                                frontend::Diagnostics& diags);
+
+}  // namespace pgcd::checker

@@ -1,0 +1,92 @@
+// What the communication check (SEMANTICS.md §4) returns. The CLI prints it as text or JSON; it holds
+// no logic beyond formatting.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pgcd::checker {
+
+enum class Verdict { Ok, Deadlock, Zeno, Unknown };
+const char* to_string(Verdict v);  // "ok", "deadlock", "zeno", "unknown"
+
+// A position of a statement in a program file.
+struct StmtLocation {
+  std::string file;
+  std::uint32_t line = 0;
+  std::uint32_t col = 0;
+  friend auto operator<=>(const StmtLocation&, const StmtLocation&) = default;
+};
+
+// One process's part in a time round.
+struct ComboEntry {
+  std::string process;
+  std::optional<std::string> motion;  // nullopt: the process has terminated (parked)
+  std::optional<std::string> label;   // the user's label of the motion/receive statement, if any
+  StmtLocation loc;                   // the motion or receive statement; for parked entries, the
+                                      // statement of the last motion (line 0 if it never moved)
+  bool waiting = false;               // true: the waiting motion of a receive
+  std::vector<std::optional<double>> args;  // argument values; nullopt where not known statically
+                                            // (points are flattened to their coordinates)
+  std::vector<std::string> arg_texts;       // the argument expressions as written (canonical form)
+  friend auto operator<=>(const ComboEntry&, const ComboEntry&) = default;
+};
+
+// One entry per process, in SystemSpec order.
+using Combination = std::vector<ComboEntry>;
+
+enum class StepKind { Local, Send, Receive, Exit, End, Round, Branch };
+const char* to_string(StepKind k);  // "local", "send", "receive", "exit", "end", "round", "branch"
+
+struct TraceStep {
+  StepKind kind = StepKind::Local;
+  std::string process;            // for Round: empty (all processes move); for rendezvous: the sender
+  std::string partner;            // for Send: the receiver
+  StmtLocation loc;
+  std::string text;               // the statement, canonical one-line form
+  std::string message;            // for Send: the message label
+  Combination motions;            // for Round: the motions executed
+};
+
+struct Warning {
+  std::string kind;     // "idle-forever", "cycle-without-motion", "unreceivable-label", "state-widened", ...
+  std::string message;  // one line
+  StmtLocation loc;     // line 0 when not tied to a statement
+};
+
+// One process in a reported state (the deadlocked state of a deadlock verdict).
+struct ProcessStatus {
+  std::string process;
+  std::string status;  // "terminated", "send-blocked", "receiving", "in-motion"
+  StmtLocation loc;    // the statement it stands at (for "terminated": its last motion, line 0 if none)
+  std::string text;    // that statement, canonical one-line form
+  std::string detail;  // one line: why it cannot move (e.g. "B has terminated")
+};
+
+struct CheckStats {
+  std::uint64_t states = 0;
+  std::uint64_t transitions = 0;
+  std::uint64_t rounds = 0;          // round transitions explored
+  double seconds = 0.0;
+  std::uint64_t peak_memory_bytes = 0;
+  double bytes_per_state = 0.0;
+};
+
+struct CheckResult {
+  Verdict verdict = Verdict::Unknown;
+  std::string reason;                      // for Unknown: which limit was hit, with a hint
+  CheckStats stats;
+  std::vector<Combination> combinations;   // distinct, sorted
+  std::vector<TraceStep> trace;            // to the deadlock, or the stem of the Zeno lasso
+  std::size_t lasso_start = 0;             // for Zeno: trace[lasso_start..] is the cycle
+  std::vector<Warning> warnings;
+  std::vector<ProcessStatus> final_state;  // for Deadlock: every process in the deadlocked state
+  std::uint64_t deadlock_states = 0;       // reachable deadlocked states found (the trace shows one)
+  bool complete = true;                    // false: a limit stopped the search before it was
+                                           // exhaustive (the combination set may lack entries); a
+                                           // deadlock or Zeno verdict found before it still holds
+};
+
+}  // namespace pgcd::checker

@@ -1,0 +1,110 @@
+// check_communication: builds the model, explores it, then decides the verdict.
+//
+// Verdict priority: the whole reachable state space is explored first (the combination set must be
+// complete), then a deadlock is reported if any was found (with a shortest trace), else a Zeno cycle,
+// else ok. A search stopped by a limit is Unknown unless it already found a deadlock or a Zeno cycle
+// (a concrete trace stays true however far the search went); `complete` tells the combination set
+// may then lack entries.
+//
+// Unbounded tracked data (e.g. `i = i + 1` in a loop whose condition reads i) makes the state space
+// infinite. It is not widened to Unknown behind the user's back: the search ends at --max-states,
+// --max-memory or --time-limit with Unknown, the statistics so far, and a hint that names the
+// variable with the most distinct values and suggests --abstract-data, whose state space is finite.
+#include "pgcd/checker/check.h"
+
+#include <algorithm>
+
+#include "combinations.h"
+#include "explorer.h"
+#include "model.h"
+#include "properties.h"
+#include "trace.h"
+
+namespace pgcd::checker {
+
+CheckResult check_communication(const SystemSpec& system, const CheckOptions& options,
+                                frontend::Diagnostics& diags) {
+  CheckResult r;
+  for (const auto& p : system) {
+    if (!p.program) {
+      diags.error(nullptr, {}, "process '" + p.name + "' has no program");
+      r.reason = "input errors";
+      return r;
+    }
+  }
+  const Model m = build_model(system, options.data, diags, r.warnings);
+  if (diags.has_errors()) {
+    r.verdict = Verdict::Unknown;
+    r.reason = "input errors (see the diagnostics)";
+    r.complete = false;
+    return r;
+  }
+
+  const std::vector<bool> cyclic = zero_time_cycles(m, r.warnings);
+
+  ExploreLimits limits;
+  limits.max_states = options.max_states;
+  limits.max_memory_bytes = options.max_memory_mib << 20;
+  limits.time_limit_seconds = options.time_limit_seconds;
+  limits.progress = options.progress;
+  const Exploration x = explore(m, limits);
+
+  r.complete = x.complete;
+  r.stats.states = x.store.size();
+  r.stats.transitions = x.transitions;
+  r.stats.rounds = x.rounds;
+  r.stats.seconds = x.seconds;
+  r.stats.peak_memory_bytes = x.peak_memory_bytes;
+  r.stats.bytes_per_state =
+      x.store.size() ? static_cast<double>(x.store.memory_bytes()) / static_cast<double>(x.store.size()) : 0.0;
+  r.deadlock_states = x.deadlock_count;
+
+  for (const auto& [key, combo] : x.combos) r.combinations.push_back(combo);
+  std::sort(r.combinations.begin(), r.combinations.end());
+
+  idle_forever_warnings(m, x, r.warnings);
+
+  std::optional<Lasso> lasso;
+  if (!x.first_deadlock && std::find(cyclic.begin(), cyclic.end(), true) != cyclic.end())
+    lasso = find_zeno(m, x);
+
+  if (x.first_deadlock) {
+    r.verdict = Verdict::Deadlock;
+    r.trace = path_to(m, x, *x.first_deadlock);
+    State s;
+    decode_state(m, x.store.bytes(*x.first_deadlock), s);
+    r.final_state = describe_state(m, s);
+  } else if (lasso) {
+    r.verdict = Verdict::Zeno;
+    r.trace = path_to(m, x, lasso->entry);
+    r.lasso_start = r.trace.size();
+    State s;
+    for (const auto& [from, step] : lasso->cycle) {
+      decode_state(m, x.store.bytes(from), s);
+      r.trace.push_back(describe_step(m, s, step));
+    }
+  } else if (!x.complete) {
+    r.verdict = Verdict::Unknown;
+  } else {
+    r.verdict = Verdict::Ok;
+  }
+
+  if (!x.complete) {
+    r.reason = x.stop_reason + " after " + std::to_string(r.stats.states) + " states";
+    if (r.verdict == Verdict::Unknown) {
+      if (auto g = growing_variable(m, x)) {
+        r.reason += "; the tracked variable '" + g->first + "' took " + std::to_string(g->second) +
+                    " distinct values and may grow without bound: try --abstract-data (every "
+                    "condition nondeterministic, a finite state space) or raise the limit";
+      } else {
+        r.reason += "; raise the limit, or try --abstract-data for a smaller state space";
+      }
+    } else {
+      r.reason += "; the verdict holds, but the combination set may be incomplete";
+    }
+    r.warnings.push_back({"incomplete", r.reason, {}});
+  }
+  return r;
+}
+
+}  // namespace pgcd::checker

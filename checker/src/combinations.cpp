@@ -1,0 +1,84 @@
+#include "combinations.h"
+
+#include "pgcd/frontend/printer.h"
+
+namespace pgcd::checker {
+
+namespace {
+
+void put_u16(std::string& out, std::uint16_t v) {
+  out.push_back(static_cast<char>(v & 0xFF));
+  out.push_back(static_cast<char>(v >> 8));
+}
+
+}  // namespace
+
+void combination_key(const Model& m, const State& s, std::string& out) {
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    const auto& pm = m.procs[p];
+    put_u16(out, s.loc[p]);
+    if (s.loc[p] == kTerminated) {
+      put_u16(out, s.last[p]);
+      continue;
+    }
+    const Value* slots = s.slots.data() + pm.slot_base;
+    for (const auto& a : pm.locs[s.loc[p]].motion_args) encode_value(eval(a, slots), out);
+  }
+}
+
+Combination make_combination(const Model& m, const State& s) {
+  Combination combo;
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    const auto& pm = m.procs[p];
+    ComboEntry e;
+    e.process = pm.name;
+    if (s.loc[p] == kTerminated) {
+      // Parked: the process stays where its last motion left it (SEMANTICS §3).
+      e.loc.file = pm.cfa.program->file ? pm.cfa.program->file->path : std::string();
+      if (s.last[p] != kNoMotion) {
+        const CfaLoc& last = pm.cfa.locs[s.last[p]];
+        e.loc = last.where;
+        e.label = last.label;
+      }
+    } else {
+      const CfaLoc& l = pm.cfa.locs[s.loc[p]];
+      e.motion = l.motion;
+      e.label = l.label;
+      e.loc = l.where;
+      e.waiting = l.kind == LocKind::Receive;
+      const Value* slots = s.slots.data() + pm.slot_base;
+      for (const auto& a : pm.locs[s.loc[p]].motion_args) flatten_args(eval(a, slots), e.args);
+      e.arg_texts = l.arg_texts;
+    }
+    combo.push_back(std::move(e));
+  }
+  return combo;
+}
+
+std::string describe_combination(const Combination& c) {
+  std::string out;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const ComboEntry& e = c[i];
+    if (i) out += " | ";
+    if (!e.motion) {
+      out += e.process + ": parked";
+      if (e.loc.line != 0) out += " after " + (e.label ? *e.label : std::to_string(e.loc.line) + ":" + std::to_string(e.loc.col));
+      else out += " (never moved)";
+      continue;
+    }
+    out += e.label ? *e.label + ": " : e.process + ": ";
+    out += *e.motion;
+    if (!e.args.empty()) {
+      out += "(";
+      for (std::size_t k = 0; k < e.args.size(); ++k) {
+        if (k) out += ", ";
+        out += e.args[k] ? frontend::format_number(*e.args[k]) : "?";
+      }
+      out += ")";
+    }
+    if (e.waiting) out += " (waiting)";
+  }
+  return out;
+}
+
+}  // namespace pgcd::checker

@@ -1,0 +1,47 @@
+// Which data the explorer keeps in a state (SEMANTICS.md §3 "Data").
+//
+// Relevance (flow-insensitive, across processes): a variable is relevant when it is read by a
+// condition or a motion argument, by the right-hand side of an assignment to a relevant variable, or
+// by a send payload whose receiving parameter is relevant in the destination. Only relevant variables
+// that the program can assign (by `=` or as a receive parameter) get a slot in the state; a relevant
+// variable that is never assigned (a physical variable such as C_x, a sensor) is always Unknown. So
+// `x = x + 1` in a loop that nothing reads never enters the state.
+//
+// Liveness (per location): a slot whose value is overwritten before it is read is dead there and is
+// not stored, so states that differ only in dead values are one state. The same holds for the "last
+// motion" of a process, which only matters if the process may terminate before its next motion (the
+// parked entry of a terminated process names it, SEMANTICS §3).
+//
+// Under --abstract-data no variable is tracked at all: conditions other than literal true/false are
+// nondeterministic, and motion arguments are known only when they are constant expressions.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "cfa.h"
+#include "pgcd/checker/check.h"
+
+namespace pgcd::checker {
+
+struct ProcessData {
+  std::vector<std::string> slot_names;  // the tracked variables; slot i holds slot_names[i]
+  std::unordered_map<std::string, int> slot_of;
+  // Per location: live[loc][slot] != 0 when the slot's value may still be read.
+  std::vector<std::vector<std::uint8_t>> live;
+  // Per location: whether the last motion may still be reported in a parked entry.
+  std::vector<std::uint8_t> last_live;
+
+  int slot(const std::string& name) const {
+    auto it = slot_of.find(name);
+    return it == slot_of.end() ? -1 : it->second;
+  }
+};
+
+// Processes are identified by Cfa::process; sends to unknown processes are ignored here (they are
+// input errors reported before the analysis runs).
+std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantics semantics);
+
+}  // namespace pgcd::checker

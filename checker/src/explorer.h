@@ -1,0 +1,69 @@
+// Breadth-first exploration of the product of the processes' automata (SEMANTICS.md §3).
+//
+// States are numbered in BFS order, so the frontier is the id range [expanded, size) and the parent
+// link of each state gives a shortest path from the initial state: every deadlock found is reported
+// with a shortest trace. Exploration always runs to completion (or to a limit) so that the combination
+// set is complete; the verdict is chosen afterwards (check.cpp).
+//
+// Successors: the enabled zero-time steps; only when there is none, the round (if every
+// non-terminated process is at a motion point). A state with neither, where some process has not
+// terminated, is a deadlock.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model.h"
+#include "pgcd/checker/check_result.h"
+#include "state.h"
+#include "state_store.h"
+#include "transitions.h"
+
+namespace pgcd::checker {
+
+struct ExploreLimits {
+  std::uint64_t max_states = 10'000'000;
+  std::uint64_t max_memory_bytes = 8192ull << 20;
+  double time_limit_seconds = 0.0;  // 0: none
+  bool progress = false;
+};
+
+struct ParentLink {
+  StateId parent = 0;
+  Step step;
+};
+
+// A state in which every process still running waits in a receive and nothing else can happen: the
+// rounds from here only run waiting motions, forever.
+struct IdleForever {
+  StateId state = 0;
+  std::vector<std::uint16_t> receivers;  // the waiting processes
+};
+
+struct Exploration {
+  StateStore store;
+  std::vector<ParentLink> parents;  // parents[id]; parents[0] is unused (the initial state)
+  std::uint64_t transitions = 0;
+  std::uint64_t rounds = 0;
+  std::uint64_t deadlock_count = 0;
+  std::optional<StateId> first_deadlock;      // the first in BFS order: a shortest trace
+  std::vector<IdleForever> idle_forever;      // one per distinct set of waiting receive locations
+  std::map<std::string, Combination> combos;  // by combination_key
+  bool complete = true;                       // false: a limit stopped the search
+  std::string stop_reason;                    // which limit, when !complete
+  std::uint64_t peak_memory_bytes = 0;
+  double seconds = 0.0;
+
+  std::size_t memory_bytes() const;
+};
+
+Exploration explore(const Model& m, const ExploreLimits& limits);
+
+// The tracked variable with the most distinct values among the most recently stored states, if it
+// took many (a hint for a search that hit a limit): "process.variable" and the count.
+std::optional<std::pair<std::string, std::size_t>> growing_variable(const Model& m, const Exploration& x);
+
+}  // namespace pgcd::checker

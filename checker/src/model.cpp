@@ -1,0 +1,140 @@
+#include "model.h"
+
+#include <unordered_map>
+
+#include "state.h"
+
+namespace pgcd::checker {
+
+namespace {
+
+frontend::SourcePos pos_of(const CfaLoc& l) { return {l.where.line, l.where.col}; }
+
+}  // namespace
+
+Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::Diagnostics& diags,
+                  std::vector<Warning>& warnings) {
+  Model m;
+  m.semantics = semantics;
+
+  std::unordered_map<std::string, int> index;
+  for (std::size_t i = 0; i < system.size(); ++i) {
+    const auto& ps = system[i];
+    const auto file = ps.program ? ps.program->file : nullptr;
+    if (!index.emplace(ps.name, static_cast<int>(i)).second) {
+      diags.error(file, {}, "two processes are named '" + ps.name + "'");
+    }
+  }
+
+  std::vector<Cfa> cfas;
+  for (const auto& ps : system) cfas.push_back(build_cfa(ps.name, *ps.program));
+
+  // Cross-process checks: destinations, sender filters, labels that no receive can take.
+  for (std::size_t p = 0; p < cfas.size(); ++p) {
+    const auto file = system[p].program->file;
+    if (cfas[p].locs.size() >= kTerminated) {
+      diags.error(file, {}, "program of process '" + cfas[p].process + "' has too many statements");
+    }
+    for (const auto& l : cfas[p].locs) {
+      if (l.kind == LocKind::Receive && l.sender && !index.count(*l.sender)) {
+        const std::string msg = "receive accepts only messages from '" + *l.sender +
+                                "', which is not a process of the system: it can never take one";
+        diags.warning(file, pos_of(l), msg);
+        warnings.push_back({"unknown-sender", msg, l.where});
+      }
+      if (l.kind != LocKind::Send) continue;
+      auto it = index.find(l.dest);
+      if (it == index.end()) {
+        diags.error(file, pos_of(l), "send to unknown process '" + l.dest + "'");
+        continue;
+      }
+      const Cfa& q = cfas[static_cast<std::size_t>(it->second)];
+      bool label_seen = false, takeable = false;
+      for (const auto& rl : q.locs) {
+        if (rl.kind != LocKind::Receive) continue;
+        for (const auto& c : rl.cases) {
+          if (c.message != l.message) continue;
+          label_seen = true;
+          if (!rl.sender || *rl.sender == cfas[p].process) takeable = true;
+        }
+      }
+      if (!takeable) {
+        const std::string msg =
+            label_seen ? "no receive of '" + l.dest + "' accepts message '" + l.message + "' from '" +
+                             cfas[p].process + "'"
+                       : "no receive of '" + l.dest + "' has a case for message '" + l.message + "'";
+        diags.warning(file, pos_of(l), msg);
+        warnings.push_back({"unreceivable-label", msg, l.where});
+      }
+    }
+  }
+  if (diags.has_errors()) return m;
+
+  std::vector<ProcessData> data = analyse_data(cfas, semantics);
+
+  std::unordered_map<std::string, std::uint32_t> msg_ids;
+  auto intern = [&](const std::string& s) {
+    auto [it, fresh] = msg_ids.emplace(s, static_cast<std::uint32_t>(m.messages.size()));
+    if (fresh) m.messages.push_back(s);
+    return it->second;
+  };
+
+  for (std::size_t p = 0; p < cfas.size(); ++p) {
+    ProcessModel pm;
+    pm.name = cfas[p].process;
+    pm.data = std::move(data[p]);
+    pm.slot_base = m.total_slots;
+    m.total_slots += pm.data.slot_names.size();
+    const ProcessData& d = pm.data;
+    auto slot_of = [&d](const std::string& name) { return d.slot(name); };
+    auto compile = [&](const frontend::Expr* e) {
+      return e ? compile_expr(*e, slot_of) : CExpr{};
+    };
+    for (const auto& l : cfas[p].locs) {
+      MLoc ml;
+      ml.kind = l.kind;
+      ml.next = l.next;
+      ml.next_false = l.next_false;
+      switch (l.kind) {
+        case LocKind::Local:
+          if (l.assign_var) {
+            ml.assign_slot = d.slot(*l.assign_var);
+            ml.assign_value = compile(l.assign_value);
+          }
+          break;
+        case LocKind::Branch:
+          ml.cond = compile(l.cond);
+          ml.nondet = semantics == DataSemantics::Abstract && !is_bool_literal(*l.cond);
+          break;
+        case LocKind::Send:
+          ml.dest = index.at(l.dest);
+          ml.message = intern(l.message);
+          for (const auto* a : l.payload) ml.payload.push_back(compile(a));
+          break;
+        case LocKind::Receive:
+          if (l.sender) {
+            auto it = index.find(*l.sender);
+            ml.sender = it == index.end() ? kNoSender : it->second;
+          }
+          for (const auto& c : l.cases) {
+            MCase mc;
+            mc.message = intern(c.message);
+            mc.target = c.target;
+            for (const auto& prm : c.params) mc.param_slots.push_back(d.slot(prm));
+            ml.cases.push_back(std::move(mc));
+          }
+          [[fallthrough]];
+        case LocKind::Motion:
+          for (const auto* a : l.motion_args) ml.motion_args.push_back(compile(a));
+          break;
+        default: break;
+      }
+      pm.locs.push_back(std::move(ml));
+    }
+    pm.cfa = std::move(cfas[p]);
+    m.procs.push_back(std::move(pm));
+  }
+  return m;
+}
+
+}  // namespace pgcd::checker

@@ -1,0 +1,69 @@
+// The system as the explorer runs it: every process's CFA with names resolved to indices (processes,
+// message labels, variable slots) and expressions compiled against the slots.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cfa.h"
+#include "data_analysis.h"
+#include "pgcd/checker/check.h"
+#include "pgcd/frontend/diagnostics.h"
+#include "value.h"
+
+namespace pgcd::checker {
+
+inline constexpr int kAnySender = -1;
+inline constexpr int kNoSender = -2;  // the filter names no process of the system: never matches
+
+struct MCase {
+  std::uint32_t message = 0;
+  std::vector<int> param_slots;  // -1 for a parameter that is not tracked
+  std::uint32_t target = kNoLoc;
+};
+
+struct MLoc {
+  LocKind kind = LocKind::Local;
+  std::uint32_t next = kNoLoc;
+  std::uint32_t next_false = kNoLoc;
+
+  int assign_slot = -1;  // Local: the slot assigned, -1 when none or untracked
+  CExpr assign_value;    // Local: its new value (Unknown for field targets)
+
+  CExpr cond;            // Branch
+  bool nondet = false;   // Branch: --abstract-data and not a literal, so both branches
+
+  int dest = -1;                // Send
+  std::uint32_t message = 0;    // Send
+  std::vector<CExpr> payload;   // Send
+
+  int sender = kAnySender;    // Receive
+  std::vector<MCase> cases;   // Receive
+
+  std::vector<CExpr> motion_args;  // Motion; Receive (the waiting motion)
+};
+
+struct ProcessModel {
+  std::string name;
+  Cfa cfa;
+  ProcessData data;
+  std::vector<MLoc> locs;   // parallel to cfa.locs
+  std::size_t slot_base = 0;  // the first of this process's slots in State::slots
+};
+
+struct Model {
+  std::vector<ProcessModel> procs;
+  std::vector<std::string> messages;  // interned message labels
+  std::size_t total_slots = 0;
+  DataSemantics semantics = DataSemantics::Tracked;
+};
+
+// Builds the model. Input errors that only show when processes are put together (a send to an
+// unknown process, duplicate names, a program too large to encode) go to `diags` as errors and the
+// model is not usable; questionable but legal programs (a label no receive of the destination can
+// take, a sender filter naming no process) are warnings in `diags` and in `warnings`.
+Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::Diagnostics& diags,
+                  std::vector<Warning>& warnings);
+
+}  // namespace pgcd::checker

@@ -1,0 +1,192 @@
+#include "properties.h"
+
+#include <algorithm>
+
+#include "transitions.h"
+
+namespace pgcd::checker {
+
+namespace {
+
+std::vector<std::uint32_t> zero_time_edges(const CfaLoc& l) {
+  switch (l.kind) {
+    case LocKind::Local:
+    case LocKind::Send: return {l.next};
+    case LocKind::Branch: return {l.next, l.next_false};
+    case LocKind::Receive: {
+      std::vector<std::uint32_t> r;
+      for (const auto& c : l.cases) r.push_back(c.target);
+      return r;
+    }
+    default: return {};  // Motion: only a time edge; Exit and End: termination
+  }
+}
+
+// Strongly connected components (Kosaraju, iterative: programs may be deep).
+std::vector<int> scc_ids(const std::vector<std::vector<std::uint32_t>>& g) {
+  const std::size_t n = g.size();
+  std::vector<std::vector<std::uint32_t>> rg(n);
+  for (std::size_t u = 0; u < n; ++u)
+    for (auto v : g[u]) rg[v].push_back(static_cast<std::uint32_t>(u));
+  std::vector<std::uint32_t> order;
+  std::vector<char> seen(n, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    if (seen[r]) continue;
+    std::vector<std::pair<std::uint32_t, std::size_t>> st{{static_cast<std::uint32_t>(r), 0}};
+    seen[r] = 1;
+    while (!st.empty()) {
+      auto& [u, i] = st.back();
+      if (i < g[u].size()) {
+        const auto v = g[u][i++];
+        if (!seen[v]) {
+          seen[v] = 1;
+          st.push_back({v, 0});
+        }
+      } else {
+        order.push_back(u);
+        st.pop_back();
+      }
+    }
+  }
+  std::vector<int> comp(n, -1);
+  int c = 0;
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    if (comp[*it] >= 0) continue;
+    std::vector<std::uint32_t> st{*it};
+    comp[*it] = c;
+    while (!st.empty()) {
+      const auto u = st.back();
+      st.pop_back();
+      for (auto v : rg[u])
+        if (comp[v] < 0) {
+          comp[v] = c;
+          st.push_back(v);
+        }
+    }
+    ++c;
+  }
+  return comp;
+}
+
+}  // namespace
+
+std::vector<bool> zero_time_cycles(const Model& m, std::vector<Warning>& warnings) {
+  std::vector<bool> out;
+  for (const auto& pm : m.procs) {
+    const auto& locs = pm.cfa.locs;
+    std::vector<std::vector<std::uint32_t>> g(locs.size());
+    for (std::size_t i = 0; i < locs.size(); ++i) g[i] = zero_time_edges(locs[i]);
+    const auto comp = scc_ids(g);
+    std::vector<std::size_t> size(locs.size(), 0);
+    for (auto c : comp) ++size[static_cast<std::size_t>(c)];
+    // Report each cyclic component once, at its earliest statement (usually the loop head).
+    std::vector<int> reported;
+    bool any = false;
+    for (std::size_t i = 0; i < locs.size(); ++i) {
+      const int c = comp[i];
+      const bool self = std::find(g[i].begin(), g[i].end(), i) != g[i].end();
+      if (size[static_cast<std::size_t>(c)] < 2 && !self) continue;
+      any = true;
+      if (std::find(reported.begin(), reported.end(), c) != reported.end()) continue;
+      reported.push_back(c);
+      std::size_t best = i;
+      for (std::size_t j = 0; j < locs.size(); ++j) {
+        if (comp[j] != c) continue;
+        const auto& a = locs[j].where;
+        const auto& b = locs[best].where;
+        if (a.line < b.line || (a.line == b.line && a.col < b.col)) best = j;
+      }
+      warnings.push_back({"cycle-without-motion",
+                          "process " + pm.name + ": a control-flow cycle through '" + locs[best].text +
+                              "' contains no motion primitive, so it may run in zero time",
+                          locs[best].where});
+    }
+    out.push_back(any);
+  }
+  return out;
+}
+
+std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
+  const std::size_t n = x.store.size();
+  std::vector<std::uint8_t> colour(n, 0);  // 0 white, 1 on the stack, 2 done
+  struct Frame {
+    StateId id;
+    std::vector<std::pair<StateId, Step>> succ;
+    std::size_t next = 0;
+  };
+  State s;
+  std::vector<Successor> succs;
+  std::string bytes;
+  auto expand = [&](StateId id) {
+    Frame f{id, {}, 0};
+    decode_state(m, x.store.bytes(id), s);
+    succs.clear();
+    zero_time_steps(m, s, succs);
+    for (const auto& sc : succs) {
+      bytes.clear();
+      encode_state(m, sc.state, bytes);
+      if (auto t = x.store.find(bytes)) f.succ.push_back({*t, sc.step});  // unstored: beyond a limit
+    }
+    return f;
+  };
+  std::vector<Frame> stack;
+  for (StateId root = 0; root < n; ++root) {
+    if (colour[root]) continue;
+    colour[root] = 1;
+    stack.push_back(expand(root));
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      if (f.next == f.succ.size()) {
+        colour[f.id] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const auto [t, step] = f.succ[f.next++];
+      if (colour[t] == 1) {
+        Lasso lasso;
+        lasso.entry = t;
+        std::size_t k = stack.size();
+        while (stack[k - 1].id != t) --k;
+        for (std::size_t j = k - 1; j < stack.size(); ++j)
+          lasso.cycle.push_back({stack[j].id, stack[j].succ[stack[j].next - 1].second});
+        return lasso;
+      }
+      if (colour[t] == 0) {
+        colour[t] = 1;
+        stack.push_back(expand(t));
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+void idle_forever_warnings(const Model& m, const Exploration& x, std::vector<Warning>& warnings) {
+  constexpr std::size_t kMax = 10;
+  std::size_t shown = 0;
+  State s;
+  for (const auto& idle : x.idle_forever) {
+    if (shown++ == kMax) {
+      warnings.push_back({"idle-forever",
+                          std::to_string(x.idle_forever.size() - kMax) + " more idle-forever situations",
+                          {}});
+      break;
+    }
+    decode_state(m, x.store.bytes(idle.state), s);
+    std::string who;
+    StmtLocation first;
+    for (auto p : idle.receivers) {
+      const CfaLoc& l = m.procs[p].cfa.locs[s.loc[p]];
+      if (who.empty()) first = l.where;
+      else who += ", ";
+      who += m.procs[p].name + " in " + l.text + " at " + std::to_string(l.where.line) + ":" +
+             std::to_string(l.where.col);
+    }
+    warnings.push_back({"idle-forever",
+                        "idle forever: " + who +
+                            (idle.receivers.size() == 1 ? " waits" : " wait") +
+                            " for a message that no process can send; only waiting motions run from here",
+                        first});
+  }
+}
+
+}  // namespace pgcd::checker

@@ -1,0 +1,46 @@
+// A global state (SEMANTICS.md §3): per process its control location, its last motion (for parked
+// entries) and the values of its tracked variables; and its canonical byte encoding.
+//
+// The encoding is the identity of a state in the visited set, so it is canonical: values that are
+// dead at a process's location, and a last motion that can no longer be reported, are not written
+// (data_analysis.h), and decoding restores them as Unknown / none. Layout per process, in system order:
+//   u16 location (kTerminated when terminated)
+//   u16 last motion location (kNoMotion if none), only when it is live at the location
+//   each live slot, in slot order: a tag byte, then 8 bytes per known double (little-endian host order)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "value.h"
+
+namespace pgcd::checker {
+
+struct Model;
+
+inline constexpr std::uint16_t kTerminated = 0xFFFF;
+inline constexpr std::uint16_t kNoMotion = 0xFFFF;
+
+struct State {
+  std::vector<std::uint16_t> loc;   // per process
+  std::vector<std::uint16_t> last;  // per process: location of the last motion executed, or kNoMotion
+  std::vector<Value> slots;         // all processes' slots, process p from Model::procs[p].slot_base
+
+  friend bool operator==(const State&, const State&) = default;
+};
+
+State initial_state(const Model& m);
+
+// Appends the canonical encoding of `s` to `out`.
+void encode_state(const Model& m, const State& s, std::string& out);
+
+// Decodes bytes produced by encode_state; `out` is overwritten.
+void decode_state(const Model& m, std::string_view bytes, State& out);
+
+// Encodes one value (tag + payload) and decodes it; shared with the combination keys.
+void encode_value(const Value& v, std::string& out);
+std::size_t decode_value(std::string_view bytes, std::size_t pos, Value& out);
+
+}  // namespace pgcd::checker

@@ -1,0 +1,118 @@
+#include "transitions.h"
+
+#include <cassert>
+
+namespace pgcd::checker {
+
+namespace {
+
+const Value* slots_of(const Model& m, const State& s, std::size_t p) {
+  return s.slots.data() + m.procs[p].slot_base;
+}
+
+std::uint16_t loc16(std::uint32_t l) { return static_cast<std::uint16_t>(l); }
+
+}  // namespace
+
+void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
+  const std::uint16_t at = s.loc[p];
+  if (at == kTerminated) return;
+  const ProcessModel& pm = m.procs[p];
+  const MLoc& l = pm.locs[at];
+  const auto pid = static_cast<std::uint16_t>(p);
+  switch (l.kind) {
+    case LocKind::Local: {
+      Successor succ{{StepKind::Local, pid, kNoProcess, 0}, s};
+      if (l.assign_slot >= 0)
+        succ.state.slots[pm.slot_base + static_cast<std::size_t>(l.assign_slot)] =
+            eval(l.assign_value, slots_of(m, s, p));
+      succ.state.loc[p] = loc16(l.next);
+      out.push_back(std::move(succ));
+      return;
+    }
+    case LocKind::Branch: {
+      Truth t = Truth::Unknown;
+      if (!l.nondet) t = truth_of(eval(l.cond, slots_of(m, s, p)));
+      if (t != Truth::False) {
+        Successor succ{{StepKind::Branch, pid, kNoProcess, 0}, s};
+        succ.state.loc[p] = loc16(l.next);
+        out.push_back(std::move(succ));
+      }
+      if (t != Truth::True) {
+        Successor succ{{StepKind::Branch, pid, kNoProcess, 1}, s};
+        succ.state.loc[p] = loc16(l.next_false);
+        out.push_back(std::move(succ));
+      }
+      return;
+    }
+    case LocKind::Exit:
+    case LocKind::End: {
+      Successor succ{{l.kind == LocKind::Exit ? StepKind::Exit : StepKind::End, pid, kNoProcess, 0}, s};
+      succ.state.loc[p] = kTerminated;
+      out.push_back(std::move(succ));
+      return;
+    }
+    case LocKind::Send: {
+      const auto q = static_cast<std::size_t>(l.dest);
+      const std::uint16_t qat = s.loc[q];
+      if (qat == kTerminated) return;
+      const ProcessModel& qm = m.procs[q];
+      const MLoc& r = qm.locs[qat];
+      if (r.kind != LocKind::Receive) return;
+      if (r.sender != kAnySender && r.sender != static_cast<int>(p)) return;
+      for (std::size_t c = 0; c < r.cases.size(); ++c) {
+        const MCase& mc = r.cases[c];
+        if (mc.message != l.message) continue;
+        Successor succ{{StepKind::Send, pid, static_cast<std::uint16_t>(q), static_cast<std::uint16_t>(c)}, s};
+        // Payloads pass unchanged: there are no frames until the model language exists, so the
+        // shift of SEMANTICS §3 (points by the transform, vectors by its rotation) is the identity.
+        for (std::size_t j = 0; j < mc.param_slots.size(); ++j) {
+          if (mc.param_slots[j] < 0) continue;
+          succ.state.slots[qm.slot_base + static_cast<std::size_t>(mc.param_slots[j])] =
+              j < l.payload.size() ? eval(l.payload[j], slots_of(m, s, p)) : Value::unknown();
+        }
+        succ.state.loc[p] = loc16(l.next);
+        succ.state.loc[q] = loc16(mc.target);
+        out.push_back(std::move(succ));
+      }
+      return;
+    }
+    case LocKind::Receive:
+    case LocKind::Motion: return;  // motion points: they move in rounds (a receive also as partner)
+  }
+}
+
+void zero_time_steps(const Model& m, const State& s, std::vector<Successor>& out) {
+  for (std::size_t p = 0; p < m.procs.size(); ++p) zero_time_steps_of(m, s, p, out);
+}
+
+bool round_ready(const Model& m, const State& s) {
+  bool someone = false;
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    if (s.loc[p] == kTerminated) continue;
+    someone = true;
+    if (!Cfa::is_motion_point(m.procs[p].locs[s.loc[p]].kind)) return false;
+  }
+  return someone;
+}
+
+State round_successor(const Model& m, const State& s) {
+  assert(round_ready(m, s));
+  State t = s;
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    const std::uint16_t at = s.loc[p];
+    if (at == kTerminated) continue;
+    const MLoc& l = m.procs[p].locs[at];
+    t.last[p] = at;
+    if (l.kind == LocKind::Motion) t.loc[p] = loc16(l.next);
+  }
+  return t;
+}
+
+bool all_terminated(const State& s) {
+  for (auto l : s.loc)
+    if (l != kTerminated) return false;
+  return true;
+}
+
+}  // namespace pgcd::checker

@@ -1,0 +1,51 @@
+// The steps of SEMANTICS.md §3 over global states: zero-time steps (local steps, branch choices,
+// exit / end, rendezvous) and time rounds.
+//
+// Zero-time steps are generated per process so that a partial-order reduction can later pick a
+// subset of them (issue 5); a round is global and only enabled when no zero-time step is.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "model.h"
+#include "pgcd/checker/check_result.h"
+#include "state.h"
+
+namespace pgcd::checker {
+
+inline constexpr std::uint16_t kNoProcess = 0xFFFF;
+
+// What a transition did, enough to replay and describe it from its source state.
+struct Step {
+  StepKind kind = StepKind::Local;
+  std::uint16_t proc = kNoProcess;     // the process that moves; for a rendezvous the sender
+  std::uint16_t partner = kNoProcess;  // for a rendezvous: the receiver
+  std::uint16_t choice = 0;            // Branch: 0 true, 1 false; rendezvous: the receiver's case
+  friend bool operator==(const Step&, const Step&) = default;
+};
+
+struct Successor {
+  Step step;
+  State state;
+};
+
+// Appends the zero-time steps in which process `p` takes part as the active side (its own local
+// step, branch or exit, or its send together with the receiver's case).
+void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out);
+
+// Appends every enabled zero-time step of `s`.
+void zero_time_steps(const Model& m, const State& s, std::vector<Successor>& out);
+
+// True when every process that has not terminated stands at a motion point and at least one has not
+// terminated. The caller must only take the round when no zero-time step is enabled (maximal
+// progress).
+bool round_ready(const Model& m, const State& s);
+
+// The state after a round from `s`: motions complete (control moves past them), receives stay, and
+// each moving process's last motion is the one it just ran. Requires round_ready(m, s).
+State round_successor(const Model& m, const State& s);
+
+bool all_terminated(const State& s);
+
+}  // namespace pgcd::checker

@@ -1,0 +1,680 @@
+// Recursive-descent parser for the v0, v1 and v2 dialects (fact sheet §8).
+//
+// Expression precedence, lowest first (conventional C-like, and deliberately NOT v1's, see the fact
+// sheet §6 item 11):
+//   ||   &&   < <= > >= == != (one level, left-assoc)   + -   * / %   unary - !   ** (right-assoc)
+// Differences from the v1 parser: v1 put && || and the comparisons on one level (so `a > 1 && b < 2`
+// needed parentheses there; here it means what it says); v1 bound unary minus tighter than ** and
+// made ** left-associative (-2**2 was 4 and 2**3**2 was 64; here they are -4 and 512); v1 lexed any
+// identifier starting with `true`/`false` as a boolean (`trueValue` is an identifier here); v1 had
+// no `||` at all, broke `if ... else` and `Foo()`, and needed a newline after a `#` comment.
+//
+// Errors: a SyntaxError is thrown after the diagnostic is reported and caught at the nearest
+// statement or receive-case boundary, which resynchronises. ParseAbort ends the whole parse (nesting
+// limit, too many errors). Neither escapes this file.
+#include "pgcd/frontend/parser.h"
+
+#include <algorithm>
+#include <map>
+#include <utility>
+
+#include "lexer.h"
+#include "syntax.h"
+
+namespace pgcd::frontend {
+namespace {
+
+constexpr std::size_t kMaxErrors = 50;
+
+struct SyntaxError {};
+struct ParseAbort {};
+
+// An expression with the height of its tree, so that long left-associative chains (which the parser
+// builds in a loop, not by recursion) are bounded too: every later walk of the tree recurses.
+struct Parsed {
+  ExprPtr expr;
+  int height = 1;
+};
+
+class Parser {
+ public:
+  Parser(SourceFilePtr file, std::vector<Token> tokens, Diagnostics& diags, std::size_t errors_so_far)
+      : file_(std::move(file)), tokens_(std::move(tokens)), diags_(diags), errors_(errors_so_far) {}
+
+  Program parse() {
+    Program program;
+    program.file = file_;
+    try {
+      program.body = parse_statement_list(/*inside_braces=*/false);
+    } catch (const ParseAbort&) {
+    }
+    return program;
+  }
+
+ private:
+  // ------------------------------------------------------------ tokens
+
+  const Token& peek(std::size_t ahead = 0) const {
+    return tokens_[std::min(index_ + ahead, tokens_.size() - 1)];
+  }
+  bool at(TokenKind kind) const { return peek().kind == kind; }
+  bool at_word(std::string_view word) const { return at(TokenKind::Ident) && peek().text == word; }
+  const Token& advance() {
+    const Token& token = tokens_[index_];
+    if (index_ + 1 < tokens_.size()) ++index_;
+    last_end_ = token.end;
+    return token;
+  }
+  bool accept(TokenKind kind) {
+    if (!at(kind)) return false;
+    advance();
+    return true;
+  }
+  const Token& expect(TokenKind kind, std::string_view where) {
+    if (!at(kind)) {
+      std::string message = std::string("expected '") + punctuation_spelling(kind) + "'";
+      if (!where.empty()) message += std::string(" ") + std::string(where);
+      fail(message + ", found " + describe(peek()));
+    }
+    return advance();
+  }
+  const Token& expect_ident(std::string_view what) {
+    if (!at(TokenKind::Ident)) fail("expected " + std::string(what) + ", found " + describe(peek()));
+    return advance();
+  }
+
+  // ------------------------------------------------------------ errors
+
+  void error(SourcePos pos, std::string message) {
+    diags_.error(file_, pos, std::move(message));
+    if (++errors_ >= kMaxErrors) {
+      diags_.error(file_, pos, "too many errors, stopping");
+      throw ParseAbort{};
+    }
+  }
+  [[noreturn]] void fail(std::string message) {
+    error(peek().begin, std::move(message));
+    throw SyntaxError{};
+  }
+  [[noreturn]] void abort_nesting(const char* what) {
+    diags_.error(file_, peek().begin,
+                 std::string(what) + " nested too deeply (more than " + std::to_string(kMaxNesting) + " levels)");
+    throw ParseAbort{};
+  }
+
+  // Counts one level of recursion; past kMaxNesting the parse ends before the stack is at risk.
+  class NestingGuard {
+   public:
+    NestingGuard(Parser& parser, int& depth, const char* what) : depth_(depth) {
+      if (++depth_ > kMaxNesting) {
+        --depth_;
+        parser.abort_nesting(what);
+      }
+    }
+    ~NestingGuard() { --depth_; }
+    NestingGuard(const NestingGuard&) = delete;
+    NestingGuard& operator=(const NestingGuard&) = delete;
+
+   private:
+    int& depth_;
+  };
+
+  // Skips to a statement boundary: past a `;`, or before a `}` or a statement keyword, skipping
+  // balanced braces so that a broken header does not end the enclosing block.
+  void synchronize_statement() {
+    int braces = 0;
+    while (!at(TokenKind::End)) {
+      if (braces == 0) {
+        if (at(TokenKind::Semi)) {
+          advance();
+          return;
+        }
+        if (at(TokenKind::RBrace)) return;
+        if (at(TokenKind::Ident) && syntax::is_statement_keyword(peek().text) && !at_word("else")) return;
+      }
+      if (at(TokenKind::LBrace)) ++braces;
+      if (at(TokenKind::RBrace)) --braces;
+      advance();
+    }
+  }
+
+  // Skips to the next receive case: before `case` or the receive's `}`, or past a `,` that starts a
+  // v0 tuple case.
+  void synchronize_case() {
+    int braces = 0;
+    while (!at(TokenKind::End)) {
+      if (braces == 0) {
+        if (at(TokenKind::RBrace) || at_word("case")) return;
+        if (at(TokenKind::Comma) && peek(1).kind == TokenKind::LParen) {
+          advance();
+          return;
+        }
+      }
+      if (at(TokenKind::LBrace)) ++braces;
+      if (at(TokenKind::RBrace)) --braces;
+      advance();
+    }
+  }
+
+  // ------------------------------------------------------------ statements
+
+  std::vector<StmtPtr> parse_statement_list(bool inside_braces) {
+    std::vector<StmtPtr> stmts;
+    while (!at(TokenKind::End) && !(inside_braces && at(TokenKind::RBrace))) {
+      if (accept(TokenKind::Semi)) continue;  // v0 `};` and stray separators
+      const std::size_t start = index_;
+      try {
+        stmts.push_back(parse_statement());
+      } catch (const SyntaxError&) {
+        if (index_ == start) advance();
+        synchronize_statement();
+      }
+    }
+    return stmts;
+  }
+
+  // Simple statements end with `;` (v1, v2). v0 separates statements instead, so the `;` may be
+  // left out before a `}` or the end of the file (and before the `,` between v0 receive cases).
+  void end_simple_statement() {
+    if (accept(TokenKind::Semi)) return;
+    if (at(TokenKind::RBrace) || at(TokenKind::End) || at(TokenKind::Comma)) return;
+    fail("expected ';' after statement, found " + describe(peek()));
+  }
+
+  StmtPtr make_stmt(StmtKind kind, SourcePos begin) {
+    auto stmt = std::make_unique<Stmt>();
+    stmt->kind = kind;
+    stmt->range.begin = begin;
+    return stmt;
+  }
+  void mark_end(Stmt& stmt) const { stmt.range.end = last_end_; }
+  StmtPtr finish(StmtPtr stmt) const {
+    mark_end(*stmt);
+    return stmt;
+  }
+
+  StmtPtr parse_statement() {
+    NestingGuard guard(*this, statement_depth_, "statements");
+    if (at(TokenKind::Ident) && peek(1).kind == TokenKind::Colon) {
+      const Token& label = advance();
+      advance();  // ':'
+      std::string name = label.text;
+      const SourceRange label_range{label.begin, label.end};
+      // A second label would need a statement of its own; report it and keep the first.
+      while (at(TokenKind::Ident) && peek(1).kind == TokenKind::Colon) {
+        error(peek().begin, "a statement can have only one label");
+        advance();
+        advance();
+      }
+      define_label(name, label_range.begin);
+      StmtPtr stmt = parse_unlabelled_statement();
+      stmt->label = std::move(name);
+      stmt->label_range = label_range;
+      return stmt;
+    }
+    return parse_unlabelled_statement();
+  }
+
+  void define_label(const std::string& name, SourcePos pos) {
+    const auto [it, inserted] = labels_.emplace(name, pos);
+    if (!inserted) {
+      error(pos, "duplicate label '" + name + "'");
+      diags_.note(file_, it->second, "previous definition of '" + name + "' is here");
+    }
+  }
+
+  StmtPtr parse_unlabelled_statement() {
+    const SourcePos begin = peek().begin;
+    if (at(TokenKind::LBrace)) return parse_block();
+    if (!at(TokenKind::Ident)) fail("expected statement, found " + describe(peek()));
+    const std::string& word = peek().text;
+    if (word == "skip") {
+      advance();
+      StmtPtr stmt = finish(make_stmt(StmtKind::Skip, begin));
+      end_simple_statement();
+      return stmt;
+    }
+    if (word == "if") return parse_if();
+    if (word == "while") return parse_while();
+    if (word == "send") return parse_send();
+    if (word == "receive") return parse_receive();
+    if (word == "exit") return parse_exit();
+    if (word == "print") return parse_print();
+    if (word == "else") fail("'else' without a matching 'if'");
+    if (word == "case") fail("'case' outside a receive");
+    if (peek(1).kind == TokenKind::Assign || peek(1).kind == TokenKind::Dot) return parse_assignment();
+    return parse_motion();
+  }
+
+  StmtPtr parse_block() {
+    StmtPtr block = make_stmt(StmtKind::Block, peek().begin);
+    expect(TokenKind::LBrace, "");
+    block->stmts = parse_statement_list(/*inside_braces=*/true);
+    expect(TokenKind::RBrace, "at the end of the block");
+    return finish(std::move(block));
+  }
+
+  ExprPtr parse_condition(const char* keyword) {
+    expect(TokenKind::LParen, (std::string("after '") + keyword + "'").c_str());
+    ExprPtr cond = parse_expression().expr;
+    expect(TokenKind::RParen, "after the condition");
+    return cond;
+  }
+
+  StmtPtr parse_if() {
+    StmtPtr stmt = make_stmt(StmtKind::If, advance().begin);
+    stmt->cond = parse_condition("if");
+    stmt->body = parse_statement();
+    if (at_word("else")) {
+      advance();
+      stmt->else_body = parse_statement();
+    }
+    return finish(std::move(stmt));
+  }
+
+  StmtPtr parse_while() {
+    StmtPtr stmt = make_stmt(StmtKind::While, advance().begin);
+    stmt->cond = parse_condition("while");
+    stmt->body = parse_statement();
+    return finish(std::move(stmt));
+  }
+
+  // send(Dest, label, args...) with `send(Dest, label)` (v2) and `send(Dest, label, )` (v1).
+  StmtPtr parse_send() {
+    StmtPtr stmt = make_stmt(StmtKind::Send, advance().begin);
+    expect(TokenKind::LParen, "after 'send'");
+    stmt->name = syntax::strip_prefix(expect_ident("the destination process").text, syntax::kProcessPrefix);
+    expect(TokenKind::Comma, "after the destination");
+    stmt->message = syntax::strip_prefix(expect_ident("a message label").text, syntax::kMessagePrefix);
+    if (accept(TokenKind::Comma)) {
+      while (!at(TokenKind::RParen)) {
+        stmt->args.push_back(parse_expression().expr);
+        if (!accept(TokenKind::Comma)) break;
+      }
+    }
+    expect(TokenKind::RParen, "at the end of 'send'");
+    mark_end(*stmt);
+    end_simple_statement();
+    return stmt;
+  }
+
+  // A motion name with optional arguments: `Idle`, `Idle()`, `Grab(Pnt(1, 2, 3))`.
+  void parse_motion_call(std::string& name, std::vector<ExprPtr>& args) {
+    name = syntax::strip_prefix(expect_ident("a motion primitive").text, syntax::kMotionPrefix);
+    if (accept(TokenKind::LParen)) {
+      args = parse_arguments();
+    }
+  }
+
+  // The arguments after an opening parenthesis, through the closing one.
+  std::vector<ExprPtr> parse_arguments() {
+    std::vector<ExprPtr> args;
+    if (!at(TokenKind::RParen)) {
+      do {
+        args.push_back(parse_expression().expr);
+      } while (accept(TokenKind::Comma));
+    }
+    expect(TokenKind::RParen, "after the arguments");
+    return args;
+  }
+
+  // receive(Motion) { cases } (v0, v1) and receive(Sender, Motion) { cases } (v2).
+  StmtPtr parse_receive() {
+    StmtPtr stmt = make_stmt(StmtKind::Receive, advance().begin);
+    const SourcePos keyword = stmt->range.begin;
+    expect(TokenKind::LParen, "after 'receive'");
+    if (at(TokenKind::Ident) && peek(1).kind == TokenKind::Comma) {
+      stmt->sender = syntax::strip_prefix(advance().text, syntax::kProcessPrefix);
+      advance();  // ','
+    }
+    parse_motion_call(stmt->name, stmt->args);
+    expect(TokenKind::RParen, "after the waiting motion");
+    expect(TokenKind::LBrace, "to open the receive cases");
+    bool case_failed = false;
+    while (!at(TokenKind::RBrace) && !at(TokenKind::End)) {
+      const std::size_t start = index_;
+      try {
+        stmt->cases.push_back(parse_case());
+        accept(TokenKind::Comma);  // the older dialects separate cases with `,`
+      } catch (const SyntaxError&) {
+        case_failed = true;
+        if (index_ == start) advance();
+        synchronize_case();
+      }
+    }
+    expect(TokenKind::RBrace, "at the end of the receive");
+    if (stmt->cases.empty() && !case_failed) error(keyword, "receive has no cases");
+    return finish(std::move(stmt));
+  }
+
+  ReceiveCase parse_case() {
+    ReceiveCase c;
+    c.range.begin = peek().begin;
+    if (at_word("case")) {
+      advance();
+      c.message = syntax::strip_prefix(expect_ident("a message label").text, syntax::kMessagePrefix);
+      if (accept(TokenKind::LParen)) {
+        if (!at(TokenKind::RParen)) {
+          do {
+            c.params.push_back(expect_ident("a parameter name").text);
+          } while (accept(TokenKind::Comma));
+        }
+        expect(TokenKind::RParen, "after the parameters");
+      }
+      expect(TokenKind::Arrow, "after the case pattern");
+      c.body = as_block(parse_statement());
+    } else if (at(TokenKind::LParen)) {
+      // v0: (msg_label, var, ..., { stmts })
+      advance();
+      c.message = syntax::strip_prefix(expect_ident("a message label").text, syntax::kMessagePrefix);
+      expect(TokenKind::Comma, "after the message label");
+      while (at(TokenKind::Ident)) {
+        c.params.push_back(advance().text);
+        expect(TokenKind::Comma, "after the parameter");
+      }
+      if (!at(TokenKind::LBrace)) fail("expected '{' to open the case body, found " + describe(peek()));
+      NestingGuard guard(*this, statement_depth_, "statements");
+      c.body = parse_block();
+      expect(TokenKind::RParen, "at the end of the case");
+    } else {
+      fail("expected 'case' or '}' in receive, found " + describe(peek()));
+    }
+    c.range.end = last_end_;
+    return c;
+  }
+
+  // Case bodies are always blocks, so that the printer can brace every case and read back the same AST.
+  static StmtPtr as_block(StmtPtr body) {
+    if (body->kind == StmtKind::Block) return body;
+    auto block = std::make_unique<Stmt>();
+    block->kind = StmtKind::Block;
+    block->range = body->range;
+    if (body->label) block->range.begin = body->label_range.begin;
+    block->stmts.push_back(std::move(body));
+    return block;
+  }
+
+  StmtPtr parse_exit() {
+    StmtPtr stmt = make_stmt(StmtKind::Exit, advance().begin);
+    if (accept(TokenKind::LParen)) {
+      if (!at(TokenKind::RParen)) stmt->value = parse_expression().expr;
+      expect(TokenKind::RParen, "after the exit value");
+    }
+    mark_end(*stmt);
+    end_simple_statement();
+    return stmt;
+  }
+
+  StmtPtr parse_print() {
+    StmtPtr stmt = make_stmt(StmtKind::Print, advance().begin);
+    if (accept(TokenKind::LParen)) stmt->args = parse_arguments();
+    mark_end(*stmt);
+    end_simple_statement();
+    return stmt;
+  }
+
+  // x = e;  pose.x = e;  The target is built from the tokens, not parsed as an expression, so a
+  // target such as `true` stays an identifier.
+  StmtPtr parse_assignment() {
+    StmtPtr stmt = make_stmt(StmtKind::Assign, peek().begin);
+    const Token& name = advance();
+    Parsed target{make_expr(ExprKind::Ident, name.begin), 1};
+    target.expr->text = name.text;
+    target.expr->range.end = name.end;
+    while (accept(TokenKind::Dot)) {
+      const Token& field = expect_ident("a field name");
+      target = make_field(std::move(target), field);
+    }
+    stmt->target = std::move(target.expr);
+    expect(TokenKind::Assign, "in assignment");
+    stmt->value = parse_expression().expr;
+    mark_end(*stmt);
+    end_simple_statement();
+    return stmt;
+  }
+
+  StmtPtr parse_motion() {
+    StmtPtr stmt = make_stmt(StmtKind::Motion, peek().begin);
+    parse_motion_call(stmt->name, stmt->args);
+    mark_end(*stmt);
+    end_simple_statement();
+    return stmt;
+  }
+
+  // ------------------------------------------------------------ expressions
+
+  ExprPtr make_expr(ExprKind kind, SourcePos begin) {
+    auto expr = std::make_unique<Expr>();
+    expr->kind = kind;
+    expr->range.begin = begin;
+    expr->range.end = last_end_;
+    return expr;
+  }
+
+  Parsed checked(ExprPtr expr, int height) {
+    if (height > kMaxNesting) abort_nesting("expression");
+    return {std::move(expr), height};
+  }
+
+  Parsed make_binary(BinaryOp op, Parsed left, Parsed right) {
+    ExprPtr expr = make_expr(ExprKind::Binary, left.expr->range.begin);
+    expr->range.end = right.expr->range.end;
+    expr->binary_op = op;
+    const int height = 1 + std::max(left.height, right.height);
+    expr->args.push_back(std::move(left.expr));
+    expr->args.push_back(std::move(right.expr));
+    return checked(std::move(expr), height);
+  }
+
+  Parsed make_field(Parsed object, const Token& field) {
+    ExprPtr expr = make_expr(ExprKind::Field, object.expr->range.begin);
+    expr->range.end = field.end;
+    expr->text = field.text;
+    const int height = object.height + 1;
+    expr->args.push_back(std::move(object.expr));
+    return checked(std::move(expr), height);
+  }
+
+  Parsed parse_expression() {
+    NestingGuard guard(*this, expression_depth_, "expression");
+    return parse_or();
+  }
+
+  Parsed parse_or() {
+    Parsed left = parse_and();
+    while (accept(TokenKind::OrOr)) left = make_binary(BinaryOp::Or, std::move(left), parse_and());
+    return left;
+  }
+
+  Parsed parse_and() {
+    Parsed left = parse_comparison();
+    while (accept(TokenKind::AndAnd)) left = make_binary(BinaryOp::And, std::move(left), parse_comparison());
+    return left;
+  }
+
+  static std::optional<BinaryOp> comparison_op(TokenKind kind) {
+    switch (kind) {
+      case TokenKind::Lt: return BinaryOp::Lt;
+      case TokenKind::Le: return BinaryOp::Le;
+      case TokenKind::Gt: return BinaryOp::Gt;
+      case TokenKind::Ge: return BinaryOp::Ge;
+      case TokenKind::EqEq: return BinaryOp::Eq;
+      case TokenKind::Ne: return BinaryOp::Ne;
+      default: return std::nullopt;
+    }
+  }
+
+  Parsed parse_comparison() {
+    Parsed left = parse_additive();
+    while (const auto op = comparison_op(peek().kind)) {
+      advance();
+      left = make_binary(*op, std::move(left), parse_additive());
+    }
+    return left;
+  }
+
+  Parsed parse_additive() {
+    Parsed left = parse_multiplicative();
+    while (at(TokenKind::Plus) || at(TokenKind::Minus)) {
+      const BinaryOp op = advance().kind == TokenKind::Plus ? BinaryOp::Add : BinaryOp::Sub;
+      left = make_binary(op, std::move(left), parse_multiplicative());
+    }
+    return left;
+  }
+
+  Parsed parse_multiplicative() {
+    Parsed left = parse_unary();
+    while (at(TokenKind::Star) || at(TokenKind::Slash) || at(TokenKind::Percent)) {
+      const TokenKind kind = advance().kind;
+      const BinaryOp op = kind == TokenKind::Star ? BinaryOp::Mul : kind == TokenKind::Slash ? BinaryOp::Div : BinaryOp::Mod;
+      left = make_binary(op, std::move(left), parse_unary());
+    }
+    return left;
+  }
+
+  Parsed parse_unary() {
+    if (at(TokenKind::Minus) || at(TokenKind::Bang)) {
+      const Token& op = advance();
+      const UnaryOp unary_op = op.kind == TokenKind::Minus ? UnaryOp::Neg : UnaryOp::Not;
+      const SourcePos begin = op.begin;
+      NestingGuard guard(*this, expression_depth_, "expression");
+      Parsed operand = parse_unary();
+      ExprPtr expr = make_expr(ExprKind::Unary, begin);
+      expr->unary_op = unary_op;
+      const int height = operand.height + 1;
+      expr->args.push_back(std::move(operand.expr));
+      return checked(std::move(expr), height);
+    }
+    return parse_power();
+  }
+
+  // ** binds tighter than a unary operator on its left (-2**2 == -(2**2)) and takes a unary
+  // operand on its right (2 ** -1); it is right-associative (2**3**2 == 2**9).
+  Parsed parse_power() {
+    Parsed base = parse_postfix();
+    if (!accept(TokenKind::StarStar)) return base;
+    NestingGuard guard(*this, expression_depth_, "expression");
+    return make_binary(BinaryOp::Pow, std::move(base), parse_unary());
+  }
+
+  Parsed parse_postfix() {
+    Parsed expr = parse_primary();
+    while (accept(TokenKind::Dot)) {
+      const Token& field = expect_ident("a field name");
+      expr = make_field(std::move(expr), field);
+    }
+    return expr;
+  }
+
+  Parsed parse_primary() {
+    const Token& token = peek();
+    const SourcePos begin = token.begin;
+    switch (token.kind) {
+      case TokenKind::Number: {
+        advance();
+        ExprPtr expr = make_expr(ExprKind::Number, begin);
+        expr->number = token.number;
+        return {std::move(expr), 1};
+      }
+      case TokenKind::String: {
+        advance();
+        ExprPtr expr = make_expr(ExprKind::String, begin);
+        expr->text = token.text;
+        return {std::move(expr), 1};
+      }
+      case TokenKind::LParen: {
+        advance();
+        Parsed inner = parse_expression();
+        expect(TokenKind::RParen, "to close the parenthesis");
+        return inner;
+      }
+      case TokenKind::LBrace: return parse_dict();
+      case TokenKind::Ident: break;
+      default: fail("expected expression, found " + describe(token));
+    }
+    advance();
+    if (token.text == "true" || token.text == "false") {
+      ExprPtr expr = make_expr(ExprKind::Bool, begin);
+      expr->boolean = token.text == "true";
+      return {std::move(expr), 1};
+    }
+    if (!accept(TokenKind::LParen)) {
+      ExprPtr expr = make_expr(ExprKind::Ident, begin);
+      expr->text = token.text;
+      return {std::move(expr), 1};
+    }
+    ExprPtr call = make_expr(ExprKind::Call, begin);
+    call->text = token.text;
+    int height = 1;
+    if (!at(TokenKind::RParen)) {
+      do {
+        Parsed arg = parse_expression();
+        height = std::max(height, arg.height + 1);
+        call->args.push_back(std::move(arg.expr));
+      } while (accept(TokenKind::Comma));
+    }
+    expect(TokenKind::RParen, "after the arguments");
+    call->range.end = last_end_;
+    return checked(std::move(call), height);
+  }
+
+  // The pre-v0 dict literal {"x": 1, "y": 0.5} becomes Dict("x", 1, "y", 0.5); a bare identifier
+  // key means the same as its string.
+  Parsed parse_dict() {
+    const SourcePos begin = advance().begin;
+    ExprPtr dict = make_expr(ExprKind::Call, begin);
+    dict->text = "Dict";
+    int height = 1;
+    while (!at(TokenKind::RBrace)) {
+      if (!at(TokenKind::String) && !at(TokenKind::Ident)) fail("expected a dict key, found " + describe(peek()));
+      const Token& key_token = advance();
+      ExprPtr key = make_expr(ExprKind::String, key_token.begin);
+      key->text = key_token.text;
+      expect(TokenKind::Colon, "after the dict key");
+      Parsed value = parse_expression();
+      height = std::max(height, value.height + 1);
+      dict->args.push_back(std::move(key));
+      dict->args.push_back(std::move(value.expr));
+      if (!accept(TokenKind::Comma)) break;
+    }
+    expect(TokenKind::RBrace, "at the end of the dict");
+    dict->range.end = last_end_;
+    return checked(std::move(dict), height);
+  }
+
+  SourceFilePtr file_;
+  std::vector<Token> tokens_;
+  Diagnostics& diags_;
+  std::size_t errors_;
+  std::size_t index_ = 0;
+  SourcePos last_end_{1, 1};
+  int statement_depth_ = 0;
+  int expression_depth_ = 0;
+  std::map<std::string, SourcePos> labels_;
+};
+
+}  // namespace
+
+std::optional<Program> parse_program(SourceFilePtr file, Diagnostics& diags) {
+  if (!file) {
+    diags.error(nullptr, {}, "no source file");
+    return std::nullopt;
+  }
+  Diagnostics local;
+  std::vector<Token> tokens = lex(file, local, kMaxErrors);
+  std::optional<Program> program;
+  // After too many lexical errors the token stream is cut short; parsing it would only add noise.
+  if (local.error_count() < kMaxErrors) {
+    program = Parser(file, std::move(tokens), local, local.error_count()).parse();
+  }
+  const bool ok = !local.has_errors();
+  diags.append(local);
+  if (!ok) return std::nullopt;
+  return program;
+}
+
+std::optional<Program> parse_program_text(std::string_view text, std::string path, Diagnostics& diags) {
+  return parse_program(make_source_file(std::move(path), std::string(text)), diags);
+}
+
+}  // namespace pgcd::frontend
