@@ -8,6 +8,7 @@
 // made ** left-associative (-2**2 was 4 and 2**3**2 was 64; here they are -4 and 512); v1 lexed any
 // identifier starting with `true`/`false` as a boolean (`trueValue` is an identifier here); v1 had
 // no `||` at all, broke `if ... else` and `Foo()`, and needed a newline after a `#` comment.
+// The word forms `and`, `or`, `not` are not operators: no dialect uses them, and they are legal names.
 //
 // Errors: a SyntaxError is thrown after the diagnostic is reported and caught at the nearest
 // statement or receive-case boundary, which resynchronises. ParseAbort ends the whole parse (nesting

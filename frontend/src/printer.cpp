@@ -118,13 +118,20 @@ std::string receive_header(const Stmt& s) {
   std::string out = "receive(";
   if (s.sender) out += *s.sender + ", ";
   out += motion_name(s.name);
-  if (!s.args.empty()) out += "(" + print_list(s.args) + ")";
+  if (!s.args.empty()) {
+    out += '(';
+    out += print_list(s.args);
+    out += ')';
+  }
   return out + ")";
 }
 
 std::string send_text(const Stmt& s) {
   std::string out = "send(" + s.name + ", " + s.message;
-  if (!s.args.empty()) out += ", " + print_list(s.args);
+  if (!s.args.empty()) {
+    out += ", ";
+    out += print_list(s.args);
+  }
   return out + ")";
 }
 
@@ -135,9 +142,12 @@ std::string label_prefix(const Stmt& s) { return s.label ? *s.label + ": " : "";
 std::string print_body(const Stmt& s, int indent);
 
 // A nested statement: a block stays on the header's line, anything else goes on its own line.
+// (Built by appending: GCC 12 warns falsely, -Wrestrict, on `"literal" + std::string&&`, PR 105651.)
 std::string print_nested(const Stmt& s, int indent) {
-  if (s.kind == StmtKind::Block && !s.label) return " " + print_body(s, indent);
-  return "\n" + print_stmt(s, indent + 1);
+  const bool same_line = s.kind == StmtKind::Block && !s.label;
+  std::string out = same_line ? " " : "\n";
+  out += same_line ? print_body(s, indent) : print_stmt(s, indent + 1);
+  return out;
 }
 
 std::string print_body(const Stmt& s, int indent) {
@@ -175,7 +185,8 @@ std::string print_body(const Stmt& s, int indent) {
           out += pad + "else";
         }
         const bool else_if = s.else_body->kind == StmtKind::If && !s.else_body->label;
-        out += else_if ? " " + print_body(*s.else_body, indent) : print_nested(*s.else_body, indent);
+        if (else_if) out += ' ';
+        out += else_if ? print_body(*s.else_body, indent) : print_nested(*s.else_body, indent);
       }
       return out;
     }

@@ -10,6 +10,13 @@ namespace {
 using testing::parse_file_ok;
 using testing::source_root;
 
+// "A7" (appended, not `"A" + std::to_string(i)`, on which GCC 12 warns falsely: PR 105651).
+std::string label_name(char process, std::size_t index) {
+  std::string name(1, process);
+  name += std::to_string(index);
+  return name;
+}
+
 Program model(const std::string& relative) { return parse_file_ok(source_root() / "models" / relative); }
 
 // The labelled statements in source order, as "label=summary".
@@ -111,7 +118,7 @@ TEST(PaperPrograms, TwistAndTurn) {
 TEST(PaperPrograms, Underpass) {
   const std::vector<std::string> arm = labels(model("underpass/arm.pgcd"));
   ASSERT_EQ(arm.size(), 12u);
-  for (std::size_t i = 0; i < arm.size(); ++i) EXPECT_EQ(arm[i].substr(0, arm[i].find('=')), "A" + std::to_string(i));
+  for (std::size_t i = 0; i < arm.size(); ++i) EXPECT_EQ(arm[i].substr(0, arm[i].find('=')), label_name('A', i));
   EXPECT_EQ(arm[6], "A6=SetAngleCantilever(2.0943951023931953, 0.8726646259971648)");  // …477 is the same double
   EXPECT_EQ(arm[11], "A11=RetractArm()");
   const std::vector<std::string> carrier = labels(model("underpass/carrier.pgcd"));
@@ -130,7 +137,7 @@ TEST(PaperPrograms, UnderpassCartIdlesExactly13Times) {
     for (int i = 0; i < count; ++i) {
       EXPECT_EQ(cart.body[i]->kind, StmtKind::Motion);
       EXPECT_EQ(cart.body[i]->name, "Idle");
-      EXPECT_EQ(cart.body[i]->label, "B" + std::to_string(i));
+      EXPECT_EQ(cart.body[i]->label, label_name('B', static_cast<std::size_t>(i)));
     }
   }
 }

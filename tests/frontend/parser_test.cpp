@@ -22,7 +22,10 @@ std::string sexpr(const Expr& e) {
       return std::string("(") + spelling(e.binary_op) + " " + sexpr(*e.args[0]) + " " + sexpr(*e.args[1]) + ")";
     case ExprKind::Call: {
       std::string out = "(call " + e.text;
-      for (const ExprPtr& a : e.args) out += " " + sexpr(*a);
+      for (const ExprPtr& a : e.args) {
+        out += ' ';
+        out += sexpr(*a);
+      }
       return out + ")";
     }
     case ExprKind::Field: return "(. " + sexpr(*e.args[0]) + " " + e.text + ")";

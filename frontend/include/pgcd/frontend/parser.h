@@ -12,6 +12,9 @@
 
 namespace pgcd::frontend {
 
+// The deepest nesting accepted: of statements (blocks, if/while bodies, receive cases), of expression
+// recursion (parentheses, call arguments, unary operators, **) and of expression trees (so a sum of
+// more than kMaxNesting terms is rejected too: every later walk of the tree recurses).
 inline constexpr int kMaxNesting = 200;
 
 // Parses `file`. Returns the program when there was no error; otherwise nullopt, with at least one
