@@ -20,4 +20,3 @@ target_link_libraries(pgcd_checker PUBLIC pgcd_frontend PRIVATE TBB::tbb Threads
 # The command line: option parsing and result formatting (text / JSON). It links all three libraries.
 add_subdirectory(cli)
 target_sources(pgcd_checker PRIVATE src/promela_emitter.cpp)
-target_sources(pgcd_checker PRIVATE src/promela_emitter.cpp)

@@ -61,6 +61,11 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
 
   for (const auto& [key, combo] : x.combos) r.combinations.push_back(combo);
   std::sort(r.combinations.begin(), r.combinations.end());
+  for (const auto& key : x.combo_order) {
+    const auto& c = x.combos.at(key);
+    const auto it = std::lower_bound(r.combinations.begin(), r.combinations.end(), c);
+    r.discovery_order.push_back(static_cast<std::size_t>(it - r.combinations.begin()));
+  }
 
   idle_forever_warnings(m, x, r.warnings);
 

@@ -1,5 +1,6 @@
 #include "explorer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <set>
@@ -27,6 +28,8 @@ double since(Clock::time_point t0) {
 
 Exploration explore(const Model& m, const ExploreLimits& limits) {
   Exploration x;
+  // State ids are 32-bit; a larger budget could not be stored anyway.
+  const std::uint64_t max_states = std::min<std::uint64_t>(limits.max_states, 0xFFFFFFF0ull);
   const auto t0 = Clock::now();
   auto last_progress = t0;
   std::uint64_t last_progress_states = 0;
@@ -82,7 +85,7 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
       ++x.transitions;
       bytes.clear();
       encode_state(m, t, bytes);
-      if (x.store.size() >= limits.max_states) {
+      if (x.store.size() >= max_states) {
         // At the limit new states are not stored; an already stored one still counts as an edge.
         if (!x.store.find(bytes)) over = true;
         return;
@@ -97,7 +100,10 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
       ++x.rounds;
       key.clear();
       combination_key(m, s, key);
-      if (!x.combos.count(key)) x.combos.emplace(key, make_combination(m, s));
+      if (!x.combos.count(key)) {
+        x.combos.emplace(key, make_combination(m, s));
+        x.combo_order.push_back(key);
+      }
 
       std::vector<std::uint16_t> receivers;
       bool only_receives = true;

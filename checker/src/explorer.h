@@ -8,6 +8,12 @@
 // Successors: the enabled zero-time steps; only when there is none, the round (if every
 // non-terminated process is at a motion point). A state with neither, where some process has not
 // terminated, is a deadlock.
+//
+// Room for issue 5 (not implemented here): a partial-order reduction replaces the "all zero-time
+// steps" call by a choice among zero_time_steps_of(p) per process (an ample/stubborn set, with a cycle
+// proviso for Zeno); rounds stay global and are unaffected, so the combination set is preserved. A
+// parallel search replaces StateStore by a concurrent store with the same interface and expands the
+// frontier range in parallel (parent links become per-state records written by the inserting thread).
 #pragma once
 
 #include <cstdint>
@@ -52,6 +58,7 @@ struct Exploration {
   std::optional<StateId> first_deadlock;      // the first in BFS order: a shortest trace
   std::vector<IdleForever> idle_forever;      // one per distinct set of waiting receive locations
   std::map<std::string, Combination> combos;  // by combination_key
+  std::vector<std::string> combo_order;       // the keys, in the order they were first met
   bool complete = true;                       // false: a limit stopped the search
   std::string stop_reason;                    // which limit, when !complete
   std::uint64_t peak_memory_bytes = 0;

@@ -17,7 +17,9 @@
 // - End states: the scheduler waits at an `end` label; a process is at a valid end only after it
 //   terminated. So SPIN's "invalid end state" is exactly a SEMANTICS deadlock: nothing can move and
 //   some process has not terminated. A system where everyone waits in receives keeps taking rounds
-//   (a cycle of states), never an end state.
+//   (a cycle of states), never an end state. When nothing can move and some process is not at a
+//   motion point (it can only be blocked at a send), the scheduler also prints `DEADLOCK` and blocks
+//   outside its end label, so each deadlock is both printed and an invalid end state.
 // - Data (default): each variable that influences a condition, a payload that a receiver uses, or a
 //   motion argument is a `short` value plus a `bit` known flag (value 0 when unknown, so equal data
 //   is one state). A condition with all operands known takes only its branch; otherwise both. The
@@ -93,6 +95,28 @@ struct CompiledExpr {
   Type type = Type::None;  // None when never known
   const Expr* bad = nullptr;  // the subexpression that makes a known value unrepresentable
 };
+
+std::string or_known(const std::string& a, const std::string& b) {
+  if (a == "1" || b == "1") return "1";
+  if (a == "0") return b;
+  if (b == "0") return a;
+  if (a == b) return a;
+  return "(" + a + " || " + b + ")";
+}
+
+std::string and_known(const std::string& a, const std::string& b);
+
+// `c` as a truth value (Promela 0/1) when known: a number is true when nonzero.
+std::string truth_value(const std::string& value, Type t) {
+  if (t == Type::Num) return "(" + value + " != 0)";
+  return value;
+}
+
+std::string not_value(const std::string& v) {
+  if (v == "1") return "0";
+  if (v == "0") return "1";
+  return "!" + v;
+}
 
 std::string and_known(const std::string& a, const std::string& b) {
   if (a == "0" || b == "0") return "0";
@@ -218,6 +242,7 @@ class Emitter {
   void check_uses();
 
   CompiledExpr compile(std::size_t p, const Expr& e) const;
+  CompiledExpr compile_logic(const Expr& e, const CompiledExpr& a, const CompiledExpr& b) const;
   std::string truth(const CompiledExpr& c) const;
 
   void error(std::size_t p, const Expr& e, const std::string& msg) {
@@ -376,6 +401,7 @@ CompiledExpr Emitter::compile(std::size_t p, const Expr& e) const {
     case ExprKind::Binary: {
       CompiledExpr a = compile(p, *e.args[0]);
       CompiledExpr b = compile(p, *e.args[1]);
+      if (e.binary_op == BinaryOp::And || e.binary_op == BinaryOp::Or) return compile_logic(e, a, b);
       std::string k = and_known(a.known, b.known);
       if (k == "0") return unknown();
       if (a.bad != nullptr) return bad(a.bad, k);
@@ -419,10 +445,7 @@ CompiledExpr Emitter::compile(std::size_t p, const Expr& e) const {
           return r;
         case BinaryOp::And:
         case BinaryOp::Or:
-          if (a.type != Type::Bool || b.type != Type::Bool) return bad(&e, k);
-          r.value = "(" + a.value + " " + op + " " + b.value + ")";
-          r.type = Type::Bool;
-          return r;
+          break;  // compile_logic
       }
       return bad(&e, k);
     }
@@ -435,6 +458,41 @@ CompiledExpr Emitter::compile(std::size_t p, const Expr& e) const {
     }
   }
   return unknown();
+}
+
+// `&&` and `||` are three-valued, as SEMANTICS' "a condition decided by tracked values takes only its
+// branch" asks: `false && sensor > 0` is known false, `true || sensor > 0` known true.
+CompiledExpr Emitter::compile_logic(const Expr& e, const CompiledExpr& a, const CompiledExpr& b) const {
+  CompiledExpr r;
+  for (const CompiledExpr* x : {&a, &b}) {
+    if (x->known == "0") continue;
+    if (x->bad != nullptr || (x->type != Type::Bool && x->type != Type::Num)) {
+      r.known = or_known(a.known, b.known);
+      r.type = Type::Other;
+      r.bad = x->bad != nullptr ? x->bad : &e;
+      return r;
+    }
+  }
+  const std::string ta = a.known == "0" ? "0" : truth_value(a.value, a.type);
+  const std::string tb = b.known == "0" ? "0" : truth_value(b.value, b.type);
+  const bool is_and = e.binary_op == BinaryOp::And;
+  // Known when both are known, or when one is known and decides (false for &&, true for ||).
+  const std::string da = a.known == "0" ? "0" : and_known(a.known, is_and ? not_value(ta) : ta);
+  const std::string db = b.known == "0" ? "0" : and_known(b.known, is_and ? not_value(tb) : tb);
+  r.known = or_known(or_known(and_known(a.known, b.known), da), db);
+  if (r.known == "0") return CompiledExpr{};
+  r.type = Type::Bool;
+  if (is_and) {
+    // Unknown operands count as true: the value is only read when known.
+    const std::string va = a.known == "0" ? "1" : "(!" + a.known + " || " + ta + ")";
+    const std::string vb = b.known == "0" ? "1" : "(!" + b.known + " || " + tb + ")";
+    r.value = "(" + va + " && " + vb + ")";
+  } else {
+    const std::string va = a.known == "0" ? "0" : "(" + a.known + " && " + ta + ")";
+    const std::string vb = b.known == "0" ? "0" : "(" + b.known + " && " + tb + ")";
+    r.value = "(" + va + " || " + vb + ")";
+  }
+  return r;
 }
 
 void Emitter::infer_types() {
@@ -717,10 +775,10 @@ std::string Emitter::assign_code(std::size_t p, const VarInfo& v, const Compiled
   (void)p;
   const std::string val = "v" + v.pname;
   const std::string kn = "k" + v.pname;
-  if (c.known == "0") return "d_step { " + val + " = 0; " + kn + " = 0 }";
+  if (c.known == "0") return "atomic { " + val + " = 0; " + kn + " = 0 }";
   std::string range = "assert(!" + c.known + " || (" + c.value + " >= -32768 && " + c.value + " <= 32767))";
   if (c.type == Type::Bool) range = "skip";
-  return "d_step { " + range + "; " + val + " = " + payload_value(c) + "; " + kn + " = " + c.known + " }";
+  return "atomic { " + range + "; " + val + " = " + payload_value(c) + "; " + kn + " = " + c.known + " }";
 }
 
 void Emitter::emit_globals(std::ostringstream& out) {
@@ -818,7 +876,7 @@ void Emitter::emit_stmt(std::ostringstream& out, std::size_t p, const Stmt& s, i
                     " >= -32768 && " + c.value + " <= 32767))";
         }
       }
-      if (!checks.empty()) out << in << "d_step { " << checks << " };\n";
+      if (!checks.empty()) out << in << "atomic { " << checks << " };\n";
       out << in << "ch" << q << " ! " << p << ", " << label_id(s.message) << fields << "\n";
       return;
     }
@@ -942,7 +1000,12 @@ void Emitter::emit_args(std::ostringstream& out, std::size_t p, const std::vecto
 void Emitter::emit_scheduler(std::ostringstream& out) {
   const std::size_t n = procs_.size();
   out << "\n/* the round scheduler: maximal progress via timeout */\nactive proctype Sched() {\n";
-  out << "end_rounds:\n  do\n  :: atomic { timeout";
+  // Nothing can move and someone stands at a send (at == 0 only there when nothing can move): a
+  // deadlock. Say so, then block: SPIN reports the state as an invalid end state.
+  out << "end_rounds:\n  do\n  :: atomic { timeout && (false";
+  for (std::size_t p = 0; p < n; ++p) out << " || at[" << p << "] == 0";
+  out << ") -> printf(\"DEADLOCK\\n\") };\n     false\n";
+  out << "  :: atomic { timeout";
   for (std::size_t p = 0; p < n; ++p) out << " && at[" << p << "] != 0";
   out << " && !(true";
   for (std::size_t p = 0; p < n; ++p) out << " && at[" << p << "] == TERM";

@@ -48,11 +48,16 @@ Truth truth_of(const Value& v) {
 
 void flatten_args(const Value& v, std::vector<std::optional<double>>& out) {
   switch (v.kind) {
-    case Value::Kind::Number: out.emplace_back(v.v[0]); break;
+    // NaN is reported as unknown: it is no JSON number, and it would break the ordering of
+    // combinations.
+    case Value::Kind::Number:
+      if (std::isnan(v.v[0])) out.emplace_back(std::nullopt);
+      else out.emplace_back(v.v[0]);
+      break;
     case Value::Kind::Bool: out.emplace_back(v.boolean ? 1.0 : 0.0); break;
     case Value::Kind::Point:
       for (int i = 0; i < 3; ++i) {
-        if (v.known & (1u << i)) out.emplace_back(v.v[i]);
+        if ((v.known & (1u << i)) && !std::isnan(v.v[i])) out.emplace_back(v.v[i]);
         else out.emplace_back(std::nullopt);
       }
       break;

@@ -40,7 +40,7 @@ enum class Truth { False, True, Unknown };
 Truth truth_of(const Value& v);
 
 // The argument values of a motion as the combinations report them: a number is one entry, a point
-// its three coordinates, a boolean 1 or 0, anything else one unknown entry.
+// its three coordinates, a boolean 1 or 0, anything else one unknown entry; NaN is unknown.
 void flatten_args(const Value& v, std::vector<std::optional<double>>& out);
 
 // One-line text of a value for traces and hints ("3", "true", "Pnt(1, ?, 0)", "?").

@@ -7,6 +7,7 @@
 //                {process, motion (null when parked), label (or null), file, line, col (line 0: never
 //                 moved), waiting (bool: the waiting motion of a receive), args (numbers, null where
 //                 unknown; points flattened), arg_texts (the arguments as written)}
+//   discovery_order  indices into combinations, in the order the search first met them
 //   trace        list of steps {step (1-based), kind ("local", "branch", "send", "exit", "end", "round"),
 //                 process (null for rounds), file, line, col (null for rounds), text, and for a send
 //                 partner and message, for a round motions (a combination)}
@@ -73,6 +74,7 @@ std::string json_report(const CheckResult& r) {
   json combos = json::array();
   for (const auto& c : r.combinations) combos.push_back(combination_json(c));
   j["combinations"] = std::move(combos);
+  j["discovery_order"] = r.discovery_order;
   json trace = json::array();
   for (std::size_t i = 0; i < r.trace.size(); ++i) {
     const auto& t = r.trace[i];

@@ -64,9 +64,10 @@ void print_text_report(const CheckResult& r, std::ostream& out) {
   out << "transitions: " << r.stats.transitions << "\n";
   out << "rounds: " << r.stats.rounds << "\n";
   out << "combinations: " << r.combinations.size() << (r.complete ? "" : " (incomplete)") << "\n";
+  // Listed in the order the search met them, which follows the programs' progress.
   for (std::size_t i = 0; i < r.combinations.size(); ++i) {
     out << "  " << (i + 1) << ". ";
-    const auto& c = r.combinations[i];
+    const auto& c = r.combinations[i < r.discovery_order.size() ? r.discovery_order[i] : i];
     for (std::size_t k = 0; k < c.size(); ++k) out << (k ? " | " : "") << entry_text(c[k]);
     out << "\n";
   }

@@ -79,6 +79,8 @@ struct CheckResult {
   std::string reason;                      // for Unknown: which limit was hit, with a hint
   CheckStats stats;
   std::vector<Combination> combinations;   // distinct, sorted
+  std::vector<std::size_t> discovery_order;  // combinations[discovery_order[k]] is the k-th one the
+                                             // breadth-first search met (a readable listing order)
   std::vector<TraceStep> trace;            // to the deadlock, or the stem of the Zeno lasso
   std::size_t lasso_start = 0;             // for Zeno: trace[lasso_start..] is the cycle
   std::vector<Warning> warnings;

@@ -1,0 +1,79 @@
+// The state encoding (canonical under liveness) and the visited set.
+#include "state.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "model.h"
+#include "state_store.h"
+#include "test_support.h"
+
+namespace pgcd::checker {
+namespace {
+
+TEST(StateStore, InsertFindAndGrow) {
+  StateStore store;
+  for (int i = 0; i < 5000; ++i) {
+    const std::string s = "state-" + std::to_string(i);
+    const auto [id, fresh] = store.insert(s);
+    EXPECT_TRUE(fresh);
+    EXPECT_EQ(id, static_cast<StateId>(i));
+  }
+  EXPECT_EQ(store.size(), 5000u);
+  for (int i = 0; i < 5000; i += 97) {
+    const std::string s = "state-" + std::to_string(i);
+    EXPECT_EQ(store.find(s), static_cast<StateId>(i));
+    EXPECT_FALSE(store.insert(s).second);
+    EXPECT_EQ(store.bytes(static_cast<StateId>(i)), s);
+  }
+  EXPECT_FALSE(store.find("state-5000"));
+  EXPECT_FALSE(store.find(""));
+}
+
+TEST(StateEncoding, RoundTripsAndDropsDeadValues) {
+  // i is read by the loop condition and the motion; after the loop it is dead.
+  frontend::Diagnostics diags;
+  auto p = frontend::parse_program_text("i = 0; while (i < 3) { Step(i); i = i + 1; } Fold;", "enc.pgcd", diags);
+  ASSERT_TRUE(p);
+  std::vector<Warning> warnings;
+  const Model m = build_model({{"A", &*p}}, DataSemantics::Tracked, diags, warnings);
+  ASSERT_FALSE(diags.has_errors());
+  ASSERT_EQ(m.total_slots, 1u);
+
+  State s = initial_state(m);
+  std::string a;
+  encode_state(m, s, a);
+  State back;
+  decode_state(m, a, back);
+  EXPECT_EQ(back, s);
+
+  // At the loop head i is live: different values, different states.
+  const auto& locs = m.procs[0].cfa.locs;
+  std::uint16_t head = 0, fold = 0;
+  for (std::size_t k = 0; k < locs.size(); ++k) {
+    if (locs[k].kind == LocKind::Branch) head = static_cast<std::uint16_t>(k);
+    if (locs[k].kind == LocKind::Motion && locs[k].motion == "Fold") fold = static_cast<std::uint16_t>(k);
+  }
+  s.loc[0] = head;
+  s.slots[0] = Value::number(1);
+  std::string h1, h2;
+  encode_state(m, s, h1);
+  s.slots[0] = Value::number(2);
+  encode_state(m, s, h2);
+  EXPECT_NE(h1, h2);
+  decode_state(m, h2, back);
+  EXPECT_EQ(back.slots[0], Value::number(2));
+
+  // At Fold i is dead: the value is not stored, so the two states are one.
+  s.loc[0] = fold;
+  std::string f1, f2;
+  s.slots[0] = Value::number(1);
+  encode_state(m, s, f1);
+  s.slots[0] = Value::number(2);
+  encode_state(m, s, f2);
+  EXPECT_EQ(f1, f2);
+}
+
+}  // namespace
+}  // namespace pgcd::checker
