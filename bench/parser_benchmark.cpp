@@ -18,7 +18,8 @@ std::string underpass_arm_text() {
 std::string long_program(int statements) {
   std::string text;
   for (int i = 0; i < statements; ++i) {
-    text += "L" + std::to_string(i) + ": if (x > " + std::to_string(i) + ") { x = x + 1; Move(x, 2.5); } else skip;\n";
+    const std::string n = std::to_string(i);
+    text.append("L").append(n).append(": if (x > ").append(n).append(") { x = x + 1; Move(x, 2.5); } else skip;\n");
   }
   return text;
 }

@@ -1,7 +1,9 @@
 // The pgcd-mc binary: exit codes, --json schema, usage errors, diagnostics.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -27,8 +29,11 @@ std::string slurp(const std::string& path) {
 
 // Runs the built binary from the source root (so model paths are relative), capturing both streams.
 Run pgcd_mc(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/pgcd_mc_out.txt", err = dir + "/pgcd_mc_err.txt";
+  // ctest runs the tests of this file as parallel processes: the capture files must be per process.
+  static int call = 0;
+  const std::string stem = ::testing::TempDir() + "/pgcd_mc_" + std::to_string(::getpid()) + "_" +
+                           std::to_string(++call);
+  const std::string out = stem + "_out.txt", err = stem + "_err.txt";
   const std::string cmd = std::string("cd '") + PGCD_SOURCE_ROOT + "' && '" + PGCD_MC_BINARY + "' " + args +
                           " >'" + out + "' 2>'" + err + "'";
   const int rc = std::system(cmd.c_str());
@@ -36,6 +41,8 @@ Run pgcd_mc(const std::string& args) {
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
   return r;
 }
 
