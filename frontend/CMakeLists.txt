@@ -6,5 +6,12 @@ add_library(pgcd_frontend
   src/lexer.cpp
   src/parser.cpp
   src/printer.cpp
+  src/token_parser.cpp
+  src/model_ast.cpp
+  src/model_builtins.cpp
+  src/model_parser.cpp
+  src/model_loader.cpp
+  src/model_printer.cpp
+  src/model_check.cpp
 )
 target_include_directories(pgcd_frontend PUBLIC include PRIVATE src)

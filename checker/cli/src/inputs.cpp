@@ -1,5 +1,6 @@
 #include "inputs.h"
 
+#include "pgcd/frontend/model_loader.h"
 #include "pgcd/frontend/parser.h"
 
 namespace pgcd::cli {
@@ -38,6 +39,25 @@ LoadStatus load_system(const std::vector<std::string>& args, LoadedSystem& out, 
     out.system.push_back({name, &out.programs.back()});
   }
   return parse_failed ? LoadStatus::ParseError : LoadStatus::Ok;
+}
+
+LoadStatus load_model_system(const std::string& path, LoadedModel& out, frontend::Diagnostics& diags,
+                             std::string& error) {
+  std::string why;
+  auto file = frontend::read_source_file(path, &why);
+  if (!file) {
+    error = "cannot read '" + path + "': " + why;
+    return LoadStatus::UsageError;
+  }
+  auto model = frontend::load_model_source(file, diags);
+  if (!model) return LoadStatus::ParseError;
+  out.model = std::make_unique<frontend::Model>(std::move(*model));
+  out.info = frontend::check_model(*out.model, diags);
+  if (!out.info) return LoadStatus::ParseError;
+  for (const frontend::ProcessDecl& p : out.model->files.back()->processes) {
+    out.system.push_back({p.name.text, out.model->program(p)});
+  }
+  return LoadStatus::Ok;
 }
 
 }  // namespace pgcd::cli

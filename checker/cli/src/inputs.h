@@ -6,9 +6,12 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include "pgcd/checker/system.h"
 #include "pgcd/frontend/ast.h"
 #include "pgcd/frontend/diagnostics.h"
+#include "pgcd/frontend/model_check.h"
 
 namespace pgcd::cli {
 
@@ -26,5 +29,18 @@ std::optional<std::pair<std::string, std::string>> split_binding(const std::stri
 // (`error` says which); syntax errors go to `diags`.
 LoadStatus load_system(const std::vector<std::string>& args, LoadedSystem& out, frontend::Diagnostics& diags,
                        std::string& error);
+
+// A model file (docs/model-language.md), checked, with the system of its processes' programs in the
+// order the model declares them.
+struct LoadedModel {
+  std::unique_ptr<frontend::Model> model;  // `info` and `system` point into it
+  std::optional<frontend::ModelInfo> info;
+  checker::SystemSpec system;
+};
+
+// Loads and checks a model. An unreadable model file is a usage error; syntax and semantic errors go
+// to `diags`.
+LoadStatus load_model_system(const std::string& path, LoadedModel& out, frontend::Diagnostics& diags,
+                             std::string& error);
 
 }  // namespace pgcd::cli

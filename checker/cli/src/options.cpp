@@ -16,9 +16,11 @@ po::options_description visible_options() {
       ("help,h", "print this help and exit")
       ("version", "print the version and exit")
       ("parse", "parse FILE... and print the canonical form (or the diagnostics)")
-      ("deadlock", "check NAME=FILE... for deadlocks and Zeno cycles; list the motion-primitive combinations")
+      ("deadlock", "check NAME=FILE... (or the programs of MODEL) for deadlocks and Zeno cycles; list the "
+                   "motion-primitive combinations")
       ("emit-promela", "print the Promela model of NAME=FILE... (for SPIN)")
-      ("collisions", "check the geometric verification conditions (not implemented yet)");
+      ("collisions", "check the geometric verification conditions (not implemented yet)")
+      ("show", "print the component tree of MODEL with every frame and footprint in world coordinates");
   po::options_description opts("Options");
   opts.add_options()
       ("abstract-data", "every condition except literal true/false is nondeterministic (the paper's abstraction)")
@@ -26,7 +28,9 @@ po::options_description visible_options() {
       ("max-states", po::value<std::string>()->value_name("N"), "stop with verdict unknown after N states (default 10000000)")
       ("max-memory", po::value<std::string>()->value_name("MiB"), "stop with verdict unknown above this memory (default 8192)")
       ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none)")
-      ("quiet,q", "no progress line on stderr");
+      ("quiet,q", "no progress line on stderr")
+      ("state", po::value<std::vector<std::string>>()->multitoken()->value_name("P.v=X"),
+       "with --show: the value of state variable v of process P (default: the model's initial state)");
   po::options_description all;
   all.add(commands).add(opts);
   return all;
@@ -37,6 +41,8 @@ po::options_description visible_options() {
 std::string help_text() {
   std::ostringstream s;
   s << "usage: pgcd-mc --deadlock NAME=FILE [NAME=FILE...] [options]\n"
+       "       pgcd-mc --deadlock MODEL [options]\n"
+       "       pgcd-mc --show MODEL [--state P.v=X ...]\n"
        "       pgcd-mc --parse FILE...\n"
        "       pgcd-mc --emit-promela NAME=FILE... [--abstract-data]\n"
        "\n"
@@ -76,6 +82,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
   pick("deadlock", Command::Deadlock);
   pick("emit-promela", Command::EmitPromela);
   pick("collisions", Command::Collisions);
+  pick("show", Command::Show);
   if (o.command == Command::Help || vm.count("help")) {
     o.command = Command::Help;
     return o;
@@ -85,10 +92,19 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     return o;
   }
   if (commands > 1) {
-    error = "give only one of --parse, --deadlock, --emit-promela, --collisions";
+    error = "give only one of --parse, --deadlock, --emit-promela, --collisions, --show";
     return std::nullopt;
   }
   if (vm.count("input")) o.inputs = vm["input"].as<std::vector<std::string>>();
+  if (vm.count("state")) o.state = vm["state"].as<std::vector<std::string>>();
+  if (!o.state.empty() && o.command != Command::Show) {
+    error = "--state is only meaningful with --show";
+    return std::nullopt;
+  }
+  if (o.command == Command::Show && o.inputs.size() != 1) {
+    error = "--show takes exactly one MODEL";
+    return std::nullopt;
+  }
   o.abstract_data = vm.count("abstract-data") > 0;
   o.json = vm.count("json") > 0;
   o.quiet = vm.count("quiet") > 0;

@@ -8,11 +8,12 @@
 
 namespace pgcd::cli {
 
-enum class Command { None, Help, Version, Parse, Deadlock, EmitPromela, Collisions };
+enum class Command { None, Help, Version, Parse, Deadlock, EmitPromela, Collisions, Show };
 
 struct Options {
   Command command = Command::None;
-  std::vector<std::string> inputs;  // FILE (--parse) or NAME=FILE (--deadlock, --emit-promela)
+  std::vector<std::string> inputs;  // FILE (--parse), NAME=FILE (--deadlock, --emit-promela) or MODEL
+  std::vector<std::string> state;   // --show: PROCESS.VARIABLE=VALUE assignments, in order
   bool abstract_data = false;
   bool json = false;
   bool quiet = false;

@@ -13,6 +13,8 @@
 #include "pgcd/checker/promela.h"
 #include "pgcd/frontend/parser.h"
 #include "pgcd/frontend/printer.h"
+#include "pgcd/geometry/model_state.h"
+#include "pgcd/geometry/show.h"
 #include "text_report.h"
 
 namespace pgcd::cli {
@@ -43,11 +45,17 @@ int run_parse(const Options& o, std::ostream& out, std::ostream& err) {
   return status;
 }
 
+// A single argument that is not NAME=FILE is a model file (docs/model-language.md).
+bool is_model_form(const Options& o) { return o.inputs.size() == 1 && !split_binding(o.inputs[0]); }
+
 int run_deadlock(const Options& o, std::ostream& out, std::ostream& err, bool err_is_terminal) {
   LoadedSystem loaded;
+  LoadedModel model;
   frontend::Diagnostics diags;
   std::string error;
-  const LoadStatus st = load_system(o.inputs, loaded, diags, error);
+  const LoadStatus st = is_model_form(o) ? load_model_system(o.inputs[0], model, diags, error)
+                                         : load_system(o.inputs, loaded, diags, error);
+  if (is_model_form(o)) loaded.system = model.system;
   if (st == LoadStatus::UsageError) return usage_error(err, error);
   if (st == LoadStatus::ParseError) {
     diags.print(err);
@@ -95,6 +103,26 @@ int run_emit_promela(const Options& o, std::ostream& out, std::ostream& err) {
   return kExitOk;
 }
 
+int run_show(const Options& o, std::ostream& out, std::ostream& err) {
+  LoadedModel model;
+  frontend::Diagnostics diags;
+  std::string error;
+  const LoadStatus st = load_model_system(o.inputs[0], model, diags, error);
+  if (st == LoadStatus::UsageError) return usage_error(err, error);
+  diags.print(err);
+  if (st == LoadStatus::ParseError) return kExitInputError;
+  std::optional<geometry::StateValues> state = geometry::initial_state(*model.info, &error);
+  if (!state) {
+    err << "pgcd-mc: " << error << "\n";
+    return kExitInputError;
+  }
+  for (const std::string& assignment : o.state) {
+    if (!geometry::apply_assignment(*model.info, assignment, *state, &error)) return usage_error(err, "--state: " + error);
+  }
+  out << geometry::show_model(*model.info, *state);
+  return kExitOk;
+}
+
 }  // namespace
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_terminal) {
@@ -108,6 +136,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     case Command::Parse: return run_parse(o, out, err);
     case Command::Deadlock: return run_deadlock(o, out, err, err_is_terminal);
     case Command::EmitPromela: return run_emit_promela(o, out, err);
+    case Command::Show: return run_show(o, out, err);
     case Command::Collisions:
     case Command::None:
       // The model-file form (a single argument without a command) is the geometric check too. Neither

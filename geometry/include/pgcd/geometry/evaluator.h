@@ -1,0 +1,85 @@
+// Numeric evaluation of model expressions at one state (docs/model-language.md §2-§4): frames to world
+// transforms (Eigen::Isometry3d), points and vectors to world coordinates, shapes to placed shapes.
+// This is the exact-state view used by `--show` and by tests; the VCs reason over sets of states and
+// enclose these same formulas with interval arithmetic (issues 6 and 7).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "pgcd/frontend/model_builtins.h"
+#include "pgcd/frontend/model_check.h"
+#include "pgcd/geometry/model_state.h"
+
+namespace pgcd::geometry {
+
+// A shape placed in the world. Points and vectors are coordinates in `frame` (the world pose of the
+// shape's first argument; identity for hull and union, whose points are then world coordinates).
+struct PlacedShape {
+  frontend::ShapeKind kind = frontend::ShapeKind::Sphere;
+  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+  std::vector<double> scalars;           // the scalar arguments, in order
+  std::vector<Eigen::Vector3d> points;   // point and vector arguments, in order
+  std::vector<PlacedShape> parts;        // union and hull operands that are shapes
+};
+
+struct PointValue { Eigen::Vector3d p; };
+struct VectorValue { Eigen::Vector3d v; };
+using Value = std::variant<bool, double, PointValue, VectorValue, Eigen::Isometry3d, PlacedShape>;
+
+// Thrown inside the evaluator only; evaluate_* catch it and return an error text.
+struct EvaluationError {
+  std::string message;
+};
+
+class ModelEvaluator {
+ public:
+  // `info` must outlive the evaluator. Missing state values count as 0.
+  ModelEvaluator(const frontend::ModelInfo& info, StateValues state);
+
+  // World pose of frame `frame` ("root", a frame or a mount of the process's type) of `process`.
+  std::optional<Eigen::Isometry3d> frame(const std::string& process, const std::string& frame, std::string* error);
+  // World pose of a world mount.
+  std::optional<Eigen::Isometry3d> world_mount(const std::string& mount, std::string* error);
+  // An expression written in `process`'s type (process empty: the top level, e.g. an obstacle whose
+  // `root` is `root_pose`), with optional bindings of motion parameters.
+  std::optional<Value> evaluate(const frontend::Expr& expr, const std::string& process, std::string* error,
+                                const std::map<std::string, Value>& bindings = {},
+                                const Eigen::Isometry3d& root_pose = Eigen::Isometry3d::Identity());
+
+  // `a == b` holds when |a - b| <= eps (and `!=` when it is more); 0 (the default) compares exactly.
+  // The VCs use SEMANTICS §5's epsilon (1e-9 by default) for equalities in goals.
+  void set_equality_tolerance(double eps) { eps_ = eps; }
+
+  // The state at which the current motion started: `start(v)` reads it (without it, the current value).
+  void set_start_state(StateValues start) { start_state_ = std::move(start); }
+
+  const frontend::ModelInfo& info() const { return info_; }
+  const StateValues& state() const { return state_; }
+
+ private:
+  struct Context;
+  Value eval(const frontend::Expr& e, const Context& ctx);
+  Value eval_name(const frontend::Expr& e, const Context& ctx);
+  Value eval_field(const frontend::Expr& e, const Context& ctx);
+  Value eval_binary(const frontend::Expr& e, const Context& ctx);
+  Value eval_call(const frontend::Expr& e, const Context& ctx);
+  Value eval_shape(frontend::ShapeKind kind, const frontend::Expr& e, const Context& ctx);
+  Eigen::Isometry3d process_root(const std::string& process);
+  Eigen::Isometry3d process_frame(const std::string& process, const std::string& frame);
+  double param(const std::string& process, const std::string& name);
+
+  const frontend::ModelInfo& info_;
+  StateValues state_;
+  std::optional<StateValues> start_state_;
+  double eps_ = 0.0;
+  std::map<std::string, Eigen::Isometry3d> frame_cache_;  // "Process.frame"
+  int depth_ = 0;
+};
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,16 @@
+// The `pgcd-mc --show` report: the component tree, and every frame and footprint placement in world
+// coordinates, at one state.
+#pragma once
+
+#include <string>
+
+#include "pgcd/frontend/model_check.h"
+#include "pgcd/geometry/model_state.h"
+
+namespace pgcd::geometry {
+
+// The report as text (ends with a newline). Expressions that cannot be evaluated at `state` (e.g. a
+// sqrt of a negative number) are reported in place, not thrown.
+std::string show_model(const frontend::ModelInfo& info, const StateValues& state);
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,410 @@
+#include "pgcd/geometry/evaluator.h"
+
+#include <cmath>
+#include <utility>
+
+#include "pgcd/geometry/shape_membership.h"
+
+namespace pgcd::geometry {
+
+using frontend::BinaryOp;
+using frontend::Expr;
+using frontend::ExprKind;
+using frontend::ResolvedProcess;
+using frontend::ShapeKind;
+using frontend::TransformKind;
+using frontend::UnaryOp;
+
+struct ModelEvaluator::Context {
+  const ResolvedProcess* process = nullptr;               // null at the top level
+  const std::map<std::string, Value>* bindings = nullptr; // motion parameters
+  std::map<std::string, double> macro_args;
+  Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d default_frame = Eigen::Isometry3d::Identity();  // of point(x, y, z)
+};
+
+namespace {
+
+constexpr int kMaxDepth = 400;
+
+// Counts one level of nested evaluation (frames, parameters, definitions); restores it on every exit,
+// including an EvaluationError, so that one failed evaluation does not poison the next.
+class DepthGuard {
+ public:
+  DepthGuard(int& depth, const Expr& where) : depth_(depth) {
+    if (++depth_ > kMaxDepth) {
+      --depth_;
+      throw EvaluationError{std::to_string(where.range.begin.line) + ":" + std::to_string(where.range.begin.col) +
+                            ": definitions nested too deeply"};
+    }
+  }
+  ~DepthGuard() { --depth_; }
+  DepthGuard(const DepthGuard&) = delete;
+  DepthGuard& operator=(const DepthGuard&) = delete;
+
+ private:
+  int& depth_;
+};
+
+[[noreturn]] void fail(const Expr& e, const std::string& message) {
+  throw EvaluationError{std::to_string(e.range.begin.line) + ":" + std::to_string(e.range.begin.col) + ": " + message};
+}
+
+double as_scalar(const Value& v, const Expr& e) {
+  if (const double* d = std::get_if<double>(&v)) return *d;
+  fail(e, "expected a scalar");
+}
+bool as_bool(const Value& v, const Expr& e) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b;
+  fail(e, "expected a formula");
+}
+Eigen::Vector3d as_point(const Value& v, const Expr& e) {
+  if (const PointValue* p = std::get_if<PointValue>(&v)) return p->p;
+  fail(e, "expected a point");
+}
+Eigen::Vector3d as_vector(const Value& v, const Expr& e) {
+  if (const VectorValue* p = std::get_if<VectorValue>(&v)) return p->v;
+  fail(e, "expected a vector");
+}
+Eigen::Isometry3d as_frame(const Value& v, const Expr& e) {
+  if (const Eigen::Isometry3d* f = std::get_if<Eigen::Isometry3d>(&v)) return *f;
+  fail(e, "expected a frame");
+}
+
+Eigen::Isometry3d rotation(int axis, double angle) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+  return t;
+}
+
+}  // namespace
+
+ModelEvaluator::ModelEvaluator(const frontend::ModelInfo& info, StateValues state)
+    : info_(info), state_(std::move(state)) {}
+
+std::optional<Eigen::Isometry3d> ModelEvaluator::frame(const std::string& process, const std::string& frame,
+                                                       std::string* error) {
+  try {
+    if (!info_.process(process)) throw EvaluationError{"unknown process '" + process + "'"};
+    return frame == frontend::kRootFrame ? process_root(process) : process_frame(process, frame);
+  } catch (const EvaluationError& e) {
+    if (error) *error = e.message;
+    return std::nullopt;
+  }
+}
+
+std::optional<Eigen::Isometry3d> ModelEvaluator::world_mount(const std::string& mount, std::string* error) {
+  try {
+    const auto it = info_.world_mounts.find(mount);
+    if (it == info_.world_mounts.end()) throw EvaluationError{"the world has no mount '" + mount + "'"};
+    return as_frame(eval(*it->second->value, Context{}), *it->second->value);
+  } catch (const EvaluationError& e) {
+    if (error) *error = e.message;
+    return std::nullopt;
+  }
+}
+
+std::optional<Value> ModelEvaluator::evaluate(const Expr& expr, const std::string& process, std::string* error,
+                                              const std::map<std::string, Value>& bindings,
+                                              const Eigen::Isometry3d& root_pose) {
+  try {
+    Context ctx;
+    ctx.bindings = &bindings;
+    if (!process.empty()) {
+      ctx.process = info_.process(process);
+      if (!ctx.process) throw EvaluationError{"unknown process '" + process + "'"};
+      ctx.root = ctx.default_frame = process_root(process);
+    } else {
+      ctx.root = ctx.default_frame = root_pose;
+    }
+    return eval(expr, ctx);
+  } catch (const EvaluationError& e) {
+    if (error) *error = e.message;
+    return std::nullopt;
+  }
+}
+
+Eigen::Isometry3d ModelEvaluator::process_root(const std::string& process) {
+  const ResolvedProcess* p = info_.process(process);
+  if (!p) throw EvaluationError{"unknown process '" + process + "'"};
+  if (p->parent.empty()) {
+    if (p->mount.empty()) return Eigen::Isometry3d::Identity();
+    std::string error;
+    const auto mount = world_mount(p->mount, &error);
+    if (!mount) throw EvaluationError{error};
+    return *mount;
+  }
+  return process_frame(p->parent, p->mount);
+}
+
+Eigen::Isometry3d ModelEvaluator::process_frame(const std::string& process, const std::string& frame) {
+  if (frame == frontend::kRootFrame) return process_root(process);
+  const std::string key = process + "." + frame;
+  if (const auto it = frame_cache_.find(key); it != frame_cache_.end()) return it->second;
+  const ResolvedProcess* p = info_.process(process);
+  if (!p) throw EvaluationError{"unknown process '" + process + "'"};
+  const auto f = p->type->frame_by_name.find(frame);
+  if (f == p->type->frame_by_name.end()) throw EvaluationError{"'" + process + "' has no frame '" + frame + "'"};
+  const DepthGuard guard(depth_, *f->second->value);
+  Context ctx;
+  ctx.process = p;
+  ctx.root = ctx.default_frame = process_root(process);
+  const Eigen::Isometry3d pose = as_frame(eval(*f->second->value, ctx), *f->second->value);
+  frame_cache_[key] = pose;
+  return pose;
+}
+
+double ModelEvaluator::param(const std::string& process, const std::string& name) {
+  const ResolvedProcess* p = info_.process(process);
+  const Expr* value = p->param_values.at(name);
+  const DepthGuard guard(depth_, *value);
+  Context ctx;
+  ctx.process = p;
+  ctx.root = ctx.default_frame = process_root(process);
+  return as_scalar(eval(*value, ctx), *value);
+}
+
+Value ModelEvaluator::eval(const Expr& e, const Context& ctx) {
+  switch (e.kind) {
+    case ExprKind::Number: return e.number;
+    case ExprKind::Bool: return e.boolean;
+    case ExprKind::String: fail(e, "a string has no value in a model");
+    case ExprKind::Ident: return eval_name(e, ctx);
+    case ExprKind::Field: return eval_field(e, ctx);
+    case ExprKind::Unary: {
+      const Value v = eval(*e.args[0], ctx);
+      if (e.unary_op == UnaryOp::Not) return !as_bool(v, *e.args[0]);
+      if (const VectorValue* vec = std::get_if<VectorValue>(&v)) return VectorValue{-vec->v};
+      return -as_scalar(v, *e.args[0]);
+    }
+    case ExprKind::Binary: return eval_binary(e, ctx);
+    case ExprKind::Call: return eval_call(e, ctx);
+  }
+  fail(e, "unknown expression");
+}
+
+Value ModelEvaluator::eval_name(const Expr& e, const Context& ctx) {
+  const std::string& name = e.text;
+  if (const auto it = ctx.macro_args.find(name); it != ctx.macro_args.end()) return it->second;
+  if (ctx.bindings) {
+    if (const auto it = ctx.bindings->find(name); it != ctx.bindings->end()) return it->second;
+  }
+  if (ctx.process) {
+    const frontend::ResolvedType& type = *ctx.process->type;
+    const std::string& process = ctx.process->decl->name.text;
+    if (type.state(name) || type.has_input(name)) {
+      const auto it = state_.find(process + "." + name);
+      return it == state_.end() ? 0.0 : it->second;
+    }
+    if (ctx.process->param_values.count(name)) return param(process, name);
+    if (type.frame_by_name.count(name)) return process_frame(process, name);
+    if (const auto it = type.macros.find(name); it != type.macros.end()) {
+      const DepthGuard guard(depth_, e);
+      Context inner;
+      inner.process = ctx.process;
+      inner.root = inner.default_frame = process_root(process);
+      return eval(*it->second->body, inner);
+    }
+  }
+  if (name == frontend::kPi) return M_PI;
+  if (name == frontend::kRootFrame) return ctx.root;
+  if (name == frontend::kWorldFrame) return Eigen::Isometry3d(Eigen::Isometry3d::Identity());
+  fail(e, "unknown name '" + name + "'");
+}
+
+Value ModelEvaluator::eval_field(const Expr& e, const Context& ctx) {
+  (void)ctx;
+  const Expr& object = *e.args[0];
+  if (object.kind != ExprKind::Ident) fail(e, "expected a process name");
+  if (object.text == frontend::kWorldFrame) {
+    std::string error;
+    const auto mount = world_mount(e.text, &error);
+    if (!mount) throw EvaluationError{error};
+    return *mount;
+  }
+  const ResolvedProcess* p = info_.process(object.text);
+  if (!p) fail(object, "unknown process '" + object.text + "'");
+  Context inner;
+  inner.process = p;
+  inner.root = inner.default_frame = process_root(object.text);
+  Expr name;
+  name.kind = ExprKind::Ident;
+  name.text = e.text;
+  name.range = e.range;
+  return eval_name(name, inner);
+}
+
+Value ModelEvaluator::eval_binary(const Expr& e, const Context& ctx) {
+  const Expr& le = *e.args[0];
+  const Expr& re = *e.args[1];
+  // A frame product: the right factor is a transform relative to the left frame.
+  if (e.binary_op == BinaryOp::Mul && re.kind == ExprKind::Call && frontend::transform_kind(re.text)) {
+    const Value left = eval(le, ctx);
+    if (const Eigen::Isometry3d* f = std::get_if<Eigen::Isometry3d>(&left)) {
+      Context relative = ctx;
+      relative.root = Eigen::Isometry3d::Identity();
+      return *f * as_frame(eval(re, relative), re);
+    }
+  }
+  const Value l = eval(le, ctx);
+  const Value r = eval(re, ctx);
+  const auto* ls = std::get_if<double>(&l);
+  const auto* rs = std::get_if<double>(&r);
+  const auto* lp = std::get_if<PointValue>(&l);
+  const auto* rp = std::get_if<PointValue>(&r);
+  const auto* lv = std::get_if<VectorValue>(&l);
+  const auto* rv = std::get_if<VectorValue>(&r);
+  switch (e.binary_op) {
+    case BinaryOp::Add:
+      if (ls && rs) return *ls + *rs;
+      if (lp && rv) return PointValue{lp->p + rv->v};
+      if (lv && rp) return PointValue{lv->v + rp->p};
+      if (lv && rv) return VectorValue{lv->v + rv->v};
+      break;
+    case BinaryOp::Sub:
+      if (ls && rs) return *ls - *rs;
+      if (lp && rp) return VectorValue{lp->p - rp->p};
+      if (lp && rv) return PointValue{lp->p - rv->v};
+      if (lv && rv) return VectorValue{lv->v - rv->v};
+      break;
+    case BinaryOp::Mul:
+      if (ls && rs) return *ls * *rs;
+      if (ls && rv) return VectorValue{*ls * rv->v};
+      if (lv && rs) return VectorValue{lv->v * *rs};
+      break;
+    case BinaryOp::Div:
+      if (ls && rs) return *ls / *rs;
+      if (lv && rs) return VectorValue{lv->v / *rs};
+      break;
+    case BinaryOp::Mod: return std::fmod(as_scalar(l, le), as_scalar(r, re));
+    case BinaryOp::Pow: return std::pow(as_scalar(l, le), as_scalar(r, re));
+    case BinaryOp::Lt: return as_scalar(l, le) < as_scalar(r, re);
+    case BinaryOp::Le: return as_scalar(l, le) <= as_scalar(r, re);
+    case BinaryOp::Gt: return as_scalar(l, le) > as_scalar(r, re);
+    case BinaryOp::Ge: return as_scalar(l, le) >= as_scalar(r, re);
+    case BinaryOp::Eq: return std::fabs(as_scalar(l, le) - as_scalar(r, re)) <= eps_;
+    case BinaryOp::Ne: return std::fabs(as_scalar(l, le) - as_scalar(r, re)) > eps_;
+    case BinaryOp::And: return as_bool(l, le) && as_bool(r, re);
+    case BinaryOp::Or: return as_bool(l, le) || as_bool(r, re);
+  }
+  fail(e, std::string("cannot apply '") + frontend::spelling(e.binary_op) + "' to these operands");
+}
+
+Value ModelEvaluator::eval_call(const Expr& e, const Context& ctx) {
+  const std::string& f = e.text;
+  if (ctx.process) {
+    if (const auto it = ctx.process->type->macros.find(f); it != ctx.process->type->macros.end()) {
+      const frontend::MacroDecl& macro = *it->second;
+      if (macro.params.size() != e.args.size()) fail(e, "wrong number of arguments");
+      const DepthGuard guard(depth_, e);
+      Context inner;
+      inner.process = ctx.process;
+      inner.root = inner.default_frame = process_root(ctx.process->decl->name.text);
+      for (std::size_t i = 0; i < e.args.size(); ++i) {
+        inner.macro_args[macro.params[i].text] = as_scalar(eval(*e.args[i], ctx), *e.args[i]);
+      }
+      return eval(*macro.body, inner);
+    }
+  }
+  if (const auto kind = frontend::shape_kind(f)) return eval_shape(*kind, e, ctx);
+  if (f == "start") {
+    if (!ctx.process || e.args.size() != 1) fail(e, "start() outside a component");
+    const std::string key = ctx.process->decl->name.text + "." + e.args[0]->text;
+    const StateValues& from = start_state_ ? *start_state_ : state_;
+    const auto it = from.find(key);
+    return it == from.end() ? 0.0 : it->second;
+  }
+  auto scalar = [&](std::size_t i) { return as_scalar(eval(*e.args.at(i), ctx), *e.args[i]); };
+  auto point = [&](std::size_t i) { return as_point(eval(*e.args.at(i), ctx), *e.args[i]); };
+  auto vector = [&](std::size_t i) { return as_vector(eval(*e.args.at(i), ctx), *e.args[i]); };
+  auto frame = [&](std::size_t i) { return as_frame(eval(*e.args.at(i), ctx), *e.args[i]); };
+  if (const auto t = frontend::transform_kind(f)) {
+    Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+    switch (*t) {
+      case TransformKind::Translate:
+        local.translation() = e.args.size() == 1 ? vector(0) : Eigen::Vector3d(scalar(0), scalar(1), scalar(2));
+        break;
+      case TransformKind::RotX: local = rotation(0, scalar(0)); break;
+      case TransformKind::RotY: local = rotation(1, scalar(0)); break;
+      case TransformKind::RotZ: local = rotation(2, scalar(0)); break;
+    }
+    return ctx.root * local;
+  }
+  if (f == "sin") return std::sin(scalar(0));
+  if (f == "cos") return std::cos(scalar(0));
+  if (f == "tan") return std::tan(scalar(0));
+  if (f == "abs") return std::fabs(scalar(0));
+  if (f == "sqrt") return std::sqrt(scalar(0));
+  if (f == "atan2") return std::atan2(scalar(0), scalar(1));
+  if (f == "min" || f == "max") {
+    double v = scalar(0);
+    for (std::size_t i = 1; i < e.args.size(); ++i) v = f == "min" ? std::min(v, scalar(i)) : std::max(v, scalar(i));
+    return v;
+  }
+  if (f == "dist") return (point(0) - point(1)).norm();
+  if (f == "norm") return vector(0).norm();
+  if (f == "dot") return vector(0).dot(vector(1));
+  if (f == "xcoord" || f == "ycoord" || f == "zcoord") {
+    const Eigen::Isometry3d in = e.args.size() == 2 ? frame(1) : Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d local = in.inverse() * point(0);
+    return local[f == "xcoord" ? 0 : f == "ycoord" ? 1 : 2];
+  }
+  if (f == "point" || f == "vector") {
+    const bool framed = e.args.size() == 4;
+    const Eigen::Isometry3d in = framed ? frame(0) : ctx.default_frame;
+    const std::size_t o = framed ? 1 : 0;
+    const Eigen::Vector3d local(scalar(o), scalar(o + 1), scalar(o + 2));
+    if (f == "point") return PointValue{in * local};
+    return VectorValue{in.linear() * local};
+  }
+  if (f == "origin") return PointValue{frame(0).translation()};
+  if (f == "xaxis") return VectorValue{frame(0).linear().col(0)};
+  if (f == "yaxis") return VectorValue{frame(0).linear().col(1)};
+  if (f == "zaxis") return VectorValue{frame(0).linear().col(2)};
+  if (f == "inside") {
+    const Value shape = eval(*e.args.at(1), ctx);
+    const PlacedShape* s = std::get_if<PlacedShape>(&shape);
+    if (!s) fail(*e.args[1], "expected a shape");
+    const std::optional<bool> in = contains(*s, point(0));
+    if (!in) fail(e, "inside() of a hull is not evaluated at a single state");
+    return *in;
+  }
+  fail(e, "unknown function '" + f + "'");
+}
+
+Value ModelEvaluator::eval_shape(ShapeKind kind, const Expr& e, const Context& ctx) {
+  PlacedShape shape;
+  shape.kind = kind;
+  if (kind == ShapeKind::Hull || kind == ShapeKind::Union) {
+    for (const frontend::ExprPtr& arg : e.args) {
+      Value v = eval(*arg, ctx);
+      if (PlacedShape* part = std::get_if<PlacedShape>(&v)) {
+        shape.parts.push_back(std::move(*part));
+      } else if (kind == ShapeKind::Hull) {
+        shape.points.push_back(as_point(v, *arg));
+      } else {
+        fail(*arg, "expected a shape");
+      }
+    }
+    return shape;
+  }
+  shape.frame = as_frame(eval(*e.args.at(0), ctx), *e.args[0]);
+  Context in_shape = ctx;
+  in_shape.default_frame = shape.frame;
+  const Eigen::Isometry3d to_local = shape.frame.inverse();
+  for (std::size_t i = 1; i < e.args.size(); ++i) {
+    const Value v = eval(*e.args[i], in_shape);
+    if (const double* d = std::get_if<double>(&v)) {
+      shape.scalars.push_back(*d);
+    } else if (const PointValue* p = std::get_if<PointValue>(&v)) {
+      shape.points.push_back(to_local * p->p);
+    } else if (const VectorValue* vec = std::get_if<VectorValue>(&v)) {
+      shape.points.push_back(to_local.linear() * vec->v);
+    } else {
+      fail(*e.args[i], "expected a scalar, a point or a vector");
+    }
+  }
+  return shape;
+}
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,24 @@
+# Tests of the model language (parser, checks, printer), of the models in models/ and of the frame
+# evaluation in geometry/.
+add_executable(model_tests
+  model_files_test.cpp
+  model_parser_test.cpp
+  model_check_test.cpp
+  model_printer_test.cpp
+  frames_test.cpp
+  show_test.cpp
+  model_cli_test.cpp
+  repairs_test.cpp
+)
+target_compile_definitions(model_tests PRIVATE PGCD_SOURCE_ROOT="${PGCD_SOURCE_ROOT}")
+target_link_libraries(model_tests PRIVATE pgcd_frontend pgcd_geometry pgcd_cli GTest::gtest_main)
+gtest_discover_tests(model_tests)
+
+# The model fuzzer needs clang's libFuzzer; the script builds it straight from the frontend sources.
+find_program(PGCD_CLANGXX clang++)
+if(PGCD_CLANGXX)
+  add_test(NAME model_fuzz_60s
+    COMMAND ${CMAKE_COMMAND} -E env CLANGXX=${PGCD_CLANGXX}
+            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_model_fuzzer.sh 60 ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(model_fuzz_60s PROPERTIES LABELS fuzz TIMEOUT 300)
+endif()
