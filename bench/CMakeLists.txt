@@ -4,3 +4,10 @@ file(GLOB PGCD_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_be
 add_executable(pgcd_bench ${PGCD_BENCH_SOURCES})
 target_link_libraries(pgcd_bench PRIVATE pgcd_checker benchmark::benchmark_main)
 target_compile_definitions(pgcd_bench PRIVATE PGCD_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+
+# The differential fuzz driver (a plain executable, not a Google Benchmark): the oracle of
+# tests/differential on many seeds. Needs the test tree (BUILD_TESTING), which builds the oracle.
+if(TARGET pgcd_differential)
+  add_executable(differential_fuzz differential_fuzz.cpp)
+  target_link_libraries(differential_fuzz PRIVATE pgcd_differential)
+endif()

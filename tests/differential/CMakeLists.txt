@@ -1,6 +1,7 @@
 # The differential oracle: check_communication against SPIN on emit_promela's encoding, on random
 # program sets and on the paper's programs. Needs `spin` and a C compiler on PATH (CI installs SPIN).
 add_library(pgcd_differential STATIC
+  differential_case.cpp
   program_generator.cpp
   spin_runner.cpp
 )

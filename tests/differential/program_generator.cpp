@@ -133,6 +133,7 @@ struct Chor {
   int b = 0;  // Msg: receiver; Server: server
   int label = 0;
   int bound = 2;
+  std::vector<int> movers;  // Motion: every process that moves in this round (else just `a`)
   std::vector<Chor> body;
   std::vector<Chor> else_body;
 };
@@ -149,6 +150,7 @@ void participants(const std::vector<Chor>& list, std::set<int>& out) {
       case Chor::K::Noise:
       case Chor::K::Choice:
         out.insert(c.a);
+        out.insert(c.movers.begin(), c.movers.end());
         break;
       case Chor::K::Loop:
         break;
@@ -208,14 +210,16 @@ std::vector<Chor> Generator::gen_chor(const std::vector<int>& procs, int depth, 
       do c.b = rng_.pick(procs); while (c.b == c.a);
       c.label = rng_.below(static_cast<int>(labels_.size()));
     } else if (roll < 55) {
+      // A round that every process of this scope takes part in (or, less often, one process alone).
       c.k = Chor::K::Motion;
       c.a = rng_.pick(procs);
+      if (rng_.chance(80)) c.movers = procs;
     } else if (roll < 65) {
       c.k = Chor::K::Noise;
       c.a = rng_.pick(procs);
     } else if (deep && roll < 77) {
       c.k = Chor::K::Loop;
-      c.bound = rng_.range(1, 3);
+      c.bound = rng_.range(1, depth == 0 ? 3 : 2);
       c.body = gen_chor(procs, depth + 1, rng_.range(1, 3));
     } else if (deep && procs.size() >= 2 && roll < 90) {
       c.k = Chor::K::Choice;
@@ -258,7 +262,10 @@ std::string Generator::value(const Scope& scope, bool for_payload) {
         if (!for_payload) return rng_.chance(50) ? "-1" : "2.5";
         break;
       default:
-        if (!for_payload && !scope.params.empty()) return rng_.pick(scope.params) + " * 2";
+        if (!for_payload && !scope.params.empty()) {
+          return rng_.chance(50) ? rng_.pick(scope.params) + " * 2" : "-" + rng_.pick(scope.params);
+        }
+        if (!for_payload && !scope.flags.empty()) return rng_.pick(scope.flags);
         break;
     }
   }
@@ -288,6 +295,7 @@ std::string Generator::cond(const Scope& scope) {
           if (!scope.flags.empty()) return rng_.pick(scope.flags);
           break;
         case 6:
+          if (!scope.counters.empty() && rng_.chance(50)) return rng_.pick(scope.counters) + " % 2 == 1";
           return "never_set != 0";
         default:
           return rng_.chance(50) ? "true" : "false";
@@ -336,9 +344,11 @@ PList Generator::noise(int p, Scope& scope, int depth) {
       s.k = PStmt::K::If;
       s.text = cond(scope);
       s.body.push_back(motion(scope));
-      s.has_else = rng_.chance(60);
+      // Mostly one motion on both branches, so the branch keeps the processes in step; sometimes
+      // not (a deadlock when another process then waits at a send).
+      s.has_else = rng_.chance(80);
       if (s.has_else) {
-        if (rng_.chance(60)) s.else_body.push_back(motion(scope));
+        if (rng_.chance(80)) s.else_body.push_back(motion(scope));
         if (depth < 2 && rng_.chance(30)) {
           PList inner = noise(p, scope, depth + 1);
           s.else_body.insert(s.else_body.end(), inner.begin(), inner.end());
@@ -348,6 +358,10 @@ PList Generator::noise(int p, Scope& scope, int depth) {
       break;
     }
     case 2: {
+      if (rng_.chance(50)) {
+        out.push_back(motion(scope));
+        break;
+      }
       PStmt s;
       s.k = PStmt::K::While;
       s.text = rng_.chance(50) ? "C_x < 1" : "sensor > 1";
@@ -416,7 +430,7 @@ PList Generator::project(const std::vector<Chor>& list, int p, Scope& scope) {
           PStmt s;
           s.k = PStmt::K::Receive;
           if (rng_.chance(50)) s.sender = names_[static_cast<std::size_t>(c.a)];
-          if (rng_.chance(15)) s.wait = "Wait(" + std::to_string(rng_.range(1, 2)) + ")";
+          if (rng_.chance(15)) s.wait = "Wait(" + value(scope, false) + ")";
           PStmt::Case k;
           k.message = l.name;
           for (int i = 0; i < l.arity; ++i) k.params.push_back(fresh(p, "v"));
@@ -441,7 +455,7 @@ PList Generator::project(const std::vector<Chor>& list, int p, Scope& scope) {
         break;
       }
       case Chor::K::Motion:
-        if (p == c.a) out.push_back(motion(scope));
+        if (p == c.a || std::count(c.movers.begin(), c.movers.end(), p) > 0) out.push_back(motion(scope));
         break;
       case Chor::K::Noise:
         if (p == c.a) {
@@ -556,8 +570,8 @@ PList Generator::project(const std::vector<Chor>& list, int p, Scope& scope) {
           stop.message = "stop";
           PStmt w;
           w.k = PStmt::K::While;
-          if (rng_.chance(30)) {
-            // The Fetch pattern: serve forever, terminate on stop.
+          if (rng_.chance(10)) {
+            // The Fetch pattern: serve forever, terminate on stop (later messages to it deadlock).
             w.text = "true";
             stop.body.push_back(simple("exit(0)"));
           } else {

@@ -34,7 +34,7 @@ struct GeneratedCase {
 struct GeneratorOptions {
   int min_processes = 2;
   int max_processes = 5;
-  int max_top_level = 6;   // choreography nodes at the top level
+  int max_top_level = 5;   // choreography nodes at the top level
   int max_depth = 3;       // nesting of loops / choices / server loops
   int mutation_percent = 55;  // chance that a case gets 1-2 mutations
 };

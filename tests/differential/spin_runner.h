@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "pgcd/checker/check_result.h"
 
@@ -13,8 +14,10 @@ namespace pgcd::differential {
 
 struct SpinOptions {
   std::string spin = "spin";
-  std::string cc = "gcc";
-  // -O0: the models are tiny, so compiling pan.c dominates and optimising it does not pay.
+  std::string cc;  // empty: clang if installed (faster on pan.c at -O0), else gcc
+  // -O0: the models are tiny, so compiling pan.c dominates and optimising it does not pay. SAFETY:
+  // no cycle detection needed. NOREDUCE: no partial-order reduction, so that every reachable round
+  // (not only the deadlocks) is explored and printed. PRINTF: pan prints the COMBO lines.
   std::string cflags = "-O0 -w -DSAFETY -DNOREDUCE -DPRINTF -DMEMLIM=2048";
   unsigned hash_bits = 18;               // pan -w
   std::uint64_t depth = 200'000;         // pan -m; retried x10 (up to max_depth) when too small
@@ -42,6 +45,13 @@ bool spin_available(const SpinOptions& options, std::string* why);
 // spin -a, cc pan.c, ./pan in a fresh temporary directory (removed afterwards unless keep_files).
 // Thread-safe: each call has its own directory and spawns its own processes.
 SpinResult run_spin(const std::string& promela, const SpinOptions& options = {});
+
+// Runs several models in one pan (renamed apart, one chosen nondeterministically by init, so each
+// behaves exactly as alone): spin -a and the compile, which dominate, are paid once. Deadlocks are
+// attributed through the DEADLOCK line that emit_promela's scheduler prints in exactly the invalid
+// end states; the batch is checked against pan's error count, and on any inconsistency or failure
+// the models are run one by one. `states` is the batch's total.
+std::vector<SpinResult> run_spin_batch(const std::vector<std::string>& models, const SpinOptions& options = {});
 
 // The COMBO line (without "COMBO ") of a checker combination, in emit_promela's format, so that the
 // two sides can be compared as strings.
