@@ -8,3 +8,6 @@ add_library(pgcd_geometry
 )
 target_include_directories(pgcd_geometry PUBLIC include PRIVATE src)
 target_link_libraries(pgcd_geometry PUBLIC pgcd_frontend pgcd_checker Eigen3::Eigen)
+
+# The verification-condition solver (issue 6), a library of its own.
+add_subdirectory(solver)

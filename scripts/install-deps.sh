@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libtbb-dev libboost-dev libboost-program-options-dev
-  libceres-dev libcgal-dev libgmp-dev libmpfr-dev libmpfi-dev
+  libceres-dev libcgal-dev libgmp-dev libmpfr-dev libmpfi-dev libz3-dev
   libbenchmark-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev
   clang libclang-rt-14-dev

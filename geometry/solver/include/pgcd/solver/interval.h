@@ -1,0 +1,78 @@
+// Closed real intervals [lo, hi] of doubles with outward rounding, and rigorous enclosures of the
+// elementary functions (issue 6). Soundness contract: for every real x in X, f(x) lies in F(X).
+//
+// Field operations compute the round-to-nearest result and then the exact sign of its error with an
+// error-free transformation (TwoSum for + and -, fma for *, / and sqrt); the bound on the side of the
+// true value moves one ulp outward (std::nextafter), the other stays. Results are therefore exact when the
+// operation is exact (x - 0.3 at x = 0.3 is [0, 0]) and otherwise one ulp wide. Near underflow or overflow,
+// where the transformations are not error-free, both bounds move outward. This needs the dynamic rounding
+// mode to be round-to-nearest (checked by solve()) and no value-changing optimisation: every TU is
+// compiled with -frounding-math, which also stops GCC from folding rounded operations at compile time.
+// sin, cos, tan and atan2 use glibc's values widened by 2 ulp per side (glibc: <= 0.52 ulp measured; the
+// MPFR test in tests/solver checks >= 10^6 samples); sqrt is correctly rounded by IEEE 754.
+#pragma once
+
+#include <limits>
+#include <string>
+
+namespace pgcd::solver {
+
+struct Interval {
+  double lo = 1.0;  // empty when lo > hi (the default is empty)
+  double hi = 0.0;
+
+  Interval() = default;
+  constexpr Interval(double l, double h) : lo(l), hi(h) {}
+  static constexpr Interval point(double v) { return {v, v}; }
+  static constexpr Interval entire() {
+    return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  }
+  static constexpr Interval empty() { return {1.0, 0.0}; }
+
+  [[nodiscard]] bool is_empty() const { return !(lo <= hi); }
+  [[nodiscard]] bool contains(double v) const { return lo <= v && v <= hi; }
+  [[nodiscard]] bool is_point() const { return lo == hi; }
+  [[nodiscard]] double width() const { return is_empty() ? 0.0 : hi - lo; }
+  // A point inside (the midpoint when both bounds are finite).
+  [[nodiscard]] double mid() const;
+  [[nodiscard]] std::string str() const;
+  friend bool operator==(const Interval&, const Interval&) = default;
+};
+
+Interval intersect(const Interval& a, const Interval& b);
+Interval hull(const Interval& a, const Interval& b);
+
+// Outward-rounded scalar operations: down_*(a, b) <= exact <= up_*(a, b).
+double add_down(double a, double b);
+double add_up(double a, double b);
+double mul_down(double a, double b);
+double mul_up(double a, double b);
+double div_down(double a, double b);
+double div_up(double a, double b);
+
+Interval operator-(const Interval& a);
+Interval operator+(const Interval& a, const Interval& b);
+Interval operator-(const Interval& a, const Interval& b);
+Interval operator*(const Interval& a, const Interval& b);
+// Division by an interval containing 0 gives the entire line (or empty when b is [0, 0]: undefined).
+Interval operator/(const Interval& a, const Interval& b);
+
+Interval sqr(const Interval& a);
+Interval pow(const Interval& a, int n);  // integer power; negative n is 1 / a^-n
+Interval sqrt(const Interval& a);        // of a ∩ [0, inf); empty when a < 0
+Interval abs(const Interval& a);
+Interval min(const Interval& a, const Interval& b);
+Interval max(const Interval& a, const Interval& b);
+Interval sin(const Interval& a);
+Interval cos(const Interval& a);
+Interval tan(const Interval& a);  // entire when a pole pi/2 + k pi may lie in a
+// atan2(y, x) in (-pi, pi]; the whole [-pi, pi] when the box may touch the origin or the cut x <= 0, y = 0.
+Interval atan2(const Interval& y, const Interval& x);
+
+// Inverse images used by the contractor: every x in `x` with x^n in z (n >= 1).
+Interval pow_inverse(const Interval& z, const Interval& x, int n);
+
+// Enclosure of pi.
+Interval pi_interval();
+
+}  // namespace pgcd::solver
