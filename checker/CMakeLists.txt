@@ -9,14 +9,15 @@ add_library(pgcd_checker
   src/state_store.cpp
   src/transitions.cpp
   src/combinations.cpp
+  src/por.cpp
   src/explorer.cpp
   src/properties.cpp
   src/trace.cpp
   src/check.cpp
+  src/promela_emitter.cpp
 )
 target_include_directories(pgcd_checker PUBLIC include PRIVATE src)
 target_link_libraries(pgcd_checker PUBLIC pgcd_frontend PRIVATE TBB::tbb Threads::Threads)
 
 # The command line: option parsing and result formatting (text / JSON). It links all three libraries.
 add_subdirectory(cli)
-target_sources(pgcd_checker PRIVATE src/promela_emitter.cpp)

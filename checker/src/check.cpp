@@ -1,8 +1,9 @@
 // check_communication: builds the model, explores it, then decides the verdict.
 //
 // Verdict priority: the whole reachable state space is explored first (the combination set must be
-// complete), then a deadlock is reported if any was found (with a shortest trace), else a Zeno cycle,
-// else ok. A search stopped by a limit is Unknown unless it already found a deadlock or a Zeno cycle
+// complete), then a deadlock is reported if any was found (with a shortest trace of the explored
+// graph; with partial-order reduction some other interleaving may be shorter), else a Zeno cycle, else
+// ok. A search stopped by a limit is Unknown unless it already found a deadlock or a Zeno cycle
 // (a concrete trace stays true however far the search went); `complete` tells the combination set
 // may then lack entries.
 //
@@ -47,6 +48,8 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   limits.max_memory_bytes = options.max_memory_mib << 20;
   limits.time_limit_seconds = options.time_limit_seconds;
   limits.progress = options.progress;
+  limits.partial_order_reduction = options.partial_order_reduction;
+  limits.jobs = options.jobs;
   const Exploration x = explore(m, limits);
 
   r.complete = x.complete;
@@ -55,8 +58,10 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   r.stats.rounds = x.rounds;
   r.stats.seconds = x.seconds;
   r.stats.peak_memory_bytes = x.peak_memory_bytes;
-  r.stats.bytes_per_state =
-      x.store.size() ? static_cast<double>(x.store.memory_bytes()) / static_cast<double>(x.store.size()) : 0.0;
+  const double per_state_bytes = static_cast<double>(x.store.memory_bytes() +
+                                                     x.parents.capacity() * sizeof(ParentLink));
+  r.stats.bytes_per_state = x.store.size() ? per_state_bytes / static_cast<double>(x.store.size()) : 0.0;
+  r.stats.states_per_second = x.seconds > 0 ? static_cast<double>(x.store.size()) / x.seconds : 0.0;
   r.deadlock_states = x.deadlock_count;
 
   for (const auto& [key, combo] : x.combos) r.combinations.push_back(combo);

@@ -6,7 +6,13 @@
 #include <set>
 #include <unordered_set>
 
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "combinations.h"
+#include "por.h"
 
 namespace pgcd::checker {
 
@@ -24,6 +30,43 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// One state's expansion, computed from its stored bytes alone (so a chunk of states can be expanded
+// in parallel before the sequential pass inserts the successors in id order, exactly as a sequential
+// search would: -j N explores the same states in the same order and numbers them alike).
+struct Expansion {
+  State s;
+  bool reduced = false;  // POR used a reduced candidate
+  // succ[0, count): the zero-time successors (encoded), or the round's. Entries past count keep their
+  // buffers for the next state expanded into this slot.
+  std::vector<std::pair<Step, std::string>> succ;
+  std::size_t count = 0;
+  bool round = false;  // succ[0] is the round successor
+
+  void push(const Model& m, const Step& step, const State& t) {
+    if (count == succ.size()) succ.emplace_back();
+    succ[count].first = step;
+    succ[count].second.clear();
+    encode_state(m, t, succ[count].second);
+    ++count;
+  }
+};
+
+void expand(const Model& m, const PartialOrder* por, std::string_view stored, Expansion& e,
+            std::vector<Successor>& scratch) {
+  decode_state(m, stored, e.s);
+  e.count = 0;
+  e.reduced = false;
+  e.round = false;
+  scratch.clear();
+  if (por) e.reduced = por->ample_steps(e.s, scratch);
+  else zero_time_steps(m, e.s, scratch);
+  for (const auto& sc : scratch) e.push(m, sc.step, sc.state);
+  if (e.count == 0 && round_ready(m, e.s)) {
+    e.round = true;
+    e.push(m, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, e.s));
+  }
+}
+
 }  // namespace
 
 Exploration explore(const Model& m, const ExploreLimits& limits) {
@@ -39,8 +82,10 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
   x.store.insert(bytes);
   x.parents.push_back({});
 
+  std::optional<PartialOrder> por;
+  if (limits.partial_order_reduction) por.emplace(m);
+
   std::set<std::vector<std::uint16_t>> idle_seen;
-  State s;
   std::vector<Successor> succs;
   std::string key;
 
@@ -48,6 +93,18 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
     x.complete = false;
     x.stop_reason = std::move(why);
   };
+
+  // States are expanded in chunks of consecutive ids: in parallel with jobs > 1, then consumed in id
+  // order. The chunk is bounded so that the buffered successors stay small next to the store.
+  // More threads than oneTBB's default concurrency (the cores available) would only be refused with a
+  // warning on stderr: clamp.
+  const std::size_t jobs = std::clamp<std::size_t>(
+      limits.jobs, 1, static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency())));
+  const std::size_t chunk_max = jobs > 1 ? 4096 : 1;
+  std::vector<Expansion> chunk(chunk_max);
+  std::optional<tbb::task_arena> arena;
+  if (jobs > 1) arena.emplace(static_cast<int>(jobs));
+  StateId chunk_begin = 0, chunk_end = 0;
 
   StateId next = 0;
   for (; next < x.store.size(); ++next) {
@@ -76,27 +133,56 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
       }
     }
 
-    decode_state(m, x.store.bytes(next), s);
-    succs.clear();
-    zero_time_steps(m, s, succs);
+    if (next >= chunk_end) {
+      chunk_begin = next;
+      chunk_end = static_cast<StateId>(std::min<std::size_t>(x.store.size(), next + chunk_max));
+      const std::size_t count = chunk_end - chunk_begin;
+      const PartialOrder* po = por ? &*por : nullptr;
+      if (jobs > 1 && count > 1) {
+        arena->execute([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64),
+                            [&](const tbb::blocked_range<std::size_t>& r) {
+                              std::vector<Successor> scratch;
+                              for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                expand(m, po, x.store.bytes(static_cast<StateId>(chunk_begin + i)), chunk[i],
+                                       scratch);
+                            });
+        });
+      } else {
+        for (std::size_t i = 0; i < count; ++i)
+          expand(m, po, x.store.bytes(static_cast<StateId>(chunk_begin + i)), chunk[i], succs);
+      }
+    }
+    Expansion& e = chunk[next - chunk_begin];
+    const State& s = e.s;
+
+    if (e.reduced && limits.cycle_proviso) {
+      bool stored = false;
+      for (std::size_t i = 0; i < e.count && !stored; ++i)
+        stored = x.store.find(e.succ[i].second).has_value();
+      if (stored) {
+        succs.clear();
+        zero_time_steps(m, s, succs);
+        e.count = 0;
+        for (const auto& sc : succs) e.push(m, sc.step, sc.state);
+      }
+    }
 
     bool over = false;
-    auto add = [&](const Step& step, const State& t) {
+    auto add = [&](const Step& step, const std::string& b) {
       ++x.transitions;
-      bytes.clear();
-      encode_state(m, t, bytes);
       if (x.store.size() >= max_states) {
         // At the limit new states are not stored; an already stored one still counts as an edge.
-        if (!x.store.find(bytes)) over = true;
+        if (!x.store.find(b)) over = true;
         return;
       }
-      auto [id, fresh] = x.store.insert(bytes);
+      auto [id, fresh] = x.store.insert(b);
       if (fresh) x.parents.push_back({next, step});
     };
 
-    if (!succs.empty()) {
-      for (const auto& sc : succs) add(sc.step, sc.state);
-    } else if (round_ready(m, s)) {
+    if (!e.round && e.count > 0) {
+      for (std::size_t i = 0; i < e.count; ++i) add(e.succ[i].first, e.succ[i].second);
+    } else if (e.round) {
       ++x.rounds;
       key.clear();
       combination_key(m, s, key);
@@ -123,7 +209,7 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
         }
         if (idle_seen.insert(sig).second) x.idle_forever.push_back({next, receivers});
       }
-      add(Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, s));
+      add(e.succ.front().first, e.succ.front().second);
     } else if (!all_terminated(s)) {
       ++x.deadlock_count;
       if (!x.first_deadlock) x.first_deadlock = next;

@@ -1,19 +1,24 @@
 // Breadth-first exploration of the product of the processes' automata (SEMANTICS.md §3).
 //
 // States are numbered in BFS order, so the frontier is the id range [expanded, size) and the parent
-// link of each state gives a shortest path from the initial state: every deadlock found is reported
-// with a shortest trace. Exploration always runs to completion (or to a limit) so that the combination
-// set is complete; the verdict is chosen afterwards (check.cpp).
+// link of each state gives a shortest path from the initial state in the explored graph: every
+// deadlock found is reported with a shortest trace (with POR: shortest among the reduced paths).
+// Exploration always runs to completion (or to a limit) so that the combination set is complete; the
+// verdict is chosen afterwards (check.cpp).
 //
 // Successors: the enabled zero-time steps; only when there is none, the round (if every
 // non-terminated process is at a motion point). A state with neither, where some process has not
 // terminated, is a deadlock.
 //
-// Room for issue 5 (not implemented here): a partial-order reduction replaces the "all zero-time
-// steps" call by a choice among zero_time_steps_of(p) per process (an ample/stubborn set, with a cycle
-// proviso for Zeno); rounds stay global and are unaffected, so the combination set is preserved. A
-// parallel search replaces StateStore by a concurrent store with the same interface and expands the
-// frontier range in parallel (parent links become per-state records written by the inserting thread).
+// Partial-order reduction (issue 5, por.h): with ExploreLimits::partial_order_reduction the "all
+// zero-time steps" call is replaced by an ample set (PartialOrder::ample_steps); rounds stay global and
+// are unaffected, so the combination set is preserved (the argument is in por.h). With POR, traces stay
+// valid but need not be the shortest.
+//
+// Parallel search (ExploreLimits::jobs > 1, oneTBB): chunks of up to 4096 consecutive frontier states
+// are expanded (decode, successors, encode) in parallel, then consumed in id order by one thread that
+// inserts, links parents and judges states exactly as the sequential search does, so every result is
+// identical for every number of jobs. Only the expansion is parallel; a concurrent store would be next.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +40,10 @@ struct ExploreLimits {
   std::uint64_t max_memory_bytes = 8192ull << 20;
   double time_limit_seconds = 0.0;  // 0: none
   bool progress = false;
+  bool partial_order_reduction = false;  // expand ample sets of zero-time steps (por.h)
+  bool cycle_proviso = false;            // with POR: expand fully when a reduced expansion reaches a
+                                         // stored state (not needed for soundness, see por.h)
+  unsigned jobs = 1;  // threads that expand chunks of the frontier; the result does not depend on it
 };
 
 struct ParentLink {

@@ -34,6 +34,25 @@ double get_double(std::string_view b, std::size_t pos) {
   return d;
 }
 
+// Locations (and last motions) of a process with fewer than 255 CFA locations take one byte, 0xFF
+// standing for kTerminated / kNoMotion; larger processes take two.
+bool narrow(const ProcessModel& pm) { return pm.locs.size() < 0xFF; }
+
+void put_loc(std::string& out, std::uint16_t v, bool one_byte) {
+  if (one_byte) out.push_back(static_cast<char>(v == 0xFFFF ? 0xFF : v));
+  else put_u16(out, v);
+}
+
+std::uint16_t get_loc(std::string_view b, std::size_t& pos, bool one_byte) {
+  if (one_byte) {
+    const auto v = static_cast<std::uint8_t>(b[pos++]);
+    return v == 0xFF ? std::uint16_t{0xFFFF} : v;
+  }
+  const std::uint16_t v = get_u16(b, pos);
+  pos += 2;
+  return v;
+}
+
 }  // namespace
 
 void encode_value(const Value& v, std::string& out) {
@@ -95,13 +114,14 @@ State initial_state(const Model& m) {
 void encode_state(const Model& m, const State& s, std::string& out) {
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const auto& pm = m.procs[p];
+    const bool one = narrow(pm);
     const std::uint16_t loc = s.loc[p];
-    put_u16(out, loc);
+    put_loc(out, loc, one);
     if (loc == kTerminated) {
-      put_u16(out, s.last[p]);  // parked: the last motion is all that remains of the process
+      put_loc(out, s.last[p], one);  // parked: the last motion is all that remains of the process
       continue;
     }
-    if (pm.data.last_live[loc]) put_u16(out, s.last[p]);
+    if (pm.data.last_live[loc]) put_loc(out, s.last[p], one);
     const auto& live = pm.data.live[loc];
     for (std::size_t i = 0; i < live.size(); ++i)
       if (live[i]) encode_value(s.slots[pm.slot_base + i], out);
@@ -116,19 +136,15 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   std::size_t pos = 0;
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
-    const std::uint16_t loc = get_u16(b, pos);
-    pos += 2;
+    const bool one = narrow(pm);
+    const std::uint16_t loc = get_loc(b, pos, one);
     out.loc[p] = loc;
     out.last[p] = kNoMotion;
     if (loc == kTerminated) {
-      out.last[p] = get_u16(b, pos);
-      pos += 2;
+      out.last[p] = get_loc(b, pos, one);
       continue;
     }
-    if (pm.data.last_live[loc]) {
-      out.last[p] = get_u16(b, pos);
-      pos += 2;
-    }
+    if (pm.data.last_live[loc]) out.last[p] = get_loc(b, pos, one);
     const auto& live = pm.data.live[loc];
     for (std::size_t i = 0; i < live.size(); ++i)
       if (live[i]) pos = decode_value(b, pos, out.slots[pm.slot_base + i]);

@@ -4,8 +4,9 @@
 // The encoding is the identity of a state in the visited set, so it is canonical: values that are
 // dead at a process's location, and a last motion that can no longer be reported, are not written
 // (data_analysis.h), and decoding restores them as Unknown / none. Layout per process, in system order:
-//   u16 location (kTerminated when terminated)
-//   u16 last motion location (kNoMotion if none), only when it is live at the location
+//   location (kTerminated when terminated): one byte when the process has fewer than 255 locations
+//     (0xFF for kTerminated), else u16
+//   last motion location (kNoMotion if none), only when it is live at the location: the same width
 //   each live slot, in slot order: a tag byte, then 8 bytes per known double (little-endian host order)
 #pragma once
 

@@ -6,9 +6,12 @@ add_executable(checker_tests
   paper_models_test.cpp
   hand_made_test.cpp
   cli_test.cpp
+  por_test.cpp
+  # The random program sets of the differential oracle (its generator only, not its SPIN runner).
+  ${PGCD_SOURCE_ROOT}/tests/differential/program_generator.cpp
 )
 # Unit tests of the explorer's parts reach the private headers on purpose: they are not public API.
-target_include_directories(checker_tests PRIVATE ${PGCD_SOURCE_ROOT}/checker/src)
+target_include_directories(checker_tests PRIVATE ${PGCD_SOURCE_ROOT}/checker/src ${PGCD_SOURCE_ROOT}/tests/differential)
 target_compile_definitions(checker_tests PRIVATE
   PGCD_SOURCE_ROOT="${PGCD_SOURCE_ROOT}"
   PGCD_MC_BINARY="$<TARGET_FILE:pgcd-mc>")

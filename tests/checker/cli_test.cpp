@@ -213,4 +213,27 @@ TEST(Cli, InProcessRunMatchesTheBinary) {
   EXPECT_EQ(out.str(), "pgcd-mc 0.1.0\n");
 }
 
+TEST(Cli, NoPorAndJobsGiveTheSameResult) {
+  // Partial-order reduction is on by default; --no-por turns it off. Same verdict and combinations;
+  // -j N the same states.
+  const auto on = pgcd_mc("--deadlock " + kFetch + " --json");
+  const auto off = pgcd_mc("--deadlock " + kFetch + " --json --no-por");
+  ASSERT_EQ(on.status, 0) << on.err;
+  ASSERT_EQ(off.status, 0) << off.err;
+  const auto jon = nlohmann::json::parse(on.out);
+  const auto joff = nlohmann::json::parse(off.out);
+  EXPECT_EQ(jon.at("verdict"), joff.at("verdict"));
+  EXPECT_EQ(jon.at("combinations").size(), joff.at("combinations").size());
+  EXPECT_LT(jon.at("states").get<std::uint64_t>(), joff.at("states").get<std::uint64_t>());
+  EXPECT_GT(jon.at("stats").at("bytes_per_state").get<double>(), 0.0);
+  EXPECT_TRUE(jon.at("stats").contains("states_per_second"));
+  const auto par = pgcd_mc("--deadlock " + kFetch + " --json -j 2");
+  ASSERT_EQ(par.status, 0) << par.err;
+  EXPECT_EQ(nlohmann::json::parse(par.out).at("states"), jon.at("states"));
+  EXPECT_EQ(pgcd_mc("--deadlock " + kFetch + " -j 0").status, 2);
+  const auto text = pgcd_mc("--deadlock " + kFetch);
+  EXPECT_NE(text.out.find("bytes/state"), std::string::npos);
+  EXPECT_NE(text.out.find("states/s"), std::string::npos);
+}
+
 }  // namespace

@@ -15,7 +15,8 @@
 //   final_state  for deadlock: one entry per process {process, status, file, line, col, text, detail}
 //   deadlock_states  number of reachable deadlocked states
 //   warnings     list of {kind, message, file, line, col} (file/line/col null when not tied to a place)
-//   stats        {states, transitions, rounds, seconds, peak_memory_bytes, bytes_per_state}
+//   stats        {states, transitions, rounds, seconds, peak_memory_bytes, bytes_per_state,
+//                 states_per_second}
 #include "json_report.h"
 
 #include <nlohmann/json.hpp>
@@ -126,7 +127,8 @@ std::string json_report(const CheckResult& r) {
                 {"rounds", r.stats.rounds},
                 {"seconds", r.stats.seconds},
                 {"peak_memory_bytes", r.stats.peak_memory_bytes},
-                {"bytes_per_state", r.stats.bytes_per_state}};
+                {"bytes_per_state", r.stats.bytes_per_state},
+                {"states_per_second", r.stats.states_per_second}};
   return j.dump();
 }
 

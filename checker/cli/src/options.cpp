@@ -29,6 +29,8 @@ po::options_description visible_options() {
       ("max-memory", po::value<std::string>()->value_name("MiB"), "stop with verdict unknown above this memory (default 8192)")
       ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none)")
       ("quiet,q", "no progress line on stderr")
+      ("no-por", "no partial-order reduction: explore every interleaving of zero-time steps")
+      ("jobs,j", po::value<std::string>()->value_name("N"), "threads expanding the frontier (default 1; the result is the same for every N)")
       ("state", po::value<std::vector<std::string>>()->multitoken()->value_name("P.v=X"),
        "with --show: the value of state variable v of process P (default: the model's initial state)");
   po::options_description all;
@@ -108,6 +110,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
   o.abstract_data = vm.count("abstract-data") > 0;
   o.json = vm.count("json") > 0;
   o.quiet = vm.count("quiet") > 0;
+  o.no_por = vm.count("no-por") > 0;
   // Parsed by hand: lexical_cast would accept "-1" for an unsigned type and wrap it around.
   auto count = [&](const char* name, std::uint64_t& dst) {
     if (!vm.count(name)) return true;
@@ -119,7 +122,12 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     }
     return true;
   };
-  if (!count("max-states", o.max_states) || !count("max-memory", o.max_memory_mib)) return std::nullopt;
+  if (!count("max-states", o.max_states) || !count("max-memory", o.max_memory_mib) || !count("jobs", o.jobs))
+    return std::nullopt;
+  if (o.jobs == 0 || o.jobs > 256) {
+    error = "--jobs must be between 1 and 256";
+    return std::nullopt;
+  }
   if (vm.count("time-limit")) o.time_limit_seconds = vm["time-limit"].as<double>();
   if (o.time_limit_seconds < 0) {
     error = "--time-limit must not be negative";

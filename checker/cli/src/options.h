@@ -17,6 +17,8 @@ struct Options {
   bool abstract_data = false;
   bool json = false;
   bool quiet = false;
+  bool no_por = false;  // --no-por: explore every interleaving of zero-time steps
+  std::uint64_t jobs = 1;  // -j N: threads expanding the frontier
   std::uint64_t max_states = 10'000'000;
   std::uint64_t max_memory_mib = 8192;
   double time_limit_seconds = 0.0;

@@ -68,6 +68,8 @@ int run_deadlock(const Options& o, std::ostream& out, std::ostream& err, bool er
   co.max_memory_mib = o.max_memory_mib;
   co.time_limit_seconds = o.time_limit_seconds;
   co.progress = err_is_terminal && !o.quiet;
+  co.partial_order_reduction = !o.no_por;
+  co.jobs = static_cast<unsigned>(o.jobs);
   const checker::CheckResult r = checker::check_communication(loaded.system, co, diags);
   diags.print(err);
   if (diags.has_errors()) {

@@ -71,8 +71,10 @@ void print_text_report(const CheckResult& r, std::ostream& out) {
     for (std::size_t k = 0; k < c.size(); ++k) out << (k ? " | " : "") << entry_text(c[k]);
     out << "\n";
   }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f s", r.stats.seconds);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.3f s (%.0f states/s, %.1f bytes/state, peak %.1f MiB)", r.stats.seconds,
+                r.stats.states_per_second, r.stats.bytes_per_state,
+                static_cast<double>(r.stats.peak_memory_bytes) / 1048576.0);
   out << "time: " << buf << "\n";
 
   if (!r.trace.empty() || r.verdict == Verdict::Deadlock) {

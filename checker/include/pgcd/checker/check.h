@@ -21,6 +21,12 @@ struct CheckOptions {
   std::uint64_t max_memory_mib = 8192;
   double time_limit_seconds = 0.0;  // 0: none
   bool progress = false;            // print a progress line on stderr about once a second
+  // Partial-order reduction over zero-time steps (explorer's por.h): the same verdict, deadlocks and
+  // combination set with fewer states; traces stay valid but need not be the shortest.
+  bool partial_order_reduction = true;
+  // Threads expanding the frontier (oneTBB); states are still inserted in the sequential order, so
+  // every result (states, verdict, trace, combinations) is identical for every value.
+  unsigned jobs = 1;
 };
 
 // Runs the check. Input errors that only show when the processes are put together (a send to an

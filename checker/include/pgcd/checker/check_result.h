@@ -37,7 +37,7 @@ struct ComboEntry {
 // One entry per process, in SystemSpec order.
 using Combination = std::vector<ComboEntry>;
 
-enum class StepKind { Local, Send, Receive, Exit, End, Round, Branch };
+enum class StepKind : std::uint8_t { Local, Send, Receive, Exit, End, Round, Branch };
 const char* to_string(StepKind k);  // "local", "send", "receive", "exit", "end", "round", "branch"
 
 struct TraceStep {
@@ -71,7 +71,9 @@ struct CheckStats {
   std::uint64_t rounds = 0;          // round transitions explored
   double seconds = 0.0;
   std::uint64_t peak_memory_bytes = 0;
-  double bytes_per_state = 0.0;
+  double bytes_per_state = 0.0;      // per stored state: the visited set (bytes, offsets, hash table)
+                                     // and the parent link, at their allocated capacities
+  double states_per_second = 0.0;    // states stored / seconds
 };
 
 struct CheckResult {

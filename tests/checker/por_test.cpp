@@ -1,0 +1,296 @@
+// Partial-order reduction (checker/src/por.h): with and without it, the same verdict, the same
+// combination set, the same round and deadlock counts, and never more states stored with it. On the
+// paper programs, the hand-made programs, random program sets from the differential generator, and a
+// family of independent ping-pong pairs where the reduction must make the cost a sum, not a product.
+// And the parallel expansion (-j N): results identical to -j 1.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <deque>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "explorer.h"
+#include "model.h"
+#include "properties.h"
+#include "program_generator.h"
+#include "test_support.h"
+
+namespace pgcd::checker::testing {
+namespace {
+
+struct TextSystem {
+  std::deque<frontend::Program> programs;
+  SystemSpec system;
+};
+
+bool load_text(const std::vector<differential::GeneratedProgram>& ps, TextSystem& out) {
+  for (const auto& p : ps) {
+    frontend::Diagnostics diags;
+    auto prog = frontend::parse_program_text(p.text, p.path, diags);
+    if (!prog) return false;
+    out.programs.push_back(std::move(*prog));
+    out.system.push_back({p.name, &out.programs.back()});
+  }
+  return true;
+}
+
+CheckResult run(const SystemSpec& system, DataSemantics data, bool por, std::uint64_t max_states,
+               unsigned jobs = 1) {
+  CheckOptions o;
+  o.data = data;
+  o.max_states = max_states;
+  o.partial_order_reduction = por;
+  o.jobs = jobs;
+  frontend::Diagnostics diags;
+  return check_communication(system, o, diags);
+}
+
+std::size_t count_warnings(const CheckResult& r, const std::string& kind) {
+  std::size_t n = 0;
+  for (const auto& w : r.warnings) n += w.kind == kind;
+  return n;
+}
+
+struct OnOff {
+  CheckResult on, off;
+};
+
+// Compares POR on and off; returns nothing (without failing) when the full search hit the limit.
+std::optional<OnOff> expect_same(const SystemSpec& system, DataSemantics data, const std::string& what,
+                 std::uint64_t max_states = 400'000) {
+  const CheckResult off = run(system, data, false, max_states);
+  if (!off.complete) return std::nullopt;
+  CheckResult on = run(system, data, true, max_states);
+  EXPECT_TRUE(on.complete) << what;
+  EXPECT_EQ(on.verdict, off.verdict) << what;
+  EXPECT_TRUE(on.combinations == off.combinations) << what << ": " << on.combinations.size() << " vs "
+                                                   << off.combinations.size() << " combinations";
+  EXPECT_EQ(on.stats.rounds, off.stats.rounds) << what;
+  EXPECT_EQ(on.deadlock_states, off.deadlock_states) << what;
+  EXPECT_EQ(count_warnings(on, "idle-forever"), count_warnings(off, "idle-forever")) << what;
+  EXPECT_LE(on.stats.states, off.stats.states) << what;
+  // A deadlock's trace must still end in a deadlocked state, a Zeno lasso must still be a cycle.
+  if (on.verdict == Verdict::Deadlock) {
+    EXPECT_FALSE(on.final_state.empty()) << what;
+  }
+  if (on.verdict == Verdict::Zeno) {
+    EXPECT_LT(on.lasso_start, on.trace.size()) << what;
+  }
+  return OnOff{std::move(on), off};
+}
+
+const std::vector<std::pair<std::string, std::vector<std::string>>>& paper_systems() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> systems = {
+      {"fetch", {"A=models/fetch/arm.pgcd", "C=models/fetch/cart.pgcd"}},
+      {"handover", {"Arm=models/handover/arm.pgcd", "Cart=models/handover/cart.pgcd",
+                    "Carrier=models/handover/carrier.pgcd"}},
+      {"twist-and-turn", {"Arm=models/twist-and-turn/arm.pgcd", "Cart=models/twist-and-turn/cart.pgcd",
+                          "Carrier=models/twist-and-turn/carrier.pgcd"}},
+      {"underpass", {"Arm=models/underpass/arm.pgcd", "Cart=models/underpass/cart.pgcd",
+                     "Carrier=models/underpass/carrier.pgcd"}},
+  };
+  return systems;
+}
+
+Loaded load_specs(const std::vector<std::string>& specs, const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> procs;
+  for (const auto& s : specs) {
+    const auto eq = s.find('=');
+    procs.push_back({s.substr(0, eq), source_path(dir + s.substr(eq + 1))});
+  }
+  return load(procs);
+}
+
+TEST(PartialOrder, PaperProgramsAreUnchanged) {
+  for (const auto& [name, specs] : paper_systems()) {
+    const Loaded l = load_specs(specs, "");
+    for (auto data : {DataSemantics::Tracked, DataSemantics::Abstract})
+      EXPECT_TRUE(expect_same(l.system, data, name).has_value()) << name;
+  }
+}
+
+TEST(PartialOrder, HandMadeProgramsAreUnchanged) {
+  const std::vector<std::vector<std::string>> systems = {
+      {"A=blocked-in-motion-a.pgcd", "B=blocked-in-motion-b.pgcd"},
+      {"A=crossed-sends-a.pgcd", "B=crossed-sends-b.pgcd"},
+      {"A=idle-forever-a.pgcd", "B=idle-forever-b.pgcd"},
+      {"A=send-to-terminated-a.pgcd", "B=send-to-terminated-b.pgcd"},
+      {"A=spurious-abstract-a.pgcd", "B=spurious-abstract-b.pgcd"},
+      {"A=third-iteration-a.pgcd", "B=third-iteration-b.pgcd"},
+      {"A=wrong-label-a.pgcd", "B=wrong-label-b.pgcd"},
+      {"A=wrong-sender-a.pgcd", "B=wrong-sender-b.pgcd", "C=wrong-sender-c.pgcd"},
+      {"B=wrong-sender-a.pgcd", "A=wrong-sender-b.pgcd", "C=wrong-sender-c.pgcd"},
+      {"A=zeno-ping-pong-a.pgcd", "B=zeno-ping-pong-b.pgcd"},
+      {"A=unread-counter.pgcd"},
+  };
+  for (const auto& specs : systems) {
+    const Loaded l = load_specs(specs, "tests/checker/programs/");
+    for (auto data : {DataSemantics::Tracked, DataSemantics::Abstract})
+      EXPECT_TRUE(expect_same(l.system, data, specs[0]).has_value()) << specs[0];
+  }
+}
+
+TEST(PartialOrder, RandomProgramSetsAreUnchanged) {
+  int compared = 0, reduced = 0, deadlocks = 0, zenos = 0;
+  for (std::uint64_t seed = 1; seed <= 1000; ++seed) {
+    const auto c = differential::generate_case(seed);
+    TextSystem t;
+    if (!load_text(c.programs, t)) continue;
+    const auto data = seed % 3 == 0 ? DataSemantics::Abstract : DataSemantics::Tracked;
+    const std::string what = "seed " + std::to_string(seed) + "\n" + c.describe();
+    const auto r = expect_same(t.system, data, what, 200'000);
+    if (!r) continue;
+    ++compared;
+    const CheckResult& on = r->on;
+    const CheckResult& off = r->off;
+    reduced += on.stats.states < off.stats.states;
+    deadlocks += off.verdict == Verdict::Deadlock;
+    zenos += off.verdict == Verdict::Zeno;
+    if (::testing::Test::HasFailure()) break;  // one readable failure is enough
+  }
+  std::printf("compared %d random cases: %d reduced, %d deadlocks, %d Zeno\n", compared, reduced, deadlocks,
+              zenos);
+  EXPECT_GE(compared, 600);
+  EXPECT_GT(deadlocks, 0);
+  EXPECT_GT(reduced, compared / 4);
+}
+
+// The classic BFS cycle proviso (not needed for soundness, por.h) changes nothing that is reported.
+TEST(PartialOrder, CycleProvisoChangesNothingReported) {
+  int compared = 0;
+  std::uint64_t states_without = 0, states_with = 0;
+  for (std::uint64_t seed = 1000; seed < 1150; ++seed) {
+    const auto c = differential::generate_case(seed);
+    TextSystem t;
+    if (!load_text(c.programs, t)) continue;
+    frontend::Diagnostics diags;
+    std::vector<Warning> warnings;
+    const Model m = build_model(t.system, DataSemantics::Tracked, diags, warnings);
+    if (diags.has_errors()) continue;
+    ExploreLimits a;
+    a.max_states = 200'000;
+    a.partial_order_reduction = true;
+    ExploreLimits b = a;
+    b.cycle_proviso = true;
+    const Exploration xa = explore(m, a);
+    const Exploration xb = explore(m, b);
+    if (!xa.complete || !xb.complete) continue;
+    ++compared;
+    states_without += xa.store.size();
+    states_with += xb.store.size();
+    EXPECT_LE(xa.store.size(), xb.store.size()) << "seed " << seed;
+    EXPECT_EQ(xa.deadlock_count, xb.deadlock_count) << "seed " << seed;
+    EXPECT_EQ(xa.rounds, xb.rounds) << "seed " << seed;
+    EXPECT_EQ(xa.combos.size(), xb.combos.size()) << "seed " << seed;
+    for (const auto& [k, v] : xa.combos) EXPECT_TRUE(xb.combos.count(k)) << "seed " << seed;
+    EXPECT_EQ(find_zeno(m, xa).has_value(), find_zeno(m, xb).has_value()) << "seed " << seed;
+  }
+  std::printf("compared %d random cases: %llu states with POR, %llu with POR and the proviso\n", compared,
+              static_cast<unsigned long long>(states_without), static_cast<unsigned long long>(states_with));
+  EXPECT_GE(compared, 100);
+}
+
+// N independent pairs: A_i pings B_i and waits (Idle) for the pong, B_i waits for the ping, steps, and
+// answers; a few local steps on each side. Without POR every interleaving of the pairs' zero-time
+// steps between two rounds is stored (a product); with it one pair runs to its motion point at a time.
+std::vector<differential::GeneratedProgram> ping_pong_pairs(int n) {
+  // Built with streams: string concatenation here trips GCC 12's -Wrestrict false positive.
+  std::vector<differential::GeneratedProgram> out;
+  for (int i = 0; i < n; ++i) {
+    std::ostringstream a, b, ta, tb;
+    a << "A" << i;
+    b << "B" << i;
+    ta << "k = 0;\n"
+          "while (true) {\n"
+          "  k = k + 1;\n"
+          "  send(" << b.str() << ", ping, 1);\n"
+          "  receive(Idle) {\n"
+          "    case pong() => skip;\n"
+          "  }\n"
+          "  Work();\n"
+          "}\n";
+    tb << "while (true) {\n"
+          "  receive(Idle) {\n"
+          "    case ping(x) => skip;\n"
+          "  }\n"
+          "  skip;\n"
+          "  Step();\n"
+          "  send(" << a.str() << ", pong);\n"
+          "}\n";
+    out.push_back({a.str(), a.str() + ".pgcd", ta.str()});
+    out.push_back({b.str(), b.str() + ".pgcd", tb.str()});
+  }
+  return out;
+}
+
+TEST(PartialOrder, IndependentPairsCostASum) {
+  std::uint64_t previous = 0;
+  for (int n = 1; n <= 5; ++n) {
+    TextSystem t;
+    ASSERT_TRUE(load_text(ping_pong_pairs(n), t));
+    const auto r = expect_same(t.system, DataSemantics::Tracked, "pairs " + std::to_string(n), 2'000'000);
+    ASSERT_TRUE(r);
+    const CheckResult& on = r->on;
+    const CheckResult& off = r->off;
+    EXPECT_EQ(on.verdict, Verdict::Ok);
+    std::printf("pairs %d: %llu states with POR, %llu without\n", n,
+                static_cast<unsigned long long>(on.stats.states),
+                static_cast<unsigned long long>(off.stats.states));
+    // Linear growth with POR: each extra pair adds a bounded number of states.
+    if (n >= 3) {
+      EXPECT_LE(on.stats.states, previous + 64) << n;
+    }
+    if (n >= 4) {
+      EXPECT_LT(on.stats.states * 10, off.stats.states) << n;
+    }
+    previous = on.stats.states;
+  }
+}
+
+// -j N: chunks of the frontier are expanded in parallel, states still inserted in id order, so every
+// result is identical to -j 1 (not only the verdict and the combination set: states, trace, limits).
+void expect_same_for_jobs(const SystemSpec& system, DataSemantics data, bool por, std::uint64_t max_states,
+                          const std::string& what) {
+  const CheckResult a = run(system, data, por, max_states, 1);
+  for (unsigned jobs : {2u, 3u}) {
+    const CheckResult b = run(system, data, por, max_states, jobs);
+    EXPECT_EQ(a.verdict, b.verdict) << what;
+    EXPECT_EQ(a.complete, b.complete) << what;
+    EXPECT_EQ(a.stats.states, b.stats.states) << what;
+    EXPECT_EQ(a.stats.transitions, b.stats.transitions) << what;
+    EXPECT_EQ(a.stats.rounds, b.stats.rounds) << what;
+    EXPECT_EQ(a.deadlock_states, b.deadlock_states) << what;
+    EXPECT_TRUE(a.combinations == b.combinations) << what;
+    EXPECT_EQ(a.discovery_order, b.discovery_order) << what;
+    ASSERT_EQ(a.trace.size(), b.trace.size()) << what;
+    for (std::size_t i = 0; i < a.trace.size(); ++i) {
+      EXPECT_EQ(a.trace[i].text, b.trace[i].text) << what;
+      EXPECT_EQ(a.trace[i].process, b.trace[i].process) << what;
+    }
+  }
+}
+
+TEST(ParallelSearch, JobsGiveIdenticalResults) {
+  int compared = 0;
+  for (std::uint64_t seed = 2000; seed < 2200; ++seed) {
+    const auto c = differential::generate_case(seed);
+    TextSystem t;
+    if (!load_text(c.programs, t)) continue;
+    ++compared;
+    const auto data = seed % 3 == 0 ? DataSemantics::Abstract : DataSemantics::Tracked;
+    expect_same_for_jobs(t.system, data, seed % 2 == 0, 100'000, "seed " + std::to_string(seed));
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GE(compared, 150);
+  // A larger state space (many chunks), and a search stopped by the state limit mid-chunk.
+  TextSystem pairs;
+  ASSERT_TRUE(load_text(ping_pong_pairs(4), pairs));
+  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 2'000'000, "pairs 4");
+  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 5'000, "pairs 4, limit");
+}
+
+}  // namespace
+}  // namespace pgcd::checker::testing
