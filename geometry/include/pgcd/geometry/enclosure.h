@@ -1,0 +1,46 @@
+// Sound polytope enclosures of a symbolic shape over a box of states (issue 7).
+//
+// Outer enclosure: convex pieces whose union contains the shape at every state of the box. Each piece is
+// a point set whose convex hull is the piece (world coordinates, doubles). Curved shapes are replaced by
+// circumscribed polytopes (radii rounded outward); the world position of every local vertex is enclosed
+// with interval arithmetic over the box (the frame's terms evaluated on the box), and the eight corners of
+// that interval box are the piece's points, so the hull contains every placement of the vertex.
+//
+// Inner test: whether a convex point set lies inside the shape at every state of the box. Each convex
+// piece of the shape is under-approximated by an inscribed polytope {x : a_i . x <= b_i} in its local
+// frame (radii rounded inward); a point set is inside when one piece contains all of its points for every
+// state of the box, checked with interval arithmetic (the shape is convex per piece, so the hull follows).
+// Both are conservative: `false` means "not shown", never "outside".
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pgcd/geometry/convex_piece.h"
+#include "pgcd/geometry/symbolic.h"
+#include "pgcd/solver/formula.h"
+#include "pgcd/solver/solver.h"
+
+namespace pgcd::geometry {
+
+struct EnclosureOptions {
+  int circle_segments = 24;   // sides of the polygon replacing a circle (a full turn)
+  int sphere_bands = 6;       // latitude bands of a sphere (a half sphere: half as many)
+};
+
+// Outer enclosure of `shape` over `box` (indexed like ctx.variables()). nullopt and `error` when a term
+// is undefined on the box (e.g. a sqrt of a possibly negative number) or the shape kind has no enclosure.
+std::optional<std::vector<ConvexPiece>> outer_enclosure(const solver::Context& ctx, const SymShape& shape,
+                                                        const solver::Box& box, const EnclosureOptions& options,
+                                                        std::string* error);
+
+// True when the hull of `points` lies inside `shape` at every state of `box` (see above).
+bool certainly_inside(const solver::Context& ctx, const std::vector<Point3>& points, const SymShape& shape,
+                      const solver::Box& box, const EnclosureOptions& options);
+
+// The terms `shape` depends on, as variable indices of ctx (to choose where to split a box).
+std::vector<int> shape_variables(const solver::Context& ctx, const SymShape& shape);
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,29 @@
+// Exact separation of convex polytopes given as point sets (issue 7). This interface is the only door to
+// CGAL: separation.cpp is the one translation unit that includes it (Polytope_distance_d with an exact
+// number type), so a change to the checker or the VCs never recompiles CGAL.
+#pragma once
+
+#include <vector>
+
+#include "pgcd/geometry/convex_piece.h"
+
+namespace pgcd::geometry {
+
+enum class Separation {
+  Disjoint,     // the hulls are at positive distance (exact arithmetic on the given doubles)
+  Touching,     // distance exactly zero, but a plane separates them with at most `slack` overlap
+  Overlapping,  // no separating plane found within the slack (they may intersect)
+};
+
+struct SeparationResult {
+  Separation verdict = Separation::Overlapping;
+  double distance = 0.0;  // a lower bound on the distance of the hulls when Disjoint (rounded down)
+};
+
+// Decides whether hull(a) and hull(b) are disjoint. With `slack` > 0, two hulls that overlap by at most
+// `slack` across some plane (their intersection lies in a slab of that width) are Touching rather than
+// Overlapping; the plane is searched among the directions of the closest points, the coordinate axes and
+// the centroid difference, with rounding accounted for. Empty sets are Disjoint from everything.
+SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack);
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,94 @@
+// Model expressions as solver terms (issues 6 and 7): the symbolic twin of evaluator.h. Every frame is
+// composed into the world frame, so a point is three terms of world coordinates over the state variables
+// of the processes; a formula is a solver formula; a shape is its kind, its world frame and its arguments
+// as terms. The verification conditions are built from these values; the numeric evaluator and this one
+// read the same expression trees with the same rules (docs/model-language.md §2-§4).
+#pragma once
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "pgcd/frontend/model_builtins.h"
+#include "pgcd/frontend/model_check.h"
+#include "pgcd/solver/formula.h"
+
+namespace pgcd::geometry {
+
+struct SymScalar { solver::TermId t = -1; };
+struct SymBool { solver::FormulaId f = -1; };
+struct SymPoint { std::array<solver::TermId, 3> c{}; };   // world coordinates
+struct SymVector { std::array<solver::TermId, 3> c{}; };  // world components
+// A rigid transform from a frame's coordinates to world coordinates: world = r * local + t,
+// r row-major (r[3 * i + j] is row i, column j).
+struct SymFrame {
+  std::array<solver::TermId, 9> r{};
+  std::array<solver::TermId, 3> t{};
+};
+
+// A shape at a symbolic state. For every kind but hull and union: `frame` is the world pose of its first
+// argument, `scalars` its scalar arguments in order, `points` its point and vector arguments in order as
+// coordinates in `frame` (so a box's centre and half-extents, a prism's polygon, box_corners' corners).
+// Hull: `parts` and `points` (world coordinates, frame unused); union: `parts`.
+struct SymShape {
+  frontend::ShapeKind kind = frontend::ShapeKind::Sphere;
+  SymFrame frame;
+  std::vector<solver::TermId> scalars;
+  std::vector<SymPoint> points;
+  std::vector<SymShape> parts;
+};
+
+using SymValue = std::variant<SymBool, SymScalar, SymPoint, SymVector, SymFrame, SymShape>;
+
+// Which copy of the state variables a name reads.
+enum class Instant {
+  Current,  // the state the formula speaks of ("P.v")
+  Start,    // the state at which the current motion started ("P.v@start"); start(v) reads it
+};
+
+class SymbolicModel {
+ public:
+  // `info` and `ctx` must outlive this object. `eps` is the tolerance of `==` in goals; formulas are built
+  // with exact equalities and the VC generator relaxes its goals (solver::Context::vc).
+  SymbolicModel(const frontend::ModelInfo& info, solver::Context& ctx);
+
+  // The solver variable of a state variable or input of `process` ("P.v" or "P.v@start"), created on first
+  // use with the range of its `state ... between` declaration (evaluated; unbounded: [-1e6, 1e6]).
+  solver::TermId variable(const std::string& process, const std::string& var, Instant instant = Instant::Current);
+  // The solver variable named `name` (e.g. a footprint point "p.x"), created on first use with `domain`.
+  solver::TermId free_variable(const std::string& name, solver::Interval domain);
+
+  // An expression written in `process`'s type (empty: the top level, whose root is the world, or
+  // `root_pose` for an obstacle placed on a mount), with motion parameters bound to values.
+  // Returns nullopt and sets `error` ("line:col: message") when the expression has no symbolic form
+  // (e.g. inside() of a hull, which needs a convex-combination witness).
+  std::optional<SymValue> evaluate(const frontend::Expr& expr, const std::string& process, std::string* error,
+                                   const std::map<std::string, SymValue>& bindings = {},
+                                   const std::optional<SymFrame>& root_pose = std::nullopt);
+
+  // Conjunction of `process`'s invariants and state ranges at `instant`.
+  std::optional<solver::FormulaId> invariant(const std::string& process, Instant instant, std::string* error);
+  // World pose of `process`'s root frame (its place) and of a frame or mount of its type.
+  std::optional<SymFrame> frame(const std::string& process, const std::string& frame, std::string* error);
+
+  // The membership formula "point p lies in the closed shape s" (shape_membership.h at a symbolic state).
+  // nullopt for a hull (see evaluate).
+  std::optional<solver::FormulaId> inside(const SymPoint& p, const SymShape& s);
+
+  solver::Context& context() { return ctx_; }
+  const frontend::ModelInfo& info() const { return info_; }
+
+ private:
+  struct Impl;
+  const frontend::ModelInfo& info_;
+  solver::Context& ctx_;
+  std::map<std::string, solver::TermId> variables_;
+  std::map<std::string, SymFrame> frame_cache_;
+  int depth_ = 0;
+  friend struct Impl;
+};
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,2 @@
+// Placeholder while issue 7 is in progress; replaced by the implementation.
+#include "pgcd/geometry/separation.h"
