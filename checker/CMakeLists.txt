@@ -7,6 +7,7 @@ add_library(pgcd_checker
   src/model.cpp
   src/state.cpp
   src/state_store.cpp
+  src/parent_index.cpp
   src/transitions.cpp
   src/combinations.cpp
   src/por.cpp
@@ -15,6 +16,7 @@ add_library(pgcd_checker
   src/trace.cpp
   src/check.cpp
   src/promela_emitter.cpp
+  src/motion_paths.cpp
 )
 target_include_directories(pgcd_checker PUBLIC include PRIVATE src)
 target_link_libraries(pgcd_checker PUBLIC pgcd_frontend PRIVATE TBB::tbb Threads::Threads)

@@ -18,6 +18,14 @@ add_library(pgcd_geometry
   src/show.cpp
   src/symbolic.cpp
   src/enclosure.cpp
+  src/substitution.cpp
+  src/program_condition.cpp
+  src/vc_generation.cpp
+  src/vc_discharge.cpp
+  src/collisions.cpp
+  src/svg.cpp
+  src/world_pictures.cpp
 )
 target_include_directories(pgcd_geometry PUBLIC include PRIVATE src)
-target_link_libraries(pgcd_geometry PUBLIC pgcd_frontend pgcd_checker pgcd_solver pgcd_separation Eigen3::Eigen)
+target_link_libraries(pgcd_geometry PUBLIC pgcd_frontend pgcd_checker pgcd_solver pgcd_separation Eigen3::Eigen
+  PRIVATE TBB::tbb)

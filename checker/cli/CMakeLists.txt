@@ -4,6 +4,7 @@ add_library(pgcd_cli
   src/inputs.cpp
   src/text_report.cpp
   src/json_report.cpp
+  src/collisions_report.cpp
   src/run.cpp
 )
 target_include_directories(pgcd_cli PUBLIC include PRIVATE src)

@@ -14,6 +14,7 @@
 #include "pgcd/checker/check.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "combinations.h"
 #include "explorer.h"
@@ -50,6 +51,10 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   limits.progress = options.progress;
   limits.partial_order_reduction = options.partial_order_reduction;
   limits.jobs = options.jobs;
+  limits.hash_compact = options.hash_compact;
+  // Without decodable states find_zeno needs the zero-time edges; only worth keeping if a cycle may exist.
+  limits.record_zero_edges =
+      options.hash_compact && std::find(cyclic.begin(), cyclic.end(), true) != cyclic.end();
   const Exploration x = explore(m, limits);
 
   r.complete = x.complete;
@@ -58,11 +63,12 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   r.stats.rounds = x.rounds;
   r.stats.seconds = x.seconds;
   r.stats.peak_memory_bytes = x.peak_memory_bytes;
-  const double per_state_bytes = static_cast<double>(x.store.memory_bytes() +
-                                                     x.parents.capacity() * sizeof(ParentLink));
+  const double per_state_bytes = static_cast<double>(x.store.memory_bytes() + x.parents.memory_bytes());
   r.stats.bytes_per_state = x.store.size() ? per_state_bytes / static_cast<double>(x.store.size()) : 0.0;
   r.stats.states_per_second = x.seconds > 0 ? static_cast<double>(x.store.size()) / x.seconds : 0.0;
   r.deadlock_states = x.deadlock_count;
+  r.exhaustive = x.store.lossless();
+  r.omission_probability = x.store.omission_bound();
 
   for (const auto& [key, combo] : x.combos) r.combinations.push_back(combo);
   std::sort(r.combinations.begin(), r.combinations.end());
@@ -82,17 +88,14 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
     r.verdict = Verdict::Deadlock;
     r.trace = path_to(m, x, *x.first_deadlock);
     State s;
-    decode_state(m, x.store.bytes(*x.first_deadlock), s);
+    decode_state(m, x.first_deadlock_bytes, s);
     r.final_state = describe_state(m, s);
   } else if (lasso) {
     r.verdict = Verdict::Zeno;
-    r.trace = path_to(m, x, lasso->entry);
+    State entry;
+    r.trace = path_to(m, x, lasso->entry, &entry);
     r.lasso_start = r.trace.size();
-    State s;
-    for (const auto& [from, step] : lasso->cycle) {
-      decode_state(m, x.store.bytes(from), s);
-      r.trace.push_back(describe_step(m, s, step));
-    }
+    for (auto& step : lasso_cycle(m, x, *lasso, entry)) r.trace.push_back(std::move(step));
   } else if (!x.complete) {
     r.verdict = Verdict::Unknown;
   } else {
@@ -113,6 +116,14 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
       r.reason += "; the verdict holds, but the combination set may be incomplete";
     }
     r.warnings.push_back({"incomplete", r.reason, {}});
+  }
+  if (!r.exhaustive) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "hash compaction: not exhaustive; the probability that some reachable state was omitted "
+                  "is at most %.3g (n^2/2^65 for %llu states)",
+                  r.omission_probability, static_cast<unsigned long long>(r.stats.states));
+    r.warnings.push_back({"not-exhaustive", buf, {}});
   }
   return r;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <set>
 #include <unordered_set>
 
@@ -19,7 +20,8 @@ namespace pgcd::checker {
 std::size_t Exploration::memory_bytes() const {
   std::size_t combo_bytes = 0;
   for (const auto& [k, c] : combos) combo_bytes += k.size() + c.size() * sizeof(ComboEntry) + 64;
-  return store.memory_bytes() + parents.capacity() * sizeof(ParentLink) + combo_bytes;
+  return store.memory_bytes() + parents.memory_bytes() + frontier.memory_bytes() + zero_edges.memory_bytes() +
+         combo_bytes + buffer_bytes;
 }
 
 namespace {
@@ -30,24 +32,39 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// One state's expansion, computed from its stored bytes alone (so a chunk of states can be expanded
-// in parallel before the sequential pass inserts the successors in id order, exactly as a sequential
-// search would: -j N explores the same states in the same order and numbers them alike).
+struct Candidate {
+  Step step;
+  std::string bytes;
+  std::uint64_t hash = 0;
+};
+
+// One state's expansion, computed from its stored bytes alone, so that a chunk of states can be
+// expanded in parallel before their successors are inserted in the order a sequential search would.
 struct Expansion {
   State s;
   bool reduced = false;  // POR used a reduced candidate
-  // succ[0, count): the zero-time successors (encoded), or the round's. Entries past count keep their
-  // buffers for the next state expanded into this slot.
-  std::vector<std::pair<Step, std::string>> succ;
+  // succ[0, count): the zero-time successors, or the round's. Entries past count keep their buffers
+  // for the next state expanded into this slot.
+  std::vector<Candidate> succ;
   std::size_t count = 0;
   bool round = false;  // succ[0] is the round successor
+  std::string key;     // for a round: its combination key
+  std::uint32_t children = 0;  // new states among the successors
 
   void push(const Model& m, const Step& step, const State& t) {
     if (count == succ.size()) succ.emplace_back();
-    succ[count].first = step;
-    succ[count].second.clear();
-    encode_state(m, t, succ[count].second);
-    ++count;
+    Candidate& c = succ[count++];
+    c.step = step;
+    c.bytes.clear();
+    encode_state(m, t, c.bytes);
+    c.hash = StateStore::hash(c.bytes);
+  }
+
+  std::size_t memory_bytes() const {
+    std::size_t b = sizeof(*this) + succ.capacity() * sizeof(Candidate) + key.capacity() +
+                    s.slots.capacity() * sizeof(Value) + (s.loc.capacity() + s.last.capacity()) * 2;
+    for (const auto& c : succ) b += c.bytes.capacity() > 15 ? c.bytes.capacity() : 0;
+    return b;
   }
 };
 
@@ -57,6 +74,7 @@ void expand(const Model& m, const PartialOrder* por, std::string_view stored, Ex
   e.count = 0;
   e.reduced = false;
   e.round = false;
+  e.children = 0;
   scratch.clear();
   if (por) e.reduced = por->ample_steps(e.s, scratch);
   else zero_time_steps(m, e.s, scratch);
@@ -64,15 +82,21 @@ void expand(const Model& m, const PartialOrder* por, std::string_view stored, Ex
   if (e.count == 0 && round_ready(m, e.s)) {
     e.round = true;
     e.push(m, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, e.s));
+    e.key.clear();
+    combination_key(m, e.s, e.key);
   }
 }
 
 }  // namespace
 
 Exploration explore(const Model& m, const ExploreLimits& limits) {
-  Exploration x;
-  // State ids are 32-bit; a larger budget could not be stored anyway.
-  const std::uint64_t max_states = std::min<std::uint64_t>(limits.max_states, 0xFFFFFFF0ull);
+  // State ids are below 2^31 (the store's slots keep a bit for marks); a larger budget could not be
+  // stored anyway.
+  const std::uint64_t max_states = std::min<std::uint64_t>(limits.max_states, 0x7FFFFFF0ull);
+  Exploration x(limits.hash_compact ? StateStore::Mode::HashCompact : StateStore::Mode::Lossless, max_states);
+  x.reduced = limits.partial_order_reduction;
+  const bool lossless = x.store.lossless();
+  const bool record = limits.record_zero_edges;
   const auto t0 = Clock::now();
   auto last_progress = t0;
   std::uint64_t last_progress_states = 0;
@@ -80,145 +104,210 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
   std::string bytes;
   encode_state(m, initial_state(m), bytes);
   x.store.insert(bytes);
-  x.parents.push_back({});
+  if (!lossless) x.frontier.push(bytes);
 
   std::optional<PartialOrder> por;
   if (limits.partial_order_reduction) por.emplace(m);
+  const PartialOrder* po = por ? &*por : nullptr;
 
   std::set<std::vector<std::uint16_t>> idle_seen;
   std::vector<Successor> succs;
-  std::string key;
 
   auto stop = [&](std::string why) {
     x.complete = false;
     x.stop_reason = std::move(why);
   };
 
-  // States are expanded in chunks of consecutive ids: in parallel with jobs > 1, then consumed in id
-  // order. The chunk is bounded so that the buffered successors stay small next to the store.
   // More threads than oneTBB's default concurrency (the cores available) would only be refused with a
-  // warning on stderr: clamp.
-  const std::size_t jobs = std::clamp<std::size_t>(
+  // warning on stderr: clamp. The cycle proviso reads the store between two expansions: sequential.
+  std::size_t jobs = std::clamp<std::size_t>(
       limits.jobs, 1, static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency())));
+  if (limits.cycle_proviso) jobs = 1;
+  // The chunk is bounded so that the buffered successors stay small next to the store.
   const std::size_t chunk_max = jobs > 1 ? 4096 : 1;
   std::vector<Expansion> chunk(chunk_max);
   std::optional<tbb::task_arena> arena;
   if (jobs > 1) arena.emplace(static_cast<int>(jobs));
-  StateId chunk_begin = 0, chunk_end = 0;
+  std::vector<const Candidate*> cands;  // a chunk's successors in sequential insertion order
+  std::vector<std::uint32_t> owner;     // the chunk index of each candidate's source state
+  std::vector<StateStore::Claim> claims;
+
+  // Returns false when a limit stops the search (checked between chunks, or every 1024 states).
+  auto within_limits = [&](StateId next) {
+    const std::size_t mem = x.memory_bytes();
+    if (mem > x.peak_memory_bytes) x.peak_memory_bytes = mem;
+    if (mem > limits.max_memory_bytes) {
+      stop("memory limit reached (--max-memory " + std::to_string(limits.max_memory_bytes >> 20) + " MiB)");
+      return false;
+    }
+    if (limits.time_limit_seconds > 0 && since(t0) > limits.time_limit_seconds) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%g", limits.time_limit_seconds);
+      stop(std::string("time limit reached (--time-limit ") + buf + " s)");
+      return false;
+    }
+    if (limits.progress && since(last_progress) >= 1.0) {
+      const double dt = since(last_progress);
+      std::fprintf(stderr, "pgcd-mc: %zu states, %.0f states/s, frontier %zu, %.1f MiB\n", x.store.size(),
+                   static_cast<double>(x.store.size() - last_progress_states) / dt,
+                   static_cast<std::size_t>(x.store.size() - next), static_cast<double>(mem) / 1048576.0);
+      last_progress = Clock::now();
+      last_progress_states = x.store.size();
+    }
+    return true;
+  };
 
   StateId next = 0;
-  for (; next < x.store.size(); ++next) {
-    // Limits are checked between expansions, so the statistics always describe a consistent prefix.
-    if ((next & 1023) == 0) {
-      const std::size_t mem = x.memory_bytes();
-      if (mem > x.peak_memory_bytes) x.peak_memory_bytes = mem;
-      if (mem > limits.max_memory_bytes) {
-        stop("memory limit reached (--max-memory " + std::to_string(limits.max_memory_bytes >> 20) +
-             " MiB)");
-        break;
-      }
-      if (limits.time_limit_seconds > 0 && since(t0) > limits.time_limit_seconds) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%g", limits.time_limit_seconds);
-        stop(std::string("time limit reached (--time-limit ") + buf + " s)");
-        break;
-      }
-      if (limits.progress && since(last_progress) >= 1.0) {
-        const double dt = since(last_progress);
-        std::fprintf(stderr, "pgcd-mc: %zu states, %.0f states/s, frontier %zu, %.1f MiB\n",
-                     x.store.size(), static_cast<double>(x.store.size() - last_progress_states) / dt,
-                     static_cast<std::size_t>(x.store.size() - next), static_cast<double>(mem) / 1048576.0);
-        last_progress = Clock::now();
-        last_progress_states = x.store.size();
-      }
+  bool stopped = false;
+  while (next < x.store.size() && !stopped) {
+    if ((chunk_max > 1 || (next & 1023) == 0) && !within_limits(next)) break;
+
+    // 1. Expand the chunk [chunk_begin, chunk_begin + count).
+    const StateId chunk_begin = next;
+    const std::size_t count = std::min<std::size_t>(x.store.size() - next, chunk_max);
+    auto stored = [&](std::size_t i) {
+      return lossless ? x.store.bytes(static_cast<StateId>(chunk_begin + i)) : x.frontier.at(i);
+    };
+    if (jobs > 1 && count > 1) {
+      arena->execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            std::vector<Successor> scratch;
+                            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                              expand(m, po, stored(i), chunk[i], scratch);
+                          });
+      });
+    } else {
+      for (std::size_t i = 0; i < count; ++i) expand(m, po, stored(i), chunk[i], succs);
     }
 
-    if (next >= chunk_end) {
-      chunk_begin = next;
-      chunk_end = static_cast<StateId>(std::min<std::size_t>(x.store.size(), next + chunk_max));
-      const std::size_t count = chunk_end - chunk_begin;
-      const PartialOrder* po = por ? &*por : nullptr;
-      if (jobs > 1 && count > 1) {
-        arena->execute([&] {
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64),
-                            [&](const tbb::blocked_range<std::size_t>& r) {
-                              std::vector<Successor> scratch;
-                              for (std::size_t i = r.begin(); i != r.end(); ++i)
-                                expand(m, po, x.store.bytes(static_cast<StateId>(chunk_begin + i)), chunk[i],
-                                       scratch);
-                            });
-        });
-      } else {
-        for (std::size_t i = 0; i < count; ++i)
-          expand(m, po, x.store.bytes(static_cast<StateId>(chunk_begin + i)), chunk[i], succs);
-      }
-    }
-    Expansion& e = chunk[next - chunk_begin];
-    const State& s = e.s;
-
-    if (e.reduced && limits.cycle_proviso) {
-      bool stored = false;
-      for (std::size_t i = 0; i < e.count && !stored; ++i)
-        stored = x.store.find(e.succ[i].second).has_value();
-      if (stored) {
+    if (limits.cycle_proviso) {  // chunk_max == 1
+      Expansion& e = chunk[0];
+      bool any_stored = false;
+      for (std::size_t k = 0; k < e.count && !any_stored; ++k)
+        any_stored = x.store.find(e.succ[k].bytes, e.succ[k].hash).has_value();
+      if (e.reduced && any_stored) {
         succs.clear();
-        zero_time_steps(m, s, succs);
+        zero_time_steps(m, e.s, succs);
         e.count = 0;
         for (const auto& sc : succs) e.push(m, sc.step, sc.state);
       }
     }
 
-    bool over = false;
-    auto add = [&](const Step& step, const std::string& b) {
-      ++x.transitions;
-      if (x.store.size() >= max_states) {
-        // At the limit new states are not stored; an already stored one still counts as an edge.
-        if (!x.store.find(b)) over = true;
-        return;
+    auto stored_new = [&](std::size_t i, StateId id, bool fresh, const Candidate& c) {
+      if (fresh) {
+        ++chunk[i].children;
+        if (!lossless) x.frontier.push(c.bytes);
       }
-      auto [id, fresh] = x.store.insert(b);
-      if (fresh) x.parents.push_back({next, step});
+      if (record && !chunk[i].round) x.zero_edges.push_back({static_cast<StateId>(chunk_begin + i), id});
     };
 
-    if (!e.round && e.count > 0) {
-      for (std::size_t i = 0; i < e.count; ++i) add(e.succ[i].first, e.succ[i].second);
-    } else if (e.round) {
-      ++x.rounds;
-      key.clear();
-      combination_key(m, s, key);
-      if (!x.combos.count(key)) {
-        x.combos.emplace(key, make_combination(m, s));
-        x.combo_order.push_back(key);
+    // 2. With jobs > 1: claim every successor in the concurrent store, then number the new ones.
+    bool batched = false;
+    if (jobs > 1 && count > 1) {
+      cands.clear();
+      owner.clear();
+      for (std::size_t i = 0; i < count; ++i)
+        for (std::size_t k = 0; k < chunk[i].count; ++k) {
+          cands.push_back(&chunk[i].succ[k]);
+          owner.push_back(static_cast<std::uint32_t>(i));
+        }
+      std::size_t buf = cands.capacity() * (sizeof(void*) + sizeof(std::uint32_t) + sizeof(StateStore::Claim));
+      for (const auto& e : chunk) buf += e.memory_bytes();
+      x.buffer_bytes = std::max(x.buffer_bytes, buf);
+      if (x.store.size() + cands.size() <= max_states && x.store.prepare_batch(cands.size())) {
+        claims.resize(cands.size());
+        const std::function<std::string_view(std::uint32_t)> cand_bytes = [&](std::uint32_t k) {
+          return std::string_view(cands[k]->bytes);
+        };
+        const std::function<std::uint64_t(std::uint32_t)> cand_hash = [&](std::uint32_t k) { return cands[k]->hash; };
+        arena->execute([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cands.size(), 256),
+                            [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t k = r.begin(); k != r.end(); ++k)
+                                claims[k] = x.store.claim(cands[k]->bytes, cands[k]->hash,
+                                                          static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
+                            });
+        });
+        for (std::size_t k = 0; k < cands.size(); ++k) {
+          const Candidate& c = *cands[k];
+          if (claims[k].kind == StateStore::Claim::Found) {
+            stored_new(owner[k], claims[k].value, false, c);
+          } else {
+            const auto [id, fresh] = x.store.commit(claims[k].value, static_cast<std::uint32_t>(k), c.bytes, c.hash);
+            stored_new(owner[k], id, fresh, c);
+          }
+        }
+        batched = true;
       }
+    }
 
-      std::vector<std::uint16_t> receivers;
-      bool only_receives = true;
-      for (std::size_t p = 0; p < m.procs.size(); ++p) {
-        if (s.loc[p] == kTerminated) continue;
-        if (m.procs[p].locs[s.loc[p]].kind != LocKind::Receive) {
-          only_receives = false;
-          break;
+    // 3. Judge the chunk's states in id order (and insert sequentially when not batched).
+    std::size_t done = 0;
+    for (; done < count; ++done, ++next) {
+      Expansion& e = chunk[done];
+      const State& s = e.s;
+      bool over = false;
+      auto add = [&](const Candidate& c) {
+        ++x.transitions;
+        if (batched) return;
+        if (x.store.size() >= max_states) {
+          // At the limit new states are not stored; an already stored one still counts as an edge.
+          const auto id = x.store.find(c.bytes, c.hash);
+          if (!id) over = true;
+          else stored_new(done, *id, false, c);
+          return;
         }
-        receivers.push_back(static_cast<std::uint16_t>(p));
-      }
-      if (only_receives) {
-        std::vector<std::uint16_t> sig;
-        for (auto p : receivers) {
-          sig.push_back(p);
-          sig.push_back(s.loc[p]);
+        const auto [id, fresh] = x.store.insert(c.bytes, c.hash);
+        stored_new(done, id, fresh, c);
+      };
+
+      if (!e.round && e.count > 0) {
+        for (std::size_t k = 0; k < e.count; ++k) add(e.succ[k]);
+      } else if (e.round) {
+        ++x.rounds;
+        if (!x.combos.count(e.key)) {
+          x.combos.emplace(e.key, make_combination(m, s));
+          x.combo_order.push_back(e.key);
         }
-        if (idle_seen.insert(sig).second) x.idle_forever.push_back({next, receivers});
+
+        std::vector<std::uint16_t> receivers, locs;
+        bool only_receives = true;
+        for (std::size_t p = 0; p < m.procs.size(); ++p) {
+          if (s.loc[p] == kTerminated) continue;
+          if (m.procs[p].locs[s.loc[p]].kind != LocKind::Receive) {
+            only_receives = false;
+            break;
+          }
+          receivers.push_back(static_cast<std::uint16_t>(p));
+          locs.push_back(s.loc[p]);
+        }
+        if (only_receives) {
+          std::vector<std::uint16_t> sig;
+          for (std::size_t k = 0; k < receivers.size(); ++k) {
+            sig.push_back(receivers[k]);
+            sig.push_back(locs[k]);
+          }
+          if (idle_seen.insert(sig).second) x.idle_forever.push_back({next, receivers, locs});
+        }
+        add(e.succ.front());
+      } else if (!all_terminated(s)) {
+        ++x.deadlock_count;
+        if (!x.first_deadlock) {
+          x.first_deadlock = next;
+          x.first_deadlock_bytes = std::string(stored(done));
+        }
       }
-      add(e.succ.front().first, e.succ.front().second);
-    } else if (!all_terminated(s)) {
-      ++x.deadlock_count;
-      if (!x.first_deadlock) x.first_deadlock = next;
+      x.parents.push(e.children);
+      if (over) {
+        stop("state limit reached (--max-states " + std::to_string(limits.max_states) + ")");
+        ++next;
+        ++done;
+        stopped = true;
+        break;
+      }
     }
-    if (over) {
-      stop("state limit reached (--max-states " + std::to_string(limits.max_states) + ")");
-      ++next;
-      break;
-    }
+    if (!lossless) x.frontier.pop(done);
   }
   // States never expanded (the frontier at a stop) are not judged: no deadlock is claimed for them.
   const std::size_t mem = x.memory_bytes();
@@ -228,7 +317,8 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
 }
 
 std::optional<std::pair<std::string, std::size_t>> growing_variable(const Model& m, const Exploration& x) {
-  if (m.total_slots == 0 || x.store.size() == 0) return std::nullopt;
+  // With hash compaction the stored states cannot be decoded.
+  if (m.total_slots == 0 || x.store.size() == 0 || !x.store.lossless()) return std::nullopt;
   constexpr std::size_t kSample = 200'000;
   constexpr std::size_t kCap = 100'000;
   std::vector<std::unordered_set<std::string>> seen(m.total_slots);

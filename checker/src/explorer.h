@@ -16,9 +16,19 @@
 // valid but need not be the shortest.
 //
 // Parallel search (ExploreLimits::jobs > 1, oneTBB): chunks of up to 4096 consecutive frontier states
-// are expanded (decode, successors, encode) in parallel, then consumed in id order by one thread that
-// inserts, links parents and judges states exactly as the sequential search does, so every result is
-// identical for every number of jobs. Only the expansion is parallel; a concurrent store would be next.
+// are expanded (decode, successors, encode, hash) by a work-stealing parallel_for; then their
+// successors are claimed in the concurrent visited set by all threads at once (state_store.h: lock-free
+// compare-and-swap on the table slots, the smallest candidate number winning among equal states), and
+// one thread gives the winners their ids in candidate order and judges the chunk's states. So ids,
+// parent links, counts, traces and combinations are exactly those of the sequential search for every
+// number of jobs; only the order in which the work is done differs. A chunk that would cross the state
+// limit, or a search with the cycle proviso (which reads the store between two expansions), runs the
+// sequential insertion instead.
+//
+// Storage (issue 5): the store keeps bit-packed state bytes (state.h) or, with hash compaction, only
+// a 64-bit hash per state plus the frontier's bytes; parent links cost about a byte per state
+// (parent_index.h) and traces replay the steps (trace.cpp). Memory limits count the store, the
+// links, the combinations and the chunk buffers.
 #pragma once
 
 #include <cstdint>
@@ -27,7 +37,10 @@
 #include <string>
 #include <vector>
 
+#include "frontier_queue.h"
 #include "model.h"
+#include "parent_index.h"
+#include "seg_vector.h"
 #include "pgcd/checker/check_result.h"
 #include "state.h"
 #include "state_store.h"
@@ -44,11 +57,9 @@ struct ExploreLimits {
   bool cycle_proviso = false;            // with POR: expand fully when a reduced expansion reaches a
                                          // stored state (not needed for soundness, see por.h)
   unsigned jobs = 1;  // threads that expand chunks of the frontier; the result does not depend on it
-};
-
-struct ParentLink {
-  StateId parent = 0;
-  Step step;
+  bool hash_compact = false;       // store 64-bit hashes only (state_store.h): not exhaustive
+  bool record_zero_edges = false;  // with hash_compact: keep the explored zero-time edges between
+                                   // stored states, which find_zeno then searches (it cannot decode)
 };
 
 // A state in which every process still running waits in a receive and nothing else can happen: the
@@ -56,11 +67,21 @@ struct ParentLink {
 struct IdleForever {
   StateId state = 0;
   std::vector<std::uint16_t> receivers;  // the waiting processes
+  std::vector<std::uint16_t> locs;       // their locations (the receives), parallel to receivers
 };
 
 struct Exploration {
+  explicit Exploration(StateStore::Mode mode = StateStore::Mode::Lossless,
+                       std::uint64_t max_states = 0xFFFFFFF0ull)
+      : store(mode, max_states) {}
+
   StateStore store;
-  std::vector<ParentLink> parents;  // parents[id]; parents[0] is unused (the initial state)
+  ParentIndex parents;              // BFS parent of every stored state but the initial one
+  bool reduced = false;             // partial-order reduction was used (traces replay ample sets)
+  FrontierQueue frontier;           // hash-compact only: bytes of the states not yet expanded
+  SegVector<std::pair<StateId, StateId>> zero_edges;  // record_zero_edges: (from, to)
+  std::string first_deadlock_bytes;                   // the state first_deadlock names
+  std::size_t buffer_bytes = 0;                       // the chunk buffers at their largest
   std::uint64_t transitions = 0;
   std::uint64_t rounds = 0;
   std::uint64_t deadlock_count = 0;

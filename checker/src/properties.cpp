@@ -106,7 +106,57 @@ std::vector<bool> zero_time_cycles(const Model& m, std::vector<Warning>& warning
   return out;
 }
 
+namespace {
+
+// With hash compaction the stored states cannot be decoded: the search runs over the zero-time edges
+// the exploration recorded (those of the reduced graph under POR, which has a zero-time cycle exactly
+// when the full graph has one, por.h). The lasso's steps are found again by trace replay.
+std::optional<Lasso> find_zeno_in_edges(const Exploration& x) {
+  const std::size_t n = x.store.size();
+  std::vector<std::uint32_t> begin(n + 1, 0);
+  for (std::size_t e = 0; e < x.zero_edges.size(); ++e) ++begin[x.zero_edges[e].first + 1];
+  for (std::size_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
+  std::vector<StateId> to(x.zero_edges.size());
+  {
+    std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+    for (std::size_t e = 0; e < x.zero_edges.size(); ++e) to[fill[x.zero_edges[e].first]++] = x.zero_edges[e].second;
+  }
+  std::vector<std::uint8_t> colour(n, 0);  // 0 white, 1 on the stack, 2 done
+  std::vector<std::pair<StateId, std::uint32_t>> stack;  // state, next edge
+  const Step no_hint{StepKind::Local, kNoProcess, kNoProcess, 0};
+  for (StateId root = 0; root < n; ++root) {
+    if (colour[root]) continue;
+    colour[root] = 1;
+    stack.push_back({root, begin[root]});
+    while (!stack.empty()) {
+      auto& [u, e] = stack.back();
+      if (e == begin[u + 1]) {
+        colour[u] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const StateId t = to[e++];
+      if (colour[t] == 1) {
+        Lasso lasso;
+        lasso.entry = t;
+        std::size_t k = stack.size();
+        while (stack[k - 1].first != t) --k;
+        for (std::size_t j = k - 1; j < stack.size(); ++j) lasso.cycle.push_back({stack[j].first, no_hint});
+        return lasso;
+      }
+      if (colour[t] == 0) {
+        colour[t] = 1;
+        stack.push_back({t, begin[t]});
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
+  if (!x.store.lossless()) return find_zeno_in_edges(x);
   const std::size_t n = x.store.size();
   std::vector<std::uint8_t> colour(n, 0);  // 0 white, 1 on the stack, 2 done
   struct Frame {
@@ -163,7 +213,6 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
 void idle_forever_warnings(const Model& m, const Exploration& x, std::vector<Warning>& warnings) {
   constexpr std::size_t kMax = 10;
   std::size_t shown = 0;
-  State s;
   for (const auto& idle : x.idle_forever) {
     if (shown++ == kMax) {
       warnings.push_back({"idle-forever",
@@ -171,11 +220,11 @@ void idle_forever_warnings(const Model& m, const Exploration& x, std::vector<War
                           {}});
       break;
     }
-    decode_state(m, x.store.bytes(idle.state), s);
     std::string who;
     StmtLocation first;
-    for (auto p : idle.receivers) {
-      const CfaLoc& l = m.procs[p].cfa.locs[s.loc[p]];
+    for (std::size_t k = 0; k < idle.receivers.size(); ++k) {
+      const auto p = idle.receivers[k];
+      const CfaLoc& l = m.procs[p].cfa.locs[idle.locs[k]];
       if (who.empty()) first = l.where;
       else who += ", ";
       who += m.procs[p].name + " in " + l.text + " at " + std::to_string(l.where.line) + ":" +

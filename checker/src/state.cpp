@@ -1,5 +1,6 @@
 #include "state.h"
 
+#include <bit>
 #include <cassert>
 #include <cstring>
 
@@ -11,16 +12,6 @@ namespace {
 
 // Tags: the low 3 bits are the kind; for points bits 3-5 are the known-coordinate mask.
 enum : std::uint8_t { kTagUnknown = 0, kTagNumber = 1, kTagFalse = 2, kTagTrue = 3, kTagPoint = 4 };
-
-void put_u16(std::string& out, std::uint16_t v) {
-  out.push_back(static_cast<char>(v & 0xFF));
-  out.push_back(static_cast<char>(v >> 8));
-}
-
-std::uint16_t get_u16(std::string_view b, std::size_t pos) {
-  return static_cast<std::uint16_t>(static_cast<std::uint8_t>(b[pos]) |
-                                    (static_cast<std::uint8_t>(b[pos + 1]) << 8));
-}
 
 void put_double(std::string& out, double d) {
   char buf[sizeof(double)];
@@ -34,24 +25,50 @@ double get_double(std::string_view b, std::size_t pos) {
   return d;
 }
 
-// Locations (and last motions) of a process with fewer than 255 CFA locations take one byte, 0xFF
-// standing for kTerminated / kNoMotion; larger processes take two.
-bool narrow(const ProcessModel& pm) { return pm.locs.size() < 0xFF; }
+// Locations (and last motions) take w = bit_width(locations) bits; the all-ones value, which no
+// location has, stands for kTerminated / kNoMotion.
+unsigned loc_bits(const ProcessModel& pm) { return static_cast<unsigned>(std::bit_width(pm.locs.size())); }
 
-void put_loc(std::string& out, std::uint16_t v, bool one_byte) {
-  if (one_byte) out.push_back(static_cast<char>(v == 0xFFFF ? 0xFF : v));
-  else put_u16(out, v);
-}
-
-std::uint16_t get_loc(std::string_view b, std::size_t& pos, bool one_byte) {
-  if (one_byte) {
-    const auto v = static_cast<std::uint8_t>(b[pos++]);
-    return v == 0xFF ? std::uint16_t{0xFFFF} : v;
+class BitWriter {
+ public:
+  explicit BitWriter(std::string& out) : out_(out) {}
+  void put(std::uint16_t v, unsigned w) {
+    const std::uint32_t mask = (1u << w) - 1;
+    acc_ |= static_cast<std::uint64_t>(v == 0xFFFF ? mask : (v & mask)) << bits_;
+    bits_ += w;
+    for (; bits_ >= 8; bits_ -= 8, acc_ >>= 8) out_.push_back(static_cast<char>(acc_ & 0xFF));
   }
-  const std::uint16_t v = get_u16(b, pos);
-  pos += 2;
-  return v;
-}
+  void flush() {
+    if (bits_ > 0) out_.push_back(static_cast<char>(acc_ & 0xFF));
+    acc_ = 0;
+    bits_ = 0;
+  }
+
+ private:
+  std::string& out_;
+  std::uint64_t acc_ = 0;
+  unsigned bits_ = 0;
+};
+
+class BitReader {
+ public:
+  explicit BitReader(std::string_view b) : b_(b) {}
+  std::uint16_t get(unsigned w) {
+    const std::size_t i = pos_ >> 3;
+    std::uint32_t x = 0;
+    for (std::size_t k = 0; k < 3 && i + k < b_.size(); ++k)
+      x |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(b_[i + k])) << (8 * k);
+    const std::uint32_t mask = (1u << w) - 1;
+    const std::uint32_t v = (x >> (pos_ & 7)) & mask;
+    pos_ += w;
+    return v == mask ? std::uint16_t{0xFFFF} : static_cast<std::uint16_t>(v);
+  }
+  std::size_t byte_end() const { return (pos_ + 7) >> 3; }
+
+ private:
+  std::string_view b_;
+  std::size_t pos_ = 0;
+};
 
 }  // namespace
 
@@ -112,16 +129,20 @@ State initial_state(const Model& m) {
 }
 
 void encode_state(const Model& m, const State& s, std::string& out) {
+  BitWriter header(out);
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const auto& pm = m.procs[p];
-    const bool one = narrow(pm);
+    const unsigned w = loc_bits(pm);
     const std::uint16_t loc = s.loc[p];
-    put_loc(out, loc, one);
-    if (loc == kTerminated) {
-      put_loc(out, s.last[p], one);  // parked: the last motion is all that remains of the process
-      continue;
-    }
-    if (pm.data.last_live[loc]) put_loc(out, s.last[p], one);
+    header.put(loc, w);
+    // Parked: the last motion is all that remains of the process.
+    if (loc == kTerminated || pm.data.last_live[loc]) header.put(s.last[p], w);
+  }
+  header.flush();
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    const auto& pm = m.procs[p];
+    const std::uint16_t loc = s.loc[p];
+    if (loc == kTerminated) continue;
     const auto& live = pm.data.live[loc];
     for (std::size_t i = 0; i < live.size(); ++i)
       if (live[i]) encode_value(s.slots[pm.slot_base + i], out);
@@ -133,18 +154,20 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   out.loc.resize(n);
   out.last.resize(n);
   out.slots.assign(m.total_slots, Value::unknown());
-  std::size_t pos = 0;
+  BitReader header(b);
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
-    const bool one = narrow(pm);
-    const std::uint16_t loc = get_loc(b, pos, one);
+    const unsigned w = loc_bits(pm);
+    const std::uint16_t loc = header.get(w);
     out.loc[p] = loc;
     out.last[p] = kNoMotion;
-    if (loc == kTerminated) {
-      out.last[p] = get_loc(b, pos, one);
-      continue;
-    }
-    if (pm.data.last_live[loc]) out.last[p] = get_loc(b, pos, one);
+    if (loc == kTerminated || pm.data.last_live[loc]) out.last[p] = header.get(w);
+  }
+  std::size_t pos = header.byte_end();
+  for (std::size_t p = 0; p < n; ++p) {
+    const auto& pm = m.procs[p];
+    const std::uint16_t loc = out.loc[p];
+    if (loc == kTerminated) continue;
     const auto& live = pm.data.live[loc];
     for (std::size_t i = 0; i < live.size(); ++i)
       if (live[i]) pos = decode_value(b, pos, out.slots[pm.slot_base + i]);

@@ -3,11 +3,13 @@
 //
 // The encoding is the identity of a state in the visited set, so it is canonical: values that are
 // dead at a process's location, and a last motion that can no longer be reported, are not written
-// (data_analysis.h), and decoding restores them as Unknown / none. Layout per process, in system order:
-//   location (kTerminated when terminated): one byte when the process has fewer than 255 locations
-//     (0xFF for kTerminated), else u16
-//   last motion location (kNoMotion if none), only when it is live at the location: the same width
-//   each live slot, in slot order: a tag byte, then 8 bytes per known double (little-endian host order)
+// (data_analysis.h), and decoding restores them as Unknown / none. Layout:
+//   a bit-packed header, per process in system order: its location in w bits, w = bit_width(number of
+//     CFA locations) (all ones: kTerminated), then its last motion location (all ones: kNoMotion) in w
+//     bits when the process has terminated or the last motion is live at its location; padded to a
+//     byte;
+//   then per running process, each live slot in slot order: a tag byte, then 8 bytes per known double
+//     (little-endian host order).
 #pragma once
 
 #include <cstdint>

@@ -1,10 +1,31 @@
 #include "state_store.h"
 
+#include <algorithm>
+#include <bit>
 #include <cstring>
+#include <stdexcept>
 
 namespace pgcd::checker {
 
-StateStore::StateStore() : offsets_{0}, table_(1024, 0), mask_(1023) {}
+namespace {
+constexpr std::size_t kMinCapacity = 1024;
+// Load factor 0.8: linear probing stays short because the tag settles most occupied slots at once.
+bool over_load(std::size_t n, std::size_t capacity) { return n * 5 > capacity * 4; }
+// Capacities need not be powers of two: the home slot is the high half of hash * capacity, and the
+// table grows by 1.25, so the load stays between 0.64 and 0.8 (fewer bytes per state than doubling).
+__extension__ using u128 = unsigned __int128;
+std::size_t home(std::uint64_t h, std::size_t capacity) {
+  return static_cast<std::size_t>((static_cast<u128>(h) * capacity) >> 64);
+}
+std::size_t grown(std::size_t capacity) { return capacity + capacity / 4; }
+}  // namespace
+
+StateStore::StateStore(Mode mode, std::uint64_t max_states) : mode_(mode) {
+  // Ids + 1 up to max_states + 1 (and batch candidate numbers) must fit; the rest of 31 bits is tag.
+  id_bits_ = std::clamp<unsigned>(static_cast<unsigned>(std::bit_width(max_states + 1)), 20, 31);
+  tag_bits_ = 31 - id_bits_;
+  grow_to(kMinCapacity);
+}
 
 std::uint64_t StateStore::hash(std::string_view b) {
   // 64-bit multiply-xorshift over 8-byte words; states are short, so this is cheap and mixes well.
@@ -24,44 +45,159 @@ std::uint64_t StateStore::hash(std::string_view b) {
   return h ^ (h >> 32);
 }
 
-std::optional<StateId> StateStore::find(std::string_view b) const {
-  for (std::size_t i = hash(b) & mask_;; i = (i + 1) & mask_) {
-    const StateId e = table_[i];
-    if (e == 0) return std::nullopt;
-    if (bytes(e - 1) == b) return e - 1;
-  }
+std::string_view StateStore::bytes(StateId id) const {
+  auto len = [&](StateId j) -> std::size_t {
+    const std::uint8_t l = lengths_[j];
+    return l == 255 ? long_lengths_.at(j) : l;
+  };
+  const StateId first = id & ~StateId{15};
+  const char* p = groups_[id >> 4];
+  for (StateId j = first; j < id; ++j) p += len(j);
+  return {p, len(id)};
 }
 
-std::pair<StateId, bool> StateStore::insert(std::string_view b) {
-  std::size_t i = hash(b) & mask_;
-  for (;; i = (i + 1) & mask_) {
-    const StateId e = table_[i];
-    if (e == 0) break;
-    if (bytes(e - 1) == b) return {e - 1, false};
+std::uint64_t StateStore::stored_hash(StateId id) const {
+  return lossless() ? hash(bytes(id)) : hashes_[id];
+}
+
+bool StateStore::equal(StateId id, std::string_view b, std::uint64_t h) const {
+  return lossless() ? bytes(id) == b : hashes_[id] == h;
+}
+
+bool StateStore::matches(StateId id, std::string_view b) const { return equal(id, b, hash(b)); }
+
+StateId StateStore::append(std::string_view b, std::uint64_t h) {
+  const auto id = static_cast<StateId>(size_);
+  if (lossless()) {
+    const bool group_start = (id & 15) == 0;
+    const char* group = group_start ? nullptr : groups_[id >> 4];
+    if (blocks_.empty() || block_used_ + b.size() > block_sizes_.back()) {
+      // A group never straddles blocks: the states of the group so far move to the new block (a few
+      // wasted bytes at the end of the old one).
+      const std::size_t carried = group ? static_cast<std::size_t>(blocks_.back().get() + block_used_ - group) : 0;
+      // Blocks double from 4 KiB to 1 MiB: small searches stay small, large ones waste little.
+      const std::size_t size =
+          std::max(std::min(kBlock, std::size_t{4096} << std::min<std::size_t>(blocks_.size(), 8)),
+                   2 * (carried + b.size()));
+      blocks_.push_back(std::make_unique_for_overwrite<char[]>(size));
+      block_sizes_.push_back(size);
+      if (carried) std::memcpy(blocks_.back().get(), group, carried);
+      block_used_ = carried;
+      if (group) groups_[id >> 4] = blocks_.back().get();
+    }
+    char* dst = blocks_.back().get() + block_used_;
+    if (group_start) groups_.push_back(dst);
+    if (!b.empty()) std::memcpy(dst, b.data(), b.size());
+    block_used_ += b.size();
+    lengths_.push_back(static_cast<std::uint8_t>(std::min<std::size_t>(b.size(), 255)));
+    if (b.size() >= 255) long_lengths_.emplace(id, static_cast<std::uint32_t>(b.size()));
+  } else {
+    hashes_.push_back(h);
   }
-  const auto id = static_cast<StateId>(size());
-  arena_.insert(arena_.end(), b.begin(), b.end());
-  offsets_.push_back(arena_.size());
-  table_[i] = id + 1;
-  if (2 * size() > table_.size()) grow();
+  ++size_;
+  return id;
+}
+
+std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h) {
+  const std::uint32_t tag = tag_of(h);
+  std::size_t i = home(h, capacity_);
+  for (;; i = i + 1 == capacity_ ? 0 : i + 1) {
+    const std::uint32_t v = table_[i].load(std::memory_order_relaxed);
+    if (v == 0) break;
+    if (tag_field(v) == tag && equal(id_field(v) - 1, b, h)) return {id_field(v) - 1, false};
+  }
+  if (size_ + 2 >= (std::size_t{1} << id_bits_)) throw std::length_error("state store: too many states");
+  const StateId id = append(b, h);
+  table_[i].store(tag | (id + 1), std::memory_order_relaxed);
+  if (over_load(size_, capacity_)) grow_to(grown(capacity_));
   return {id, true};
 }
 
-void StateStore::grow() {
-  std::vector<StateId> t(table_.size() * 2, 0);
-  const std::size_t mask = t.size() - 1;
-  for (StateId id = 0; id < size(); ++id) {
-    std::size_t i = hash(bytes(id)) & mask;
-    while (t[i] != 0) i = (i + 1) & mask;
-    t[i] = id + 1;
+std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) const {
+  const std::uint32_t tag = tag_of(h);
+  for (std::size_t i = home(h, capacity_);; i = i + 1 == capacity_ ? 0 : i + 1) {
+    const std::uint32_t v = table_[i].load(std::memory_order_relaxed);
+    if (v == 0) return std::nullopt;
+    if (!(v & kMarker) && tag_field(v) == tag && equal(id_field(v) - 1, b, h)) return id_field(v) - 1;
   }
-  table_.swap(t);
-  mask_ = mask;
+}
+
+void StateStore::grow_to(std::size_t capacity) {
+  auto t = std::make_unique<std::atomic<std::uint32_t>[]>(capacity);
+  for (std::size_t i = 0; i < capacity; ++i) t[i].store(0, std::memory_order_relaxed);
+  for (StateId id = 0; id < size_; ++id) {
+    const std::uint64_t h = stored_hash(id);
+    std::size_t i = home(h, capacity);
+    while (t[i].load(std::memory_order_relaxed) != 0) i = i + 1 == capacity ? 0 : i + 1;
+    t[i].store(tag_of(h) | (id + 1), std::memory_order_relaxed);
+  }
+  table_ = std::move(t);
+  capacity_ = capacity;
+}
+
+bool StateStore::prepare_batch(std::size_t n) {
+  if (size_ + n + 2 >= (std::size_t{1} << id_bits_)) return false;
+  std::size_t c = capacity_;
+  while (over_load(size_ + n, c)) c = grown(c);
+  if (c != capacity_) grow_to(c);
+  return true;
+}
+
+StateStore::Claim StateStore::claim(std::string_view b, std::uint64_t h, std::uint32_t k,
+                                    const std::function<std::string_view(std::uint32_t)>& cand_bytes,
+                                    const std::function<std::uint64_t(std::uint32_t)>& cand_hash) {
+  const std::uint32_t tag = tag_of(h);
+  const std::uint32_t mine = kMarker | tag | k;
+  std::size_t i = home(h, capacity_);
+  for (;;) {
+    std::uint32_t v = table_[i].load(std::memory_order_acquire);
+    if (v == 0) {
+      if (table_[i].compare_exchange_strong(v, mine, std::memory_order_acq_rel))
+        return {Claim::Marked, static_cast<std::uint32_t>(i)};
+      continue;  // someone marked it first: look again at the same slot
+    }
+    if (tag_field(v) == tag) {
+      if (v & kMarker) {
+        const bool same = lossless() ? cand_bytes(id_field(v)) == b : cand_hash(id_field(v)) == h;
+        if (same) {
+          // Only candidates equal to this one ever write this slot now: the smallest number wins.
+          for (;;) {
+            if (id_field(v) < k) return {Claim::Lost, static_cast<std::uint32_t>(i)};
+            if (table_[i].compare_exchange_weak(v, mine, std::memory_order_acq_rel))
+              return {Claim::Marked, static_cast<std::uint32_t>(i)};
+          }
+        }
+      } else if (equal(id_field(v) - 1, b, h)) {
+        return {Claim::Found, id_field(v) - 1};
+      }
+    }
+    i = i + 1 == capacity_ ? 0 : i + 1;
+  }
+}
+
+std::pair<StateId, bool> StateStore::commit(std::uint32_t slot, std::uint32_t k, std::string_view b,
+                                            std::uint64_t h) {
+  const std::uint32_t tag = tag_of(h);
+  const std::uint32_t v = table_[slot].load(std::memory_order_relaxed);
+  if (v == (kMarker | tag | k)) {
+    const StateId id = append(b, h);
+    table_[slot].store(tag | (id + 1), std::memory_order_relaxed);
+    return {id, true};
+  }
+  return {id_field(v) - 1, false};  // the winner, a smaller candidate, was committed before
 }
 
 std::size_t StateStore::memory_bytes() const {
-  return arena_.capacity() + offsets_.capacity() * sizeof(std::uint64_t) +
-         table_.capacity() * sizeof(StateId);
+  std::size_t blocks = 0;
+  for (auto s : block_sizes_) blocks += s;
+  return blocks + groups_.memory_bytes() + lengths_.memory_bytes() + long_lengths_.size() * 32 +
+         hashes_.memory_bytes() + capacity_ * sizeof(std::uint32_t);
+}
+
+double StateStore::omission_bound() const {
+  if (lossless()) return 0.0;
+  const double n = static_cast<double>(size_);
+  return std::min(1.0, n * n / 36893488147419103232.0);  // 2^65
 }
 
 }  // namespace pgcd::checker

@@ -1,16 +1,36 @@
-// The visited set: every stored state's canonical bytes, numbered densely in insertion order.
+// The visited set: every stored state, numbered densely in insertion order.
 //
-// Bytes live back to back in one arena; an open-addressing table of ids (linear probing, load <= 1/2)
-// finds them. Ids are dense, so callers keep per-state data (parent links, colours) in plain vectors
-// indexed by id. The interface (insert / find / bytes / size / memory_bytes) is what a concurrent or
-// compressed store must offer later (issue 5); nothing outside this file knows the layout.
+// Two modes:
+//   Lossless (default): each state's canonical bytes, back to back in blocks of up to 1 MiB; a group of 16
+//     consecutive states is contiguous, so one pointer per group plus a one-byte length per state
+//     locates any state (lengths of 255 and more go to a side table).
+//   HashCompact (--hash-compact): only a 64-bit hash per state. Two distinct states with equal hashes
+//     are taken for one, so the search is not exhaustive; for n states and a uniform hash the chance
+//     that any state is omitted is at most n^2 / 2^65 (omission_bound).
+// An open-addressing table (linear probing, load 0.64 to 0.8) of 32-bit slots finds states: each slot holds
+// the id + 1 in its low id_bits and some bits of the hash as a tag in the others, so most probes are
+// decided without touching the state.
+//
+// Parallel insertion (explorer.cpp) runs in two phases over a batch of candidate states numbered
+// 0..n-1 in the order a sequential search would insert them:
+//   claim   (any number of threads, no other writer): each candidate finds its stored state, or marks
+//           the table slot of its bytes with its own number; among equal candidates the smallest
+//           number wins, by compare-and-swap, so the outcome does not depend on the schedule;
+//   commit  (one thread, in candidate order): every candidate still owning its mark gets the next id.
+// Ids are therefore exactly those of a sequential insertion, for any number of threads.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
+
+#include "seg_vector.h"
 
 namespace pgcd::checker {
 
@@ -18,28 +38,79 @@ using StateId = std::uint32_t;
 
 class StateStore {
  public:
-  StateStore();
+  enum class Mode { Lossless, HashCompact };
+
+  // `max_states` bounds the ids (it decides how many slot bits are left for the tag).
+  explicit StateStore(Mode mode = Mode::Lossless, std::uint64_t max_states = 0xFFFFFFF0ull);
+
+  static std::uint64_t hash(std::string_view bytes);
 
   // Inserts `bytes` unless an equal state is stored; returns its id and whether it was new.
-  std::pair<StateId, bool> insert(std::string_view bytes);
-  std::optional<StateId> find(std::string_view bytes) const;
+  std::pair<StateId, bool> insert(std::string_view bytes) { return insert(bytes, hash(bytes)); }
+  std::pair<StateId, bool> insert(std::string_view bytes, std::uint64_t h);
+  std::optional<StateId> find(std::string_view bytes) const { return find(bytes, hash(bytes)); }
+  std::optional<StateId> find(std::string_view bytes, std::uint64_t h) const;
 
-  std::string_view bytes(StateId id) const {
-    return {arena_.data() + offsets_[id], static_cast<std::size_t>(offsets_[id + 1] - offsets_[id])};
-  }
-  std::size_t size() const { return offsets_.size() - 1; }
+  bool lossless() const { return mode_ == Mode::Lossless; }
+  // The stored bytes of `id` (lossless mode only).
+  std::string_view bytes(StateId id) const;
+  // Whether `bytes` is the state stored as `id` (in hash-compact mode: has its hash).
+  bool matches(StateId id, std::string_view bytes) const;
+  std::size_t size() const { return size_; }
 
-  // Bytes held by the store (arena, offsets and table capacities).
+  // --- parallel insertion (see the header comment) ---
+  // Prepares the table for `n` more states; false when candidate numbers would not fit in a slot
+  // (then insert sequentially).
+  bool prepare_batch(std::size_t n);
+  struct Claim {
+    enum Kind : std::uint8_t { Found, Marked, Lost } kind;  // stored already / holds a mark / beaten
+    std::uint32_t value;                                    // Found: the id; Marked: the slot
+  };
+  // `cand_bytes(k)` and `cand_hash(k)` describe candidate k (only read for candidates with the same
+  // tag). Thread-safe against other claims.
+  Claim claim(std::string_view bytes, std::uint64_t h, std::uint32_t k,
+              const std::function<std::string_view(std::uint32_t)>& cand_bytes,
+              const std::function<std::uint64_t(std::uint32_t)>& cand_hash);
+  // Single thread, candidate order: the id of candidate k at `slot` if it still owns its mark (a new
+  // state, now stored), else the id its equal, smaller candidate got.
+  std::pair<StateId, bool> commit(std::uint32_t slot, std::uint32_t k, std::string_view bytes, std::uint64_t h);
+
+  // Bytes held by the store (blocks, group pointers, lengths, hashes, table).
   std::size_t memory_bytes() const;
 
- private:
-  static std::uint64_t hash(std::string_view bytes);
-  void grow();
+  // With hash compaction, an upper bound on the probability that a state was omitted: n^2 / 2^65.
+  double omission_bound() const;
 
-  std::vector<char> arena_;
-  std::vector<std::uint64_t> offsets_;  // state i is arena_[offsets_[i], offsets_[i+1])
-  std::vector<StateId> table_;          // id + 1; 0 is empty
-  std::size_t mask_ = 0;
+ private:
+  std::uint32_t tag_of(std::uint64_t h) const {
+    // The low bits: the home slot comes from the high ones.
+    return static_cast<std::uint32_t>(h & ((std::uint64_t{1} << tag_bits_) - 1)) << id_bits_;
+  }
+  std::uint32_t id_field(std::uint32_t v) const { return v & ((1u << id_bits_) - 1); }
+  std::uint32_t tag_field(std::uint32_t v) const { return v & ~kMarker & ~((1u << id_bits_) - 1); }
+  bool equal(StateId id, std::string_view bytes, std::uint64_t h) const;
+  StateId append(std::string_view bytes, std::uint64_t h);
+  std::uint64_t stored_hash(StateId id) const;
+  void grow_to(std::size_t capacity);
+
+  static constexpr std::uint32_t kMarker = 0x80000000u;
+  static constexpr std::size_t kBlock = std::size_t{1} << 20;
+
+  Mode mode_;
+  unsigned id_bits_ = 31, tag_bits_ = 0;
+  std::size_t size_ = 0;
+  // Lossless.
+  std::vector<std::unique_ptr<char[]>> blocks_;
+  std::vector<std::size_t> block_sizes_;
+  std::size_t block_used_ = 0;
+  SegVector<const char*> groups_;          // the first byte of each group of 16 states
+  SegVector<std::uint8_t> lengths_;        // 255: see long_lengths_
+  std::unordered_map<StateId, std::uint32_t> long_lengths_;
+  // HashCompact.
+  SegVector<std::uint64_t> hashes_;
+  // The table.
+  std::unique_ptr<std::atomic<std::uint32_t>[]> table_;
+  std::size_t capacity_ = 0;
 };
 
 }  // namespace pgcd::checker

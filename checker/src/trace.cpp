@@ -1,8 +1,13 @@
 #include "trace.h"
 
 #include <algorithm>
+#include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "combinations.h"
+#include "por.h"
+#include "transitions.h"
 
 namespace pgcd::checker {
 
@@ -43,16 +48,71 @@ TraceStep describe_step(const Model& m, const State& before, const Step& step) {
   return t;
 }
 
-std::vector<TraceStep> path_to(const Model& m, const Exploration& x, StateId target) {
+namespace {
+
+// The successor of `from` stored as `to`: its step and state (a `hint` step is preferred).
+void step_to(const Model& m, const Exploration& x, const PartialOrder* por, const State& from, StateId to,
+             const Step* hint, Step& step, State& after) {
+  std::vector<Successor> succs;
+  std::string bytes;
+  auto pick = [&](bool hinted_only) {
+    for (const auto& sc : succs) {
+      if (hinted_only && !(sc.step == *hint)) continue;
+      bytes.clear();
+      encode_state(m, sc.state, bytes);
+      if (x.store.matches(to, bytes)) {
+        step = sc.step;
+        after = sc.state;
+        return true;
+      }
+    }
+    return false;
+  };
+  if (por) {
+    por->ample_steps(from, succs);
+    if ((hint && pick(true)) || pick(false)) return;
+    succs.clear();
+  }
+  zero_time_steps(m, from, succs);
+  if ((hint && pick(true)) || pick(false)) return;
+  if (succs.empty() && round_ready(m, from)) {
+    succs.push_back({Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, from)});
+    if (pick(false)) return;
+  }
+  throw std::logic_error("trace replay: no successor matches the stored state");
+}
+
+}  // namespace
+
+std::vector<TraceStep> path_to(const Model& m, const Exploration& x, StateId target, State* end) {
   std::vector<StateId> ids;
-  for (StateId id = target; id != 0; id = x.parents[id].parent) ids.push_back(id);
+  for (StateId id = target; id != 0; id = x.parents.parent_of(id)) ids.push_back(id);
   std::reverse(ids.begin(), ids.end());
+  std::optional<PartialOrder> por;
+  if (x.reduced) por.emplace(m);
   std::vector<TraceStep> out;
-  State before;
+  State s = initial_state(m), next;
+  Step step;
   for (StateId id : ids) {
-    const ParentLink& link = x.parents[id];
-    decode_state(m, x.store.bytes(link.parent), before);
-    out.push_back(describe_step(m, before, link.step));
+    step_to(m, x, por ? &*por : nullptr, s, id, nullptr, step, next);
+    out.push_back(describe_step(m, s, step));
+    s = std::move(next);
+  }
+  if (end) *end = std::move(s);
+  return out;
+}
+
+std::vector<TraceStep> lasso_cycle(const Model& m, const Exploration& x, const Lasso& lasso, const State& entry) {
+  std::vector<TraceStep> out;
+  State s = entry, next;
+  Step step;
+  for (std::size_t i = 0; i < lasso.cycle.size(); ++i) {
+    const StateId to = i + 1 < lasso.cycle.size() ? lasso.cycle[i + 1].first : lasso.entry;
+    const Step hint = lasso.cycle[i].second;
+    // Zeno cycles use every zero-time step (find_zeno), not only the ample sets.
+    step_to(m, x, nullptr, s, to, hint.proc == kNoProcess ? nullptr : &hint, step, next);
+    out.push_back(describe_step(m, s, step));
+    s = std::move(next);
   }
   return out;
 }

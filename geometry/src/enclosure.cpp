@@ -1,2 +1,621 @@
-// Placeholder while issue 7 is in progress; replaced by the implementation.
+// Sound polytope enclosures of symbolic shapes over a box of states (issue 7); see enclosure.h.
+//
+// Outer enclosure, the argument in full. For a kind, `local_pieces` gives convex pieces as lists of
+// interval boxes V_k in the shape's frame such that, for EVERY value of the arguments within their
+// intervals, the shape is contained in the union over pieces of hull{v_k} for some choice of real
+// vertices v_k in V_k (each box contains one exact vertex of a circumscribed polytope; all constants
+// such as cos(2 pi k / N) are themselves interval enclosures). At a state s of the box the world shape is
+// R(s) S + t(s), and R(s) v_k + t(s) lies in the interval box [R][V_k] + [t] (interval arithmetic with
+// outward rounding), which is the hull of its eight corners; so hull{corners of all boxes} contains
+// R(s) hull{v_k} + t(s) for every state s: the union of these hulls contains the shape on the whole box.
+//
+// Inner test: the shape's membership conditions (shape_membership.cpp) are evaluated directly with
+// interval arithmetic over the box on the local coordinates R(s)^T (p - t(s)) of every point p; where the
+// set is convex (all kinds but ring and sector) the conditions are convex in the point, so all points
+// certainly inside imply the hull certainly inside. Ring and sector are tested against convex subsets:
+// a half-plane n . v >= r1 |n| (which excludes the hole) cut by the disk of radius r2 and, for a sector,
+// a wedge of angle < pi inside its angular range.
 #include "pgcd/geometry/enclosure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pgcd/geometry/separation.h"
+
+namespace pgcd::geometry {
+namespace {
+
+using frontend::ShapeKind;
+using solver::Interval;
+using solver::TermId;
+using IV = std::array<Interval, 3>;
+using LocalPiece = std::vector<IV>;
+
+
+Interval P(double v) { return Interval::point(v); }
+
+// The exact angle 2 pi k / n (as an enclosure).
+Interval turn(double k, int n) { return solver::pi_interval() * P(2.0 * k) / P(n); }
+
+// Enclosure of both the real cos / sin of k pi / 3 and the doubles shape_membership computes for them.
+Interval hex_cos(int k) {
+  return solver::hull(solver::cos(solver::pi_interval() * P(k) / P(3)), P(std::cos(k * M_PI / 3)));
+}
+Interval hex_sin(int k) {
+  return solver::hull(solver::sin(solver::pi_interval() * P(k) / P(3)), P(std::sin(k * M_PI / 3)));
+}
+
+class Values {
+ public:
+  Values(const solver::Context& ctx, const solver::Box& box) { ctx.evaluate(box, values_); }
+  // The interval of a term; an empty interval (undefined somewhere on the box) marks failure.
+  Interval operator()(TermId t) {
+    if (t < 0 || static_cast<std::size_t>(t) >= values_.size()) {
+      ok_ = false;
+      return P(0);
+    }
+    const Interval v = values_[static_cast<std::size_t>(t)];
+    if (v.is_empty()) {
+      ok_ = false;
+      return P(0);
+    }
+    return v;
+  }
+  Interval scalar(const SymShape& s, std::size_t i, double absent = 0.0) {
+    return i < s.scalars.size() ? (*this)(s.scalars[i]) : P(absent);
+  }
+  IV point(const SymPoint& p) { return {(*this)(p.c[0]), (*this)(p.c[1]), (*this)(p.c[2])}; }
+  [[nodiscard]] bool ok() const { return ok_; }
+
+ private:
+  std::vector<Interval> values_;
+  bool ok_ = true;
+};
+
+int segments(const EnclosureOptions& o) { return std::max(3, o.circle_segments); }
+
+// ---------------------------------------------------------------------------------------------------
+// Outer enclosures in local coordinates.
+
+// The regular n-gon circumscribed about the circle of radius `radius` (>= 0) at height z, vertices at
+// angles 2 pi k / n.
+void circumscribed_polygon(double radius, Interval z, int n, LocalPiece& out) {
+  const Interval rho = P(radius) / solver::cos(solver::pi_interval() / P(n));
+  for (int k = 0; k < n; ++k) {
+    const Interval a = turn(k, n);
+    out.push_back({rho * solver::cos(a), rho * solver::sin(a), z});
+  }
+}
+
+// Half of a ball of radius `radius` centred at height z0, towards +z (dir = 1) or -z (dir = -1): the
+// solid of revolution of the meridian polygon with vertices at latitudes phi_j = j * delta (j = 0..bands,
+// delta = (pi/2) / bands) on the circle of radius radius / cos(delta / 2), whose edges are tangent to the
+// circle of radius `radius`; each latitude circle is replaced by its circumscribed n-gon (the solid of
+// revolution is the hull of its latitude circles, each inside its polygon). At phi = 0 the ring radius is
+// radius / cos(delta / 2) >= radius, so the equatorial disk is covered too.
+void half_ball(double radius, double z0, int dir, int bands, int n, LocalPiece& out) {
+  const Interval delta = solver::pi_interval() / P(2.0 * bands);
+  const Interval big = P(radius) / solver::cos(delta / P(2));
+  for (int j = 0; j <= bands; ++j) {
+    const Interval phi = delta * P(j);
+    const Interval z = P(z0) + P(dir) * big * solver::sin(phi);
+    if (j == bands) {
+      out.push_back({P(0), P(0), z});  // the pole: a ring of radius 0 (cos(pi/2) enclosure contains 0)
+      continue;
+    }
+    const Interval ring = big * solver::cos(phi);
+    circumscribed_polygon(solver::max(ring, P(0)).hi, z, n, out);
+  }
+}
+
+int half_bands(const EnclosureOptions& o) { return std::max(1, (o.sphere_bands + 1) / 2); }
+
+// Annular sectors between the real angles th[j] and th[j+1] (each step <= 2 pi / n < pi), radii
+// r_in <= rho <= r_out, 0 <= z <= h: per step the hull of the inner chord's endpoints (the inner arc lies
+// beyond the chord) and of the outer arc's endpoints and the intersection of its end tangents (the outer
+// arc lies inside them), at both heights.
+void annular_pieces(double r_in, double r_out, double h, const std::vector<Interval>& th, const Interval& step,
+                    std::vector<LocalPiece>& out) {
+  const Interval tangent = P(r_out) / solver::cos(step / P(2));
+  for (std::size_t j = 0; j + 1 < th.size(); ++j) {
+    LocalPiece piece;
+    const Interval mid = th[j] + step / P(2);
+    for (const double z : {0.0, h}) {
+      for (const Interval& a : {th[j], th[j + 1]}) {
+        const Interval c = solver::cos(a), s = solver::sin(a);
+        piece.push_back({P(r_in) * c, P(r_in) * s, P(z)});
+        piece.push_back({P(r_out) * c, P(r_out) * s, P(z)});
+      }
+      piece.push_back({tangent * solver::cos(mid), tangent * solver::sin(mid), P(z)});
+    }
+    out.push_back(std::move(piece));
+  }
+}
+
+void ring_pieces(double r_in, double r_out, double h, int n, std::vector<LocalPiece>& out) {
+  std::vector<Interval> th;
+  for (int k = 0; k <= n; ++k) th.push_back(turn(k, n));
+  annular_pieces(r_in, r_out, h, th, turn(1, n), out);
+}
+
+// An axis-aligned box [lo, hi] (already rounded outward).
+LocalPiece box_piece(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  LocalPiece piece;
+  for (int m = 0; m < 8; ++m) {
+    piece.push_back({P((m & 1) ? hi[0] : lo[0]), P((m & 2) ? hi[1] : lo[1]), P((m & 4) ? hi[2] : lo[2])});
+  }
+  return piece;
+}
+
+// Whether the polygon p (xy) is certainly not collinear at any state: some triple has a cross product
+// bounded away from 0 (then in_polygon's "same side of every edge" set lies in the hull of the vertices).
+bool certainly_proper(const std::vector<IV>& p) {
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    for (std::size_t k = i + 1; k < p.size(); ++k) {
+      const Interval c = (p[i][0] - p[0][0]) * (p[k][1] - p[0][1]) - (p[i][1] - p[0][1]) * (p[k][0] - p[0][0]);
+      if (c.lo > 0 || c.hi < 0) return true;
+    }
+  }
+  return false;
+}
+
+class Outer {
+ public:
+  Outer(const solver::Context& ctx, const solver::Box& box, const EnclosureOptions& o, std::string* error)
+      : val_(ctx, box), o_(o), error_(error) {}
+
+  bool world(const SymShape& s, std::vector<ConvexPiece>& out) {
+    if (s.kind == ShapeKind::Union) {
+      for (const SymShape& part : s.parts) {
+        if (!world(part, out)) return false;
+      }
+      return true;
+    }
+    if (s.kind == ShapeKind::Hull) {
+      std::vector<ConvexPiece> parts;
+      for (const SymShape& part : s.parts) {
+        if (!world(part, parts)) return false;
+      }
+      ConvexPiece piece;
+      for (ConvexPiece& p : parts) piece.points.insert(piece.points.end(), p.points.begin(), p.points.end());
+      for (const SymPoint& p : s.points) corners(val_.point(p), piece.points);
+      if (!val_.ok()) return fail("a term of the shape is undefined on the box");
+      return finish(piece, out);
+    }
+    std::vector<LocalPiece> local;
+    if (!local_pieces(s, local)) return false;
+    std::array<Interval, 9> r;
+    IV t;
+    for (int i = 0; i < 9; ++i) r[static_cast<std::size_t>(i)] = val_(s.frame.r[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < 3; ++i) t[static_cast<std::size_t>(i)] = val_(s.frame.t[static_cast<std::size_t>(i)]);
+    if (!val_.ok()) return fail("a term of the shape's frame is undefined on the box");
+    for (const LocalPiece& lp : local) {
+      ConvexPiece piece;
+      for (const IV& v : lp) {
+        IV w;
+        for (std::size_t i = 0; i < 3; ++i) w[i] = r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2] + t[i];
+        corners(w, piece.points);
+      }
+      if (!finish(piece, out)) return false;
+    }
+    return true;
+  }
+
+ private:
+  bool fail(const std::string& message) {
+    if (error_ != nullptr) *error_ = message;
+    return false;
+  }
+
+  // The corners of an interval box (one value per zero-width interval).
+  static void corners(const IV& w, std::vector<Point3>& out) {
+    const int nx = w[0].is_point() ? 1 : 2, ny = w[1].is_point() ? 1 : 2, nz = w[2].is_point() ? 1 : 2;
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < ny; ++j) {
+        for (int k = 0; k < nz; ++k) {
+          out.push_back({i ? w[0].hi : w[0].lo, j ? w[1].hi : w[1].lo, k ? w[2].hi : w[2].lo});
+        }
+      }
+    }
+  }
+
+  bool finish(ConvexPiece& piece, std::vector<ConvexPiece>& out) {
+    for (const Point3& p : piece.points) {
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+        return fail("the shape is unbounded on the box");
+      }
+    }
+    std::sort(piece.points.begin(), piece.points.end());
+    piece.points.erase(std::unique(piece.points.begin(), piece.points.end()), piece.points.end());
+    // Most box corners are interior: keeping only the hull's vertices (exact predicates, same hull) makes
+    // every later separate() on the piece cheaper.
+    if (piece.points.size() > o_.reduce_above) piece.points = extreme_points(piece.points);
+    out.push_back(std::move(piece));
+    return true;
+  }
+
+  bool local_pieces(const SymShape& s, std::vector<LocalPiece>& out) {
+    const int n = segments(o_);
+    switch (s.kind) {
+      case ShapeKind::Box:
+      case ShapeKind::BoxCorners: {
+        if (s.points.size() < 2) return fail("box without its two points");
+        const IV a = val_.point(s.points[0]);
+        const IV b = val_.point(s.points[1]);
+        std::array<double, 3> lo{}, hi{};
+        for (std::size_t q = 0; q < 3; ++q) {
+          const Interval e = val_.scalar(s, q);
+          if (s.kind == ShapeKind::Box) {
+            // |v - c| <= |h| + e  =>  v in [c.lo - ext, c.hi + ext], ext >= |h| + e for all arguments.
+            const double ext = std::max(0.0, (solver::abs(b[q]) + e).hi);
+            lo[q] = solver::add_down(a[q].lo, -ext);
+            hi[q] = solver::add_up(a[q].hi, ext);
+          } else {
+            // v in [min(a, b) - e, max(a, b) + e].
+            lo[q] = solver::add_down(std::min(a[q].lo, b[q].lo), -e.hi);
+            hi[q] = solver::add_up(std::max(a[q].hi, b[q].hi), e.hi);
+            if (lo[q] > hi[q]) lo[q] = hi[q];  // empty for every argument: any point will do
+          }
+        }
+        out.push_back(box_piece(lo, hi));
+        break;
+      }
+      case ShapeKind::Cylinder: {
+        // -e <= z <= h + e, rho <= r + e.
+        const Interval r = val_.scalar(s, 0), h = val_.scalar(s, 1), e = val_.scalar(s, 2);
+        const double radius = std::max(0.0, (r + e).hi);
+        const double bottom = -e.hi;
+        const double top = std::max(bottom, (h + e).hi);
+        LocalPiece piece;
+        circumscribed_polygon(radius, P(bottom), n, piece);
+        circumscribed_polygon(radius, P(top), n, piece);
+        out.push_back(std::move(piece));
+        break;
+      }
+      case ShapeKind::Sphere:
+      case ShapeKind::HalfSphere: {
+        const double radius = std::max(0.0, val_.scalar(s, 0).hi);
+        LocalPiece piece;
+        half_ball(radius, 0.0, 1, half_bands(o_), n, piece);
+        if (s.kind == ShapeKind::Sphere) half_ball(radius, 0.0, -1, half_bands(o_), n, piece);
+        out.push_back(std::move(piece));
+        break;
+      }
+      case ShapeKind::Capsule: {
+        // The ball of radius r swept along the z axis from min(0, h) to max(0, h): the lower half ball at
+        // the lowest centre, the upper one at the highest (their equators span the cylinder between).
+        const double radius = std::max(0.0, val_.scalar(s, 0).hi);
+        const Interval h = val_.scalar(s, 1);
+        LocalPiece piece;
+        half_ball(radius, std::min(0.0, h.lo), -1, half_bands(o_), n, piece);
+        half_ball(radius, std::max(0.0, h.hi), 1, half_bands(o_), n, piece);
+        out.push_back(std::move(piece));
+        break;
+      }
+      case ShapeKind::HexPrism: {
+        // {n_k . v <= d_k} grows with the d_k, so use their upper bounds (>= 0: a negative one empties the
+        // set). With d1 <= 2 d2 and d2 <= 2 d1 no constraint is redundant and the hexagon is the hull of
+        // the intersections of consecutive lines; clamping to that range does not change the set (a line
+        // at distance >= twice the other kind's misses the triangle of the other three).
+        double d1 = std::max(0.0, val_.scalar(s, 0).hi), d2 = std::max(0.0, val_.scalar(s, 1).hi);
+        const double h = std::max(0.0, val_.scalar(s, 2).hi);
+        const double c1 = std::min(d1, 2 * d2), c2 = std::min(d2, 2 * d1);
+        d1 = c1;
+        d2 = c2;
+        LocalPiece piece;
+        for (int k = 0; k < 6; ++k) {
+          const int k1 = (k + 1) % 6;
+          const Interval dk = P(k % 2 == 0 ? d2 : d1), dn = P(k1 % 2 == 0 ? d2 : d1);
+          // Cramer on [cos a_k, sin a_k; cos a_k1, sin a_k1] x = [dk; dn] (determinant sin(pi/3)), with
+          // interval normals enclosing both the exact and shape_membership's rounded ones.
+          const Interval det = hex_cos(k) * hex_sin(k1) - hex_sin(k) * hex_cos(k1);
+          const Interval x = (dk * hex_sin(k1) - dn * hex_sin(k)) / det;
+          const Interval y = (dn * hex_cos(k) - dk * hex_cos(k1)) / det;
+          piece.push_back({x, y, P(0)});
+          piece.push_back({x, y, P(h)});
+        }
+        out.push_back(std::move(piece));
+        break;
+      }
+      case ShapeKind::Prism: {
+        const double h = std::max(0.0, val_.scalar(s, 0).hi);
+        std::vector<IV> poly;
+        for (const SymPoint& p : s.points) poly.push_back(val_.point(p));
+        if (!val_.ok()) break;
+        if (!certainly_proper(poly)) return fail("prism polygon may be degenerate (collinear) on the box");
+        LocalPiece piece;
+        for (const IV& p : poly) {
+          piece.push_back({p[0], p[1], P(0)});
+          piece.push_back({p[0], p[1], P(h)});
+        }
+        out.push_back(std::move(piece));
+        break;
+      }
+      case ShapeKind::Ring:
+      case ShapeKind::Sector: {
+        const double r_in = std::max(0.0, val_.scalar(s, 0).lo);
+        const double r_out = std::max(0.0, val_.scalar(s, 1).hi);
+        const double h = std::max(0.0, val_.scalar(s, 2).hi);
+        if (s.kind == ShapeKind::Ring) {
+          ring_pieces(r_in, r_out, h, n, out);
+          break;
+        }
+        const Interval a1 = val_.scalar(s, 3), a2 = val_.scalar(s, 4);
+        if (!val_.ok()) break;
+        // The angles of the sector at any argument lie in [lo, hi] (mod 2 pi); widened for the rounding
+        // of atan2 and of the 2 pi shifts in shape_membership.
+        const double margin = 1e-12 * (1 + std::fabs(a1.lo) + std::fabs(a1.hi) + std::fabs(a2.lo) + std::fabs(a2.hi));
+        const double lo = std::min(a1.lo, a2.lo) - margin, hi = std::max(a1.hi, a2.hi) + margin;
+        if (!(hi - lo < 2 * M_PI - 1e-9)) {
+          ring_pieces(r_in, r_out, h, n, out);
+          break;
+        }
+        const Interval width = P(hi) - P(lo);
+        const int m = std::max(1, static_cast<int>(std::ceil(width.hi / (2 * M_PI / n) * (1 + 1e-12))));
+        const Interval step = width / P(m);
+        std::vector<Interval> th;
+        for (int j = 0; j <= m; ++j) th.push_back(P(lo) + width * P(j) / P(m));
+        annular_pieces(r_in, r_out, h, th, step, out);
+        break;
+      }
+      case ShapeKind::Hull:
+      case ShapeKind::Union: break;  // handled by world()
+    }
+    if (!val_.ok()) return fail("a term of the shape is undefined on the box");
+    return true;
+  }
+
+  Values val_;
+  const EnclosureOptions& o_;
+  std::string* error_;
+};
+
+// ---------------------------------------------------------------------------------------------------
+// Inner test.
+
+class Inner {
+ public:
+  Inner(const solver::Context& ctx, const solver::Box& box, const EnclosureOptions& o) : val_(ctx, box), o_(o) {}
+
+  bool inside(const std::vector<Point3>& points, const SymShape& s) {
+    if (s.kind == ShapeKind::Union) {
+      return std::any_of(s.parts.begin(), s.parts.end(), [&](const SymShape& p) { return inside(points, p); });
+    }
+    if (s.kind == ShapeKind::Hull) return false;  // would need a convex-combination witness
+    // Local coordinates R^T (p - t): at each state R is a rotation, so this is the inverse transform.
+    std::array<Interval, 9> r;
+    IV t;
+    for (std::size_t i = 0; i < 9; ++i) r[i] = val_(s.frame.r[i]);
+    for (std::size_t i = 0; i < 3; ++i) t[i] = val_(s.frame.t[i]);
+    if (!val_.ok()) return false;
+    std::vector<IV> local;
+    for (const Point3& p : points) {
+      const IV d{P(p[0]) - t[0], P(p[1]) - t[1], P(p[2]) - t[2]};
+      IV l;
+      for (std::size_t j = 0; j < 3; ++j) l[j] = r[j] * d[0] + r[3 + j] * d[1] + r[6 + j] * d[2];
+      local.push_back(l);
+    }
+    const bool in = local_inside(local, s);
+    return in && val_.ok();
+  }
+
+ private:
+  static bool le(const Interval& a, const Interval& b) { return a.hi <= b.lo; }  // certainly a <= b
+  static Interval sq2(const IV& v) { return solver::sqr(v[0]) + solver::sqr(v[1]); }
+  // Certainly |.|^2 <= r^2 for a term r (with r >= 0).
+  static bool within(const Interval& sq, const Interval& r) {
+    return r.lo >= 0 && sq.hi <= solver::mul_down(r.lo, r.lo);
+  }
+  static bool z_between(const IV& v, const Interval& h) { return v[2].lo >= 0 && le(v[2], h); }
+
+  bool local_inside(const std::vector<IV>& local, const SymShape& s) {
+    auto all = [&](auto&& f) { return std::all_of(local.begin(), local.end(), f); };
+    switch (s.kind) {
+      case ShapeKind::Box:
+      case ShapeKind::BoxCorners: {
+        if (s.points.size() < 2) return false;
+        const IV a = val_.point(s.points[0]);
+        const IV b = val_.point(s.points[1]);
+        IV c, half;
+        for (std::size_t q = 0; q < 3; ++q) {
+          const Interval e = val_.scalar(s, q);
+          if (s.kind == ShapeKind::Box) {
+            c[q] = a[q];
+            half[q] = solver::abs(b[q]) + e;
+          } else {
+            c[q] = (a[q] + b[q]) / P(2);
+            half[q] = solver::abs(b[q] - a[q]) / P(2) + e;
+          }
+        }
+        return all([&](const IV& v) {
+          for (std::size_t q = 0; q < 3; ++q) {
+            if (!le(solver::abs(v[q] - c[q]), half[q])) return false;
+          }
+          return true;
+        });
+      }
+      case ShapeKind::Cylinder: {
+        const Interval r = val_.scalar(s, 0), h = val_.scalar(s, 1), e = val_.scalar(s, 2);
+        return all([&](const IV& v) { return le(-e, v[2]) && le(v[2], h + e) && within(sq2(v), r + e); });
+      }
+      case ShapeKind::Sphere:
+      case ShapeKind::HalfSphere: {
+        const Interval r = val_.scalar(s, 0);
+        const bool half = s.kind == ShapeKind::HalfSphere;
+        return all([&](const IV& v) { return (!half || v[2].lo >= 0) && within(sq2(v) + solver::sqr(v[2]), r); });
+      }
+      case ShapeKind::Capsule: {
+        const Interval r = val_.scalar(s, 0), h = val_.scalar(s, 1);
+        const Interval lo = solver::min(P(0), h), hi = solver::max(P(0), h);
+        return all([&](const IV& v) {
+          const Interval excess = solver::max(v[2] - hi, P(0)) + solver::max(lo - v[2], P(0));
+          return within(sq2(v) + solver::sqr(excess), r);
+        });
+      }
+      case ShapeKind::HexPrism: {
+        const Interval d1 = val_.scalar(s, 0), d2 = val_.scalar(s, 1), h = val_.scalar(s, 2);
+        return all([&](const IV& v) {
+          if (!z_between(v, h)) return false;
+          for (int k = 0; k < 6; ++k) {
+            if (!le(hex_cos(k) * v[0] + hex_sin(k) * v[1], k % 2 == 0 ? d2 : d1)) return false;
+          }
+          return true;
+        });
+      }
+      case ShapeKind::Prism: {
+        const Interval h = val_.scalar(s, 0);
+        std::vector<IV> poly;
+        for (const SymPoint& p : s.points) poly.push_back(val_.point(p));
+        if (poly.empty() || !all([&](const IV& v) { return z_between(v, h); })) return false;
+        // One orientation for every point and state: the set where every edge's cross product has that
+        // sign (or is 0) is convex and lies in in_polygon's set.
+        for (const int sign : {1, -1}) {
+          const bool ok = all([&](const IV& v) {
+            for (std::size_t i = 0; i < poly.size(); ++i) {
+              const IV& a = poly[i];
+              const IV& b = poly[(i + 1) % poly.size()];
+              const Interval cross = (b[0] - a[0]) * (v[1] - a[1]) - (b[1] - a[1]) * (v[0] - a[0]);
+              if (sign > 0 ? cross.lo < 0 : cross.hi > 0) return false;
+            }
+            return true;
+          });
+          if (ok) return true;
+        }
+        return false;
+      }
+      case ShapeKind::Ring:
+      case ShapeKind::Sector: return annular_inside(local, s);
+      case ShapeKind::Hull:
+      case ShapeKind::Union: return false;
+    }
+    return false;
+  }
+
+  // Ring / sector: all points in {n . v >= max(r1, 0) |n|} (outside the hole: |v| >= n.v / |n| >= r1),
+  // in the disk of radius r2, 0 <= z <= h and, for a sector, in a wedge [wa, wb] of angle < pi within
+  // its angular range, for one choice of n and wedge.
+  bool annular_inside(const std::vector<IV>& local, const SymShape& s) {
+    const Interval r1 = val_.scalar(s, 0), r2 = val_.scalar(s, 1), h = val_.scalar(s, 2);
+    const bool sector = s.kind == ShapeKind::Sector;
+    for (const IV& v : local) {
+      if (!z_between(v, h) || !within(sq2(v), r2)) return false;
+    }
+    const double r_in = std::max(0.0, r1.hi);
+    auto outside_hole = [&](double nx, double ny) {
+      const Interval norm = solver::sqrt(solver::sqr(P(nx)) + solver::sqr(P(ny)));
+      const double need = (P(r_in) * norm).hi;
+      for (const IV& v : local) {
+        const double dot = (P(nx) * v[0] + P(ny) * v[1]).lo;
+        // A sector also excludes the origin, whose angle shape_membership takes as 0.
+        if (dot < need || (sector && !(dot > 0))) return false;
+      }
+      return true;
+    };
+    double cx = 0, cy = 0;
+    for (const IV& v : local) cx += v[0].mid(), cy += v[1].mid();
+    std::vector<std::array<double, 2>> dirs{{cx, cy}};
+    if (!sector) {
+      if (r_in == 0) return true;
+      const int n = segments(o_);
+      for (int k = 0; k < n; ++k) dirs.push_back({std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n)});
+      return std::any_of(dirs.begin(), dirs.end(), [&](const auto& d) { return outside_hole(d[0], d[1]); });
+    }
+    const Interval a1 = val_.scalar(s, 3), a2 = val_.scalar(s, 4);
+    const Interval lo = solver::min(a1, a2), hi = solver::max(a1, a2);
+    if (!val_.ok()) return false;
+    if ((hi - lo).lo >= 2 * M_PI + 1e-9) {
+      // A full ring at every state; the origin is in it only when r1 <= 0.
+      dirs.clear();
+      dirs.push_back({cx, cy});
+      const int n = segments(o_);
+      for (int k = 0; k < n; ++k) dirs.push_back({std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n)});
+      return std::any_of(dirs.begin(), dirs.end(), [&](const auto& d) { return outside_hole(d[0], d[1]); });
+    }
+    const double margin = 1e-12 * (1 + std::fabs(lo.hi) + std::fabs(hi.lo));
+    const double wa = lo.hi + margin, wb = hi.lo - margin;
+    if (!(wb >= wa)) return false;
+    constexpr double kMaxWedge = M_PI - 0.01;
+    std::vector<std::array<double, 2>> wedges;
+    if (wb - wa <= kMaxWedge) {
+      wedges.push_back({wa, wb});
+    } else {
+      constexpr int kSteps = 8;
+      for (int k = 0; k <= kSteps; ++k) {
+        const double start = wa + (wb - wa - kMaxWedge) * k / kSteps;
+        wedges.push_back({start, std::min(wb, start + kMaxWedge)});
+      }
+    }
+    for (const auto& w : wedges) {
+      // cross(u_wa, v) >= 0 and cross(v, u_wb) >= 0: the wedge from wa to wb (< pi), u exact enclosures.
+      const Interval ca = solver::cos(P(w[0])), sa = solver::sin(P(w[0]));
+      const Interval cb = solver::cos(P(w[1])), sb = solver::sin(P(w[1]));
+      const bool in_wedge = std::all_of(local.begin(), local.end(), [&](const IV& v) {
+        return (ca * v[1] - sa * v[0]).lo >= 0 && (v[0] * sb - v[1] * cb).lo >= 0;
+      });
+      if (!in_wedge) continue;
+      const double mid = (w[0] + w[1]) / 2;
+      if (outside_hole(std::cos(mid), std::sin(mid)) || outside_hole(cx, cy)) return true;
+    }
+    return false;
+  }
+
+  Values val_;
+  const EnclosureOptions& o_;
+};
+
+void collect(const solver::Context& ctx, TermId t, std::vector<char>& seen, std::vector<int>& vars) {
+  std::vector<TermId> stack{t};
+  while (!stack.empty()) {
+    const TermId u = stack.back();
+    stack.pop_back();
+    if (u < 0 || static_cast<std::size_t>(u) >= ctx.term_count() || seen[static_cast<std::size_t>(u)]) continue;
+    seen[static_cast<std::size_t>(u)] = 1;
+    const solver::TermNode& node = ctx.term(u);
+    if (node.op == solver::Op::Var) vars.push_back(node.n);
+    if (node.op == solver::Op::Const || node.op == solver::Op::Var) continue;
+    stack.push_back(node.a);
+    stack.push_back(node.b);
+  }
+}
+
+void collect_shape(const solver::Context& ctx, const SymShape& s, std::vector<char>& seen, std::vector<int>& vars) {
+  if (s.kind != ShapeKind::Hull && s.kind != ShapeKind::Union) {
+    for (const TermId t : s.frame.r) collect(ctx, t, seen, vars);
+    for (const TermId t : s.frame.t) collect(ctx, t, seen, vars);
+  }
+  for (const TermId t : s.scalars) collect(ctx, t, seen, vars);
+  for (const SymPoint& p : s.points) {
+    for (const TermId t : p.c) collect(ctx, t, seen, vars);
+  }
+  for (const SymShape& part : s.parts) collect_shape(ctx, part, seen, vars);
+}
+
+}  // namespace
+
+std::optional<std::vector<ConvexPiece>> outer_enclosure(const solver::Context& ctx, const SymShape& shape,
+                                                        const solver::Box& box, const EnclosureOptions& options,
+                                                        std::string* error) {
+  Outer outer(ctx, box, options, error);
+  std::vector<ConvexPiece> pieces;
+  if (!outer.world(shape, pieces)) return std::nullopt;
+  return pieces;
+}
+
+bool certainly_inside(const solver::Context& ctx, const std::vector<Point3>& points, const SymShape& shape,
+                      const solver::Box& box, const EnclosureOptions& options) {
+  if (points.empty()) return true;
+  Inner inner(ctx, box, options);
+  return inner.inside(points, shape);
+}
+
+std::vector<int> shape_variables(const solver::Context& ctx, const SymShape& shape) {
+  std::vector<char> seen(ctx.term_count(), 0);
+  std::vector<int> vars;
+  collect_shape(ctx, shape, seen, vars);
+  std::sort(vars.begin(), vars.end());
+  vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+  return vars;
+}
+
+}  // namespace pgcd::geometry

@@ -1,2 +1,238 @@
-// Placeholder while issue 7 is in progress; replaced by the implementation.
+// Exact separation of convex point sets (issue 7): the only CGAL translation unit.
+//
+// separate() first tries cheap floating-point separating-axis tests with a rigorous rounding margin along
+// a few directions (centroid difference, axes, then Frank-Wolfe iterations towards the closest points of
+// the Minkowski difference). Any direction whose certified gap is positive proves disjointness. Only when
+// that fails does it compute the exact distance with CGAL::Polytope_distance_d over Gmpzf (the input
+// doubles are exact in it); at distance zero it searches a plane within the slack among the axes, the
+// centroid difference and the facet normals of both hulls (CGAL::convex_hull_3, exact predicates).
 #include "pgcd/geometry/separation.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <iterator>
+#include <limits>
+#include <vector>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Gmpzf.h>
+#include <CGAL/Polytope_distance_d.h>
+#include <CGAL/Polytope_distance_d_traits_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
+
+namespace pgcd::geometry {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CPoint = K::Point_3;
+using Traits = CGAL::Polytope_distance_d_traits_3<K, CGAL::Gmpzf, double>;
+using Distance = CGAL::Polytope_distance_d<Traits>;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Error of a rounded 3-term dot product: |fl(d) - d| <= gamma_3 * sum |n_i x_i| (gamma_3 ~ 3.3e-16), plus
+// the rounding of the bound itself and of d -/+ err: 1e-15 relative covers all of it. kAbs covers
+// underflow of the products (each at most 2^-1074 off).
+constexpr double kRel = 1e-15;
+constexpr double kAbs = 1e-300;
+
+double down(double v) { return std::nextafter(v, -kInf); }
+double up(double v) { return std::nextafter(v, kInf); }
+
+struct Support {
+  double min_lo = kInf;   // <= min over the set of n . x
+  double max_hi = -kInf;  // >= max over the set of n . x
+  std::size_t argmin = 0;
+  std::size_t argmax = 0;
+};
+
+Support support(const std::vector<Point3>& s, const Point3& n) {
+  Support r;
+  double best_min = kInf;
+  double best_max = -kInf;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Point3& x = s[i];
+    const double d = n[0] * x[0] + n[1] * x[1] + n[2] * x[2];
+    const double m = std::fabs(n[0] * x[0]) + std::fabs(n[1] * x[1]) + std::fabs(n[2] * x[2]);
+    const double err = m * kRel + kAbs;
+    r.min_lo = std::min(r.min_lo, d - err);
+    r.max_hi = std::max(r.max_hi, d + err);
+    if (d < best_min) best_min = d, r.argmin = i;
+    if (d > best_max) best_max = d, r.argmax = i;
+  }
+  return r;
+}
+
+// Upper and lower bounds of |n|.
+double norm_up(const Point3& n) { return up(up(std::sqrt(up(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) * (1 + 1e-15)))); }
+double norm_down(const Point3& n) {
+  return std::max(0.0, down(down(std::sqrt(down(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) * (1 - 1e-15)))));
+}
+
+// A certified positive gap along n (either orientation): a lower bound of the distance, else 0.
+double certified_gap(const Support& sa, const Support& sb, const Point3& n) {
+  double gap = std::max(sb.min_lo - sa.max_hi, sa.min_lo - sb.max_hi);
+  if (!(gap > 0)) return 0.0;
+  gap = down(gap);
+  const double nu = norm_up(n);
+  if (!(gap > 0) || !(nu > 0) || !std::isfinite(nu)) return 0.0;
+  return std::max(0.0, down(gap / nu));
+}
+
+// Whether the sets overlap by at most `slack` across a plane normal to n (either orientation).
+bool within_slack(const Support& sa, const Support& sb, const Point3& n, double slack) {
+  const double allowed = down(slack * norm_down(n));
+  if (!(allowed > 0)) return false;
+  const double over1 = up(sa.max_hi - sb.min_lo);
+  const double over2 = up(sb.max_hi - sa.min_lo);
+  return over1 <= allowed || over2 <= allowed;
+}
+
+Point3 centroid(const std::vector<Point3>& s) {
+  Point3 c{0, 0, 0};
+  for (const Point3& p : s) {
+    for (int i = 0; i < 3; ++i) c[i] += p[i];
+  }
+  for (int i = 0; i < 3; ++i) c[i] /= static_cast<double>(s.size());
+  return c;
+}
+
+bool finite(const std::vector<Point3>& s) {
+  return std::all_of(s.begin(), s.end(), [](const Point3& p) {
+    return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+  });
+}
+
+std::vector<CPoint> to_cgal(const std::vector<Point3>& s) {
+  std::vector<CPoint> r;
+  r.reserve(s.size());
+  for (const Point3& p : s) r.emplace_back(p[0], p[1], p[2]);
+  return r;
+}
+
+// Facet normals of hull(s) in doubles (any direction is fine: each is re-checked with margins).
+Point3 plane_normal(const CPoint& p, const CPoint& q, const CPoint& r) {
+  const double ux = q.x() - p.x(), uy = q.y() - p.y(), uz = q.z() - p.z();
+  const double vx = r.x() - p.x(), vy = r.y() - p.y(), vz = r.z() - p.z();
+  return {uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx};
+}
+
+void facet_normals(const std::vector<CPoint>& s, std::vector<Point3>& out) {
+  if (s.size() < 3) return;
+  // convex_hull_3's vertex/face output needs a full-dimensional set: a flat set (a footprint piece on a
+  // plane, e.g. a disk of zero height) contributes its plane's normal, a collinear one nothing.
+  std::size_t i1 = 1;
+  while (i1 < s.size() && s[i1] == s[0]) ++i1;
+  std::size_t i2 = i1 + 1;
+  while (i2 < s.size() && CGAL::collinear(s[0], s[i1], s[i2])) ++i2;
+  if (i1 >= s.size() || i2 >= s.size()) return;
+  std::size_t i3 = i2 + 1;
+  while (i3 < s.size() && CGAL::orientation(s[0], s[i1], s[i2], s[i3]) == CGAL::COPLANAR) ++i3;
+  if (i3 >= s.size()) {
+    const Point3 n = plane_normal(s[0], s[i1], s[i2]);
+    if (n[0] != 0 || n[1] != 0 || n[2] != 0) out.push_back(n);
+    return;
+  }
+  // CGAL 5.5 has no (range, points, faces) overload; (first, last, vertices, faces) would bind to the
+  // polygon-mesh one with a vector as the mesh. A Surface_mesh is the documented output.
+  CGAL::Surface_mesh<CPoint> mesh;
+  CGAL::convex_hull_3(s.begin(), s.end(), mesh);
+  for (const auto f : mesh.faces()) {
+    std::vector<CPoint> corner;
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) corner.push_back(mesh.point(v));
+    if (corner.size() < 3) continue;
+    const Point3 n = plane_normal(corner[0], corner[1], corner[2]);
+    if (n[0] != 0 || n[1] != 0 || n[2] != 0) out.push_back(n);
+  }
+}
+
+}  // namespace
+
+SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack) {
+  SeparationResult result;
+  if (a.empty() || b.empty()) {
+    result.verdict = Separation::Disjoint;
+    result.distance = kInf;
+    return result;
+  }
+  if (!finite(a) || !finite(b)) return result;  // nothing sound to say
+
+  // Cheap phase: certified separating axes.
+  const Point3 ca = centroid(a);
+  const Point3 cb = centroid(b);
+  std::vector<Point3> directions{{cb[0] - ca[0], cb[1] - ca[1], cb[2] - ca[2]}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (const Point3& n : directions) {
+    const double gap = certified_gap(support(a, n), support(b, n), n);
+    if (gap > 0) return {Separation::Disjoint, gap};
+  }
+  // Frank-Wolfe on the Minkowski difference a - b: v approaches its point closest to the origin, and
+  // -v is then the best separating direction.
+  Point3 v{ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
+  for (int it = 0; it < 24; ++it) {
+    const Point3 n{-v[0], -v[1], -v[2]};
+    if (n[0] == 0 && n[1] == 0 && n[2] == 0) break;
+    const Support sa = support(a, n);
+    const Support sb = support(b, n);
+    const double gap = certified_gap(sa, sb, n);
+    if (gap > 0) return {Separation::Disjoint, gap};
+    const Point3& pa = a[sa.argmax];  // minimises v . x over a
+    const Point3& pb = b[sb.argmin];  // maximises v . y over b
+    const Point3 s{pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
+    const Point3 d{v[0] - s[0], v[1] - s[1], v[2] - s[2]};
+    const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const double vd = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
+    const double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    if (!(dd > 0) || vd <= 1e-12 * vv) break;  // converged: the floating-point gap is no better
+    const double lambda = std::min(1.0, vd / dd);
+    for (int i = 0; i < 3; ++i) v[i] -= lambda * d[i];
+  }
+
+  // Exact phase.
+  const std::vector<CPoint> pa = to_cgal(a);
+  const std::vector<CPoint> pb = to_cgal(b);
+  const Distance distance(pa.begin(), pa.end(), pb.begin(), pb.end());
+  const CGAL::Gmpzf num = distance.squared_distance_numerator();
+  if (!CGAL::is_zero(num)) {
+    const CGAL::Gmpzf den = distance.squared_distance_denominator();
+    const std::pair<double, double> n = CGAL::to_interval(num);
+    const std::pair<double, double> m = CGAL::to_interval(den);
+    double sq = m.second > 0 ? down(n.first / m.second) : 0.0;
+    sq = std::max(0.0, sq);
+    result.verdict = Separation::Disjoint;
+    result.distance = std::max(0.0, down(down(std::sqrt(sq))));
+    return result;
+  }
+  if (slack > 0) {
+    directions.push_back({-v[0], -v[1], -v[2]});
+    facet_normals(pa, directions);
+    facet_normals(pb, directions);
+    for (const Point3& n : directions) {
+      if (within_slack(support(a, n), support(b, n), n, slack)) {
+        result.verdict = Separation::Touching;
+        return result;
+      }
+    }
+  }
+  result.verdict = Separation::Overlapping;
+  return result;
+}
+
+std::vector<Point3> extreme_points(const std::vector<Point3>& points) {
+  if (points.size() <= 4 || !finite(points)) return points;
+  const std::vector<CPoint> in = to_cgal(points);
+  std::vector<CPoint> out;
+  try {
+    CGAL::extreme_points_3(in, std::back_inserter(out));
+  } catch (...) {
+    return points;
+  }
+  if (out.empty()) return points;
+  std::vector<Point3> r;
+  r.reserve(out.size());
+  for (const CPoint& p : out) r.push_back({p.x(), p.y(), p.z()});  // Epick stores the input doubles
+  return r;
+}
+
+}  // namespace pgcd::geometry

@@ -7,6 +7,7 @@ add_executable(checker_tests
   hand_made_test.cpp
   cli_test.cpp
   por_test.cpp
+  scale_test.cpp
   # The random program sets of the differential oracle (its generator only, not its SPIN runner).
   ${PGCD_SOURCE_ROOT}/tests/differential/program_generator.cpp
 )

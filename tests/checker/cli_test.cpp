@@ -191,12 +191,14 @@ TEST(Cli, ParsePrintsTheCanonicalForm) {
   EXPECT_EQ(r.out.find("m_"), std::string::npos);
 }
 
-TEST(Cli, CollisionsIsNotImplemented) {
-  for (const std::string& args : std::vector<std::string>{"--collisions models/fetch/arm.pgcd", "some-model.pgcdm"}) {
+// --collisions needs a model; a program file or a missing command is an input or usage error, and no
+// verdict is printed for it.
+TEST(Cli, CollisionsRejectsWhatIsNotAModel) {
+  for (const std::string& args : std::vector<std::string>{"--collisions models/fetch/arm.pgcd", "some-model.pgcdm",
+                                                          "--collisions", "--eps 1e-6 --deadlock models/fetch/as-published.pgcdm"}) {
     const auto r = pgcd_mc(args);
-    EXPECT_EQ(r.status, 3) << args;
-    EXPECT_NE(r.err.find("--collisions is not implemented yet"), std::string::npos);
-    EXPECT_EQ(r.out.find("verdict"), std::string::npos);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out << r.err;
+    EXPECT_EQ(r.out.find("verdict"), std::string::npos) << args;
   }
 }
 

@@ -2,7 +2,7 @@
 // combination set, the same round and deadlock counts, and never more states stored with it. On the
 // paper programs, the hand-made programs, random program sets from the differential generator, and a
 // family of independent ping-pong pairs where the reduction must make the cost a sum, not a product.
-// And the parallel expansion (-j N): results identical to -j 1.
+// And the parallel search (-j N, concurrent visited set): results identical to -j 1.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -250,8 +250,10 @@ TEST(PartialOrder, IndependentPairsCostASum) {
   }
 }
 
-// -j N: chunks of the frontier are expanded in parallel, states still inserted in id order, so every
-// result is identical to -j 1 (not only the verdict and the combination set: states, trace, limits).
+// -j N: chunks of the frontier are expanded and their successors claimed in the concurrent store in
+// parallel, but new states get the ids of the sequential order (state_store.h: the smallest candidate
+// wins), so every result is identical to -j 1, not only the verdict and the combination set: states,
+// transitions, trace, discovery order, limits. The full comparison is kept because it is that strong.
 void expect_same_for_jobs(const SystemSpec& system, DataSemantics data, bool por, std::uint64_t max_states,
                           const std::string& what) {
   const CheckResult a = run(system, data, por, max_states, 1);

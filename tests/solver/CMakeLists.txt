@@ -8,7 +8,10 @@ add_executable(solver_tests
   interval_test.cpp
   enclosure_mpfr_test.cpp
   formula_test.cpp
+  corpus.cpp
   solver_test.cpp
+  sampling_test.cpp
+  contract_test.cpp
 )
 target_include_directories(solver_tests PRIVATE ${PGCD_MPFR_INCLUDE})
 target_link_libraries(solver_tests PRIVATE pgcd_solver ${PGCD_MPFR_LIBRARY} ${PGCD_GMP_LIBRARY}

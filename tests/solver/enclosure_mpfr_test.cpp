@@ -194,4 +194,28 @@ TEST(EnclosureMpfrTest, SqrtAtan2AndFieldOperations) {
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
+// atan2 on boxes that touch the cut x <= 0, y = 0 from above: y = [0, h] with 0 the real zero (also
+// -0.0), where the angle is pi on the cut and continuous.
+TEST(EnclosureMpfrTest, Atan2TouchingTheCutFromAbove) {
+  std::mt19937_64 rng(11);
+  Mpfr m;
+  long misses = 0;
+  const long n = 100000 / kDivisor;
+  for (long i = 0; i < n; ++i) {
+    const double h = log_uniform(rng, -12, 1);
+    const double xl = -log_uniform(rng, -6, 2);
+    const double xh = (rng() % 2) ? xl * std::uniform_real_distribution<double>(0, 1)(rng) : xl;
+    const Interval y((rng() % 2) ? 0.0 : -0.0, (rng() % 4) ? h : 0.0);
+    const Interval x(xl, xh);
+    const Interval e = s::atan2(y, x);
+    const double p = (rng() % 3) ? 0.0 : std::uniform_real_distribution<double>(0, y.hi)(rng);
+    const double q = std::uniform_real_distribution<double>(xl, xh)(rng);
+    if (!m.contains(Mpfr::F::Atan2, e, p, q) && misses++ < 5) {
+      ADD_FAILURE() << "atan2(" << p << ", " << q << ") not in " << e.str();
+    }
+    EXPECT_LT(e.hi - e.lo, 6.0);  // not the whole circle
+  }
+  EXPECT_EQ(misses, 0);
+}
+
 }  // namespace

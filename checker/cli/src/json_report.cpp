@@ -2,6 +2,9 @@
 //   verdict      "ok" | "deadlock" | "zeno" | "unknown"
 //   reason       string or null: why unknown (limit, hint), or why the search was incomplete
 //   complete     bool: false when a limit stopped the search
+//   exhaustive   bool: false with --hash-compact (an ok verdict and the combinations are probabilistic)
+//   omission_probability  number: with --hash-compact, a bound on the chance that a state was omitted;
+//                else 0
 //   states, transitions, rounds   numbers
 //   combinations list of combinations; each a list with one entry per process, in command-line order:
 //                {process, motion (null when parked), label (or null), file, line, col (line 0: never
@@ -69,6 +72,8 @@ std::string json_report(const CheckResult& r) {
   j["verdict"] = checker::to_string(r.verdict);
   j["reason"] = r.reason.empty() ? json(nullptr) : json(r.reason);
   j["complete"] = r.complete;
+  j["exhaustive"] = r.exhaustive;
+  j["omission_probability"] = r.omission_probability;
   j["states"] = r.stats.states;
   j["transitions"] = r.stats.transitions;
   j["rounds"] = r.stats.rounds;

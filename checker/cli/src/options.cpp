@@ -19,7 +19,8 @@ po::options_description visible_options() {
       ("deadlock", "check NAME=FILE... (or the programs of MODEL) for deadlocks and Zeno cycles; list the "
                    "motion-primitive combinations")
       ("emit-promela", "print the Promela model of NAME=FILE... (for SPIN)")
-      ("collisions", "check the geometric verification conditions (not implemented yet)")
+      ("collisions", "check MODEL: the communication first, then every verification condition (SEMANTICS §5): "
+                     "preconditions, annotations, footprints inside their motion footprints, no collisions")
       ("show", "print the component tree of MODEL with every frame and footprint in world coordinates");
   po::options_description opts("Options");
   opts.add_options()
@@ -30,7 +31,15 @@ po::options_description visible_options() {
       ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none)")
       ("quiet,q", "no progress line on stderr")
       ("no-por", "no partial-order reduction: explore every interleaving of zero-time steps")
-      ("jobs,j", po::value<std::string>()->value_name("N"), "threads expanding the frontier (default 1; the result is the same for every N)")
+      ("jobs,j", po::value<std::string>()->value_name("N"), "threads for the search (default 1: on the 2-vCPU test machine "
+                                                          "-j 2 measured slower; the result is the same for every N)")
+      ("hash-compact", "store a 64-bit hash per state instead of the state: less memory, but not exhaustive "
+                       "(the output gives the omission probability; exit 0 only says no violation was found)")
+      ("eps", po::value<double>()->value_name("E"), "with --collisions: tolerance of equalities in goals, and depth "
+                                                    "below which touching footprints do not collide (default 1e-9)")
+      ("svg", po::value<std::string>()->value_name("DIR"), "with --collisions: a picture (top and side view) per refuted VC in DIR")
+      ("svg-all", "with --svg: also a picture per combination")
+      ("emit-smt2", po::value<std::string>()->value_name("DIR"), "with --collisions: every VC as an SMT-LIB2 file in DIR")
       ("state", po::value<std::vector<std::string>>()->multitoken()->value_name("P.v=X"),
        "with --show: the value of state variable v of process P (default: the model's initial state)");
   po::options_description all;
@@ -44,6 +53,7 @@ std::string help_text() {
   std::ostringstream s;
   s << "usage: pgcd-mc --deadlock NAME=FILE [NAME=FILE...] [options]\n"
        "       pgcd-mc --deadlock MODEL [options]\n"
+       "       pgcd-mc --collisions MODEL [--json] [--eps E] [--svg DIR [--svg-all]] [--emit-smt2 DIR]\n"
        "       pgcd-mc --show MODEL [--state P.v=X ...]\n"
        "       pgcd-mc --parse FILE...\n"
        "       pgcd-mc --emit-promela NAME=FILE... [--abstract-data]\n"
@@ -52,7 +62,8 @@ std::string help_text() {
        "motion primitives. NAME is the process name that send(NAME, ...) refers to.\n"
        "\n"
     << visible_options()
-    << "\nExit codes: 0 ok, 1 deadlock or Zeno cycle, 2 usage or input error, 3 unknown.\n";
+    << "\nExit codes: 0 the property holds (--collisions: every VC proved), 1 a violation (a deadlock, a Zeno\n"
+       "cycle, a refuted VC), 2 usage or input error, 3 inconclusive (a limit was hit, a VC is unknown).\n";
   return s.str();
 }
 
@@ -107,6 +118,26 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     error = "--show takes exactly one MODEL";
     return std::nullopt;
   }
+  if (vm.count("eps")) o.eps = vm["eps"].as<double>();
+  if (!(o.eps >= 0 && o.eps <= 1e-2)) {
+    error = "--eps must be between 0 and 0.01";
+    return std::nullopt;
+  }
+  if (vm.count("svg")) o.svg_dir = vm["svg"].as<std::string>();
+  o.svg_all = vm.count("svg-all") > 0;
+  if (vm.count("emit-smt2")) o.smt2_dir = vm["emit-smt2"].as<std::string>();
+  if ((o.svg_dir || o.svg_all || o.smt2_dir || vm.count("eps")) && o.command != Command::Collisions) {
+    error = "--eps, --svg, --svg-all and --emit-smt2 are only meaningful with --collisions";
+    return std::nullopt;
+  }
+  if (o.svg_all && !o.svg_dir) {
+    error = "--svg-all needs --svg DIR";
+    return std::nullopt;
+  }
+  if (o.command == Command::Collisions && o.inputs.size() != 1) {
+    error = "--collisions takes exactly one MODEL";
+    return std::nullopt;
+  }
   o.abstract_data = vm.count("abstract-data") > 0;
   o.json = vm.count("json") > 0;
   o.quiet = vm.count("quiet") > 0;
@@ -128,6 +159,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     error = "--jobs must be between 1 and 256";
     return std::nullopt;
   }
+  o.hash_compact = vm.count("hash-compact") > 0;
   if (vm.count("time-limit")) o.time_limit_seconds = vm["time-limit"].as<double>();
   if (o.time_limit_seconds < 0) {
     error = "--time-limit must not be negative";

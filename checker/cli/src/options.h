@@ -18,10 +18,15 @@ struct Options {
   bool json = false;
   bool quiet = false;
   bool no_por = false;  // --no-por: explore every interleaving of zero-time steps
-  std::uint64_t jobs = 1;  // -j N: threads expanding the frontier
+  std::uint64_t jobs = 1;  // -j N: threads for the search
+  bool hash_compact = false;  // --hash-compact: 64-bit hashes instead of states (not exhaustive)
   std::uint64_t max_states = 10'000'000;
   std::uint64_t max_memory_mib = 8192;
   double time_limit_seconds = 0.0;
+  double eps = 1e-9;                    // --collisions: equality tolerance (SEMANTICS §5)
+  std::optional<std::string> svg_dir;   // --svg DIR
+  bool svg_all = false;                 // --svg-all
+  std::optional<std::string> smt2_dir;  // --emit-smt2 DIR
 };
 
 // Parses `args` (without the program name). On a usage error returns nullopt and sets `error` to a

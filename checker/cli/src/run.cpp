@@ -6,6 +6,7 @@
 
 #include <iostream>
 
+#include "collisions_report.h"
 #include "inputs.h"
 #include "json_report.h"
 #include "options.h"
@@ -13,6 +14,7 @@
 #include "pgcd/checker/promela.h"
 #include "pgcd/frontend/parser.h"
 #include "pgcd/frontend/printer.h"
+#include "pgcd/geometry/collisions.h"
 #include "pgcd/geometry/model_state.h"
 #include "pgcd/geometry/show.h"
 #include "text_report.h"
@@ -45,6 +47,19 @@ int run_parse(const Options& o, std::ostream& out, std::ostream& err) {
   return status;
 }
 
+checker::CheckOptions communication_options(const Options& o, bool err_is_terminal) {
+  checker::CheckOptions co;
+  co.data = o.abstract_data ? checker::DataSemantics::Abstract : checker::DataSemantics::Tracked;
+  co.max_states = o.max_states;
+  co.max_memory_mib = o.max_memory_mib;
+  co.time_limit_seconds = o.time_limit_seconds;
+  co.progress = err_is_terminal && !o.quiet;
+  co.partial_order_reduction = !o.no_por;
+  co.jobs = static_cast<unsigned>(o.jobs);
+  co.hash_compact = o.hash_compact;
+  return co;
+}
+
 // A single argument that is not NAME=FILE is a model file (docs/model-language.md).
 bool is_model_form(const Options& o) { return o.inputs.size() == 1 && !split_binding(o.inputs[0]); }
 
@@ -62,15 +77,8 @@ int run_deadlock(const Options& o, std::ostream& out, std::ostream& err, bool er
     if (o.json) out << json_input_error("syntax errors", diags) << "\n";
     return kExitInputError;
   }
-  checker::CheckOptions co;
-  co.data = o.abstract_data ? checker::DataSemantics::Abstract : checker::DataSemantics::Tracked;
-  co.max_states = o.max_states;
-  co.max_memory_mib = o.max_memory_mib;
-  co.time_limit_seconds = o.time_limit_seconds;
-  co.progress = err_is_terminal && !o.quiet;
-  co.partial_order_reduction = !o.no_por;
-  co.jobs = static_cast<unsigned>(o.jobs);
-  const checker::CheckResult r = checker::check_communication(loaded.system, co, diags);
+  const checker::CheckResult r =
+      checker::check_communication(loaded.system, communication_options(o, err_is_terminal), diags);
   diags.print(err);
   if (diags.has_errors()) {
     if (o.json) out << json_input_error("input errors", diags) << "\n";
@@ -85,6 +93,57 @@ int run_deadlock(const Options& o, std::ostream& out, std::ostream& err, bool er
     case checker::Verdict::Unknown: break;
   }
   return kExitUnknown;
+}
+
+// The communication check first (a deadlock or an incomplete search stops it), then every VC.
+int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool err_is_terminal) {
+  LoadedModel model;
+  frontend::Diagnostics diags;
+  std::string error;
+  const LoadStatus st = load_model_system(o.inputs[0], model, diags, error);
+  if (st == LoadStatus::UsageError) return usage_error(err, error);
+  if (st == LoadStatus::ParseError) {
+    diags.print(err);
+    if (o.json) out << json_input_error("syntax errors", diags) << "\n";
+    return kExitInputError;
+  }
+  const checker::CheckResult r =
+      checker::check_communication(model.system, communication_options(o, err_is_terminal), diags);
+  diags.print(err);
+  if (diags.has_errors()) {
+    if (o.json) out << json_input_error("input errors", diags) << "\n";
+    return kExitInputError;
+  }
+  if (r.verdict != checker::Verdict::Ok || !r.complete) {
+    // No VC is meaningful without the complete set of combinations.
+    if (o.json) out << json_report(r) << "\n";
+    else print_text_report(r, out);
+    err << "pgcd-mc: the VCs were not checked: the communication check "
+        << (r.verdict == checker::Verdict::Ok ? "was not exhaustive" : std::string("found: ") + checker::to_string(r.verdict))
+        << "\n";
+    return r.verdict == checker::Verdict::Deadlock || r.verdict == checker::Verdict::Zeno ? kExitViolation : kExitUnknown;
+  }
+  geometry::DischargeOptions dopt;
+  dopt.eps = o.eps;
+  dopt.jobs = static_cast<unsigned>(o.jobs);
+  geometry::CollisionReport report = geometry::check_collisions(*model.info, r, dopt);
+  if (o.smt2_dir && !geometry::write_smt2(report, *o.smt2_dir, o.eps, &error)) {
+    err << "pgcd-mc: --emit-smt2: " << error << "\n";
+    return kExitInputError;
+  }
+  if (o.svg_dir) {
+    const int n = geometry::write_svgs(report, *o.svg_dir, o.svg_all, &error);
+    if (n < 0) {
+      err << "pgcd-mc: --svg: " << error << "\n";
+      return kExitInputError;
+    }
+    if (!o.quiet) err << "pgcd-mc: wrote " << n << " picture" << (n == 1 ? "" : "s") << " to " << *o.svg_dir << "\n";
+  }
+  if (o.json) out << collisions_json(r, report, o.eps) << "\n";
+  else print_collisions_text(r, report, o.eps, out);
+  if (report.summary.refuted > 0) return kExitViolation;
+  if (report.summary.unknown > 0) return kExitUnknown;
+  return kExitOk;
 }
 
 int run_emit_promela(const Options& o, std::ostream& out, std::ostream& err) {
@@ -139,16 +198,11 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     case Command::Deadlock: return run_deadlock(o, out, err, err_is_terminal);
     case Command::EmitPromela: return run_emit_promela(o, out, err);
     case Command::Show: return run_show(o, out, err);
-    case Command::Collisions:
+    case Command::Collisions: return run_collisions(o, out, err, err_is_terminal);
     case Command::None:
-      // The model-file form (a single argument without a command) is the geometric check too. Neither
-      // exists yet, and no verdict may be claimed for it.
-      if (o.command == Command::None) {
-        for (const auto& a : o.inputs)
-          if (split_binding(a)) return usage_error(err, "no command given (did you mean --deadlock?)");
-      }
-      err << "pgcd-mc: --collisions is not implemented yet\n";
-      return kExitUnknown;
+      for (const auto& a : o.inputs)
+        if (split_binding(a)) return usage_error(err, "no command given (did you mean --deadlock?)");
+      return usage_error(err, "no command given (did you mean --collisions or --deadlock?)");
   }
   return kExitInputError;
 }

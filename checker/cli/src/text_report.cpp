@@ -24,6 +24,12 @@ std::string pad(std::string s, std::size_t w) {
 }
 
 std::string verdict_line(const CheckResult& r) {
+  if (!r.exhaustive && r.verdict == Verdict::Ok) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", r.omission_probability);
+    return std::string("verdict: no deadlock, no Zeno cycle found (probabilistic: not exhaustive, hash compaction; "
+                       "omission probability <= ") + buf + ")";
+  }
   switch (r.verdict) {
     case Verdict::Ok: return "verdict: no deadlock, no Zeno cycle (ok)";
     case Verdict::Deadlock:
@@ -63,7 +69,8 @@ void print_text_report(const CheckResult& r, std::ostream& out) {
   out << "states: " << r.stats.states << "\n";
   out << "transitions: " << r.stats.transitions << "\n";
   out << "rounds: " << r.stats.rounds << "\n";
-  out << "combinations: " << r.combinations.size() << (r.complete ? "" : " (incomplete)") << "\n";
+  out << "combinations: " << r.combinations.size()
+      << (!r.complete ? " (incomplete)" : !r.exhaustive ? " (probabilistic: hash compaction)" : "") << "\n";
   // Listed in the order the search met them, which follows the programs' progress.
   for (std::size_t i = 0; i < r.combinations.size(); ++i) {
     out << "  " << (i + 1) << ". ";

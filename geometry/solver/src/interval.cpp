@@ -321,14 +321,17 @@ Interval pi_interval() {
 Interval atan2(const Interval& y, const Interval& x) {
   if (y.is_empty() || x.is_empty()) return Interval::empty();
   const double pi_hi = pi_interval().hi;
-  if (y.lo <= 0 && y.hi >= 0 && x.lo <= 0) return {-pi_hi, pi_hi};
-  // The box misses the origin and the cut: the angle is continuous and monotone along every segment of
-  // the box, so its extremes are at corners.
+  // A box in the closed upper half-plane without the origin touches the cut only from above, where the
+  // angle tends to its value pi on the cut (atan2(0, x < 0) = pi for the real 0): it stays continuous.
+  const bool upper = y.lo >= 0 && !(y.lo <= 0 && x.lo <= 0 && x.hi >= 0);
+  if (y.lo <= 0 && y.hi >= 0 && x.lo <= 0 && !upper) return {-pi_hi, pi_hi};
+  // The box misses the origin and the cut (or meets the cut from above): the angle is continuous and
+  // monotone along every segment of the box, so its extremes are at corners.
   double lo = kInf;
   double hi = -kInf;
   for (double yy : {y.lo, y.hi}) {
     for (double xx : {x.lo, x.hi}) {
-      const double v = std::atan2(yy, xx);
+      const double v = std::atan2(upper && yy == 0 ? +0.0 : yy, xx);  // -0.0 is the real 0: pi
       lo = std::min(lo, widen_down(v, kTrigUlps));
       hi = std::max(hi, widen_up(v, kTrigUlps));
     }

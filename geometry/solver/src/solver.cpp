@@ -5,7 +5,11 @@
 #include <cfenv>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <stdexcept>
+
+#include "ceres_search.h"
+#include "trig_inverse.h"
 
 namespace pgcd::solver {
 namespace {
@@ -89,30 +93,6 @@ Truth eval_formula(const Context& ctx, FormulaId f, const std::vector<Interval>&
     }
   }
   return Truth::Unknown;
-}
-
-// Backward projection by shaving, for operators without a rigorous inverse here (sin, cos, tan, atan2):
-// a slice at either end of x whose forward enclosure misses z holds no point mapping into z, so it is
-// cut off. Sound for any enclosure f; as tight as f and the slice schedule.
-template <class F>
-Interval shave(Interval x, const Interval& z, F f) {
-  for (int side = 0; side < 2; ++side) {
-    double frac = 0.5;
-    for (int it = 0; it < 16 && !x.is_empty(); ++it) {
-      const double w = x.hi - x.lo;
-      if (!(w > 0) || !std::isfinite(w)) return x;
-      const double c = side == 0 ? x.lo + w * frac : x.hi - w * frac;
-      if (!(x.lo < c && c < x.hi)) break;
-      const Interval slice = side == 0 ? Interval(x.lo, c) : Interval(c, x.hi);
-      if (intersect(f(slice), z).is_empty()) {
-        (side == 0 ? x.lo : x.hi) = c;  // [lo, c] (or [c, hi]) holds no solution, c included
-      } else {
-        frac /= 4;
-        if (frac < 1.0 / 256) break;
-      }
-    }
-  }
-  return x;
 }
 
 class Contractor {
@@ -278,12 +258,15 @@ class Contractor {
         if (v_[idx(n.b)].hi < z.lo && !narrow(n.a, z)) return false;
         if (v_[idx(n.a)].hi < z.lo && !narrow(n.b, z)) return false;
         return true;
-      case Op::Sin: return narrow(n.a, shave(a, z, [](const Interval& x) { return sin(x); }));
-      case Op::Cos: return narrow(n.a, shave(a, z, [](const Interval& x) { return cos(x); }));
-      case Op::Tan: return narrow(n.a, shave(a, z, [](const Interval& x) { return tan(x); }));
-      case Op::Atan2:
-        if (!narrow(n.a, shave(a, z, [&b](const Interval& y) { return atan2(y, b); }))) return false;
-        return narrow(n.b, shave(b, z, [this, &n](const Interval& x) { return atan2(v_[idx(n.a)], x); }));
+      case Op::Sin: return narrow(n.a, detail::sin_preimage(z, a));
+      case Op::Cos: return narrow(n.a, detail::cos_preimage(z, a));
+      case Op::Tan: return narrow(n.a, detail::tan_preimage(z, a));
+      case Op::Atan2: {
+        Interval y = a;
+        Interval x = b;
+        if (!detail::atan2_preimage(z, y, x)) return false;
+        return narrow(n.a, y) && narrow(n.b, x);
+      }
     }
     return true;
   }
@@ -297,6 +280,96 @@ class Contractor {
 double scale(const Interval& x) {
   const double m = std::max(std::fabs(x.lo), std::fabs(x.hi));
   return 1.0 + (std::isfinite(m) ? m : 0.0);
+}
+
+void check_rounding_mode() {
+  if (std::fegetround() != FE_TONEAREST) {
+    throw std::runtime_error("pgcd::solver needs the round-to-nearest rounding mode");
+  }
+}
+
+// Rounds of HC4-revise until no variable shrinks below fixpoint_ratio of its width; false = refuted.
+bool fixpoint(Contractor& contractor, FormulaId f, Box& box, const Options& options) {
+  for (int round = 0; round < options.max_fixpoint_rounds; ++round) {
+    const Box before = box;
+    if (!contractor.contract(f, box)) return false;
+    bool progress = false;
+    for (std::size_t i = 0; i < box.size(); ++i) {
+      if (box[i].width() < options.fixpoint_ratio * before[i].width()) progress = true;
+    }
+    if (!progress) break;
+  }
+  return true;
+}
+
+// The variable to bisect: widest relative to its magnitude; returns false when none can be split.
+bool split_variable(const Box& box, double min_width, std::size_t& best, double& m) {
+  best = 0;
+  double best_w = -1;
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    const double w = box[i].width() / scale(box[i]);
+    if (w > best_w) {
+      best_w = w;
+      best = i;
+    }
+  }
+  if (box.empty() || best_w <= min_width) return false;
+  m = box[best].mid();
+  return box[best].lo < m && m < box[best].hi;
+}
+
+// Bound narrowing with a point p of the box (the local search's, or the midpoint). For a top-level conjunct t <= 0 (or < 0),
+// t(p) enclosed on the degenerate box gives a certified upper bound U of min_box t, and the enclosure of
+// t on the box a certified lower bound L (t = 0 alike with |t|). Among the conjuncts that p violates
+// (U > 0) the one with the widest gap U - L is where the intervals overestimate most: returns the
+// variables (flags by index) its term depends on, or all zeros.
+std::vector<char> widest_gap_variables(const Context& ctx, FormulaId f, const Box& box,
+                                       const std::vector<double>& p) {
+  std::vector<FormulaId> atoms;
+  std::vector<FormulaId> todo{f};
+  while (!todo.empty()) {
+    const FormulaId g = todo.back();
+    todo.pop_back();
+    const FormulaNode& n = ctx.formula(g);
+    if (n.kind == FKind::And) todo.insert(todo.end(), n.children.begin(), n.children.end());
+    if (n.kind == FKind::Atom && n.rel != Rel::Ne) atoms.push_back(g);
+  }
+  std::vector<char> vars(box.size(), 0);
+  if (atoms.empty()) return vars;
+  Box point;
+  for (double x : p) point.push_back(Interval::point(x));
+  std::vector<Interval> on_box;
+  std::vector<Interval> at_point;
+  ctx.evaluate(box, on_box);
+  ctx.evaluate(point, at_point);
+  TermId worst = -1;
+  double worst_gap = 0;
+  for (FormulaId g : atoms) {
+    const FormulaNode& n = ctx.formula(g);
+    Interval lo = on_box[idx(n.term)];
+    Interval up = at_point[idx(n.term)];
+    if (n.rel == Rel::Eq) {
+      lo = abs(lo);
+      up = abs(up);
+    }
+    if (lo.is_empty() || up.is_empty() || !(up.hi > 0)) continue;  // undefined, or satisfied at p
+    const double gap = up.hi - lo.lo;
+    if (std::isfinite(gap) && gap > worst_gap) {
+      worst_gap = gap;
+      worst = n.term;
+    }
+  }
+  if (worst < 0) return vars;
+  std::vector<char> in(ctx.term_count(), 0);
+  in[idx(worst)] = 1;
+  for (std::size_t i = idx(worst) + 1; i-- > 0;) {
+    if (!in[i]) continue;
+    const TermNode& n = ctx.term(static_cast<TermId>(i));
+    if (n.op == Op::Var) vars[static_cast<std::size_t>(n.n)] = 1;
+    if (n.a >= 0) in[idx(n.a)] = 1;
+    if (n.b >= 0) in[idx(n.b)] = 1;
+  }
+  return vars;
 }
 
 }  // namespace
@@ -325,15 +398,61 @@ bool check_witness(const Context& ctx, FormulaId f, const std::vector<double>& p
   return ok;
 }
 
-Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& options) {
-  if (std::fegetround() != FE_TONEAREST) {
-    throw std::runtime_error("pgcd::solver::solve needs the round-to-nearest rounding mode");
+bool contract(const Context& ctx, FormulaId f, Box& box, const Options& options) {
+  check_rounding_mode();
+  if (box.size() != ctx.variables().size()) throw std::invalid_argument("box size mismatch");
+  for (const Interval& d : box) {
+    if (d.is_empty()) return false;
   }
+  Contractor contractor(ctx, f);
+  if (!fixpoint(contractor, f, box, options)) return false;
+  return evaluate(ctx, f, box, 0.0) != Truth::False;
+}
+
+std::vector<Box> pave(const Context& ctx, FormulaId f, const Box& box, std::size_t max_boxes,
+                      double min_width, const Options& options) {
+  check_rounding_mode();
+  if (box.size() != ctx.variables().size()) throw std::invalid_argument("box size mismatch");
+  std::vector<Box> done;
+  for (const Interval& d : box) {
+    if (d.is_empty()) return done;
+  }
+  Contractor contractor(ctx, f);
+  std::deque<Box> queue{box};  // breadth-first: the cover refines evenly
+  while (!queue.empty()) {
+    if (done.size() + queue.size() >= std::max<std::size_t>(max_boxes, 1)) break;
+    Box b = std::move(queue.front());
+    queue.pop_front();
+    if (!fixpoint(contractor, f, b, options)) continue;
+    const Truth t = evaluate(ctx, f, b, 0.0);
+    if (t == Truth::False) continue;
+    std::size_t var = 0;
+    double m = 0;
+    if (t == Truth::True || !split_variable(b, min_width, var, m)) {
+      done.push_back(std::move(b));
+      continue;
+    }
+    Box left = b;
+    left[var].hi = m;
+    b[var].lo = m;
+    queue.push_back(std::move(left));
+    queue.push_back(std::move(b));
+  }
+  for (Box& b : queue) done.push_back(std::move(b));  // not yet contracted: still a cover
+  return done;
+}
+
+Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& options) {
+  check_rounding_mode();
   if (domain.size() != ctx.variables().size()) throw std::invalid_argument("domain size mismatch");
   const auto start = std::chrono::steady_clock::now();
   Result result;
   Contractor contractor(ctx, f);
-  std::vector<Box> stack{domain};
+  struct Item {
+    Box box;
+    int depth;
+  };
+  std::vector<Item> stack{{domain, 0}};
   std::vector<Box> undecided;
   auto finish = [&](Verdict v) {
     result.verdict = v;
@@ -345,30 +464,18 @@ Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& 
   for (const Interval& d : domain) {
     if (d.is_empty()) return finish(Verdict::Unsat);
   }
+  detail::LocalSearchOptions search;
+  search.max_iterations = options.ceres_max_iterations;
+  const int stride = std::max(options.ceres_depth_stride, 1);
 
   while (!stack.empty()) {
     if (result.stats.boxes >= options.max_boxes) break;
-    Box box = std::move(stack.back());
+    Item item = std::move(stack.back());
     stack.pop_back();
+    Box& box = item.box;
     ++result.stats.boxes;
 
-    bool alive = true;
-    for (int round = 0; round < options.max_fixpoint_rounds && alive; ++round) {
-      const Box before = box;
-      alive = contractor.contract(f, box);
-      if (!alive) break;
-      bool progress = false;
-      for (std::size_t i = 0; i < box.size(); ++i) {
-        const double wb = before[i].width();
-        if (box[i].width() < options.fixpoint_ratio * wb) progress = true;
-      }
-      if (!progress) break;
-    }
-    if (!alive) {
-      ++result.stats.pruned;
-      continue;
-    }
-    if (evaluate(ctx, f, box, 0.0) == Truth::False) {
+    if (!fixpoint(contractor, f, box, options) || evaluate(ctx, f, box, 0.0) == Truth::False) {
       ++result.stats.pruned;
       continue;
     }
@@ -380,30 +487,54 @@ Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& 
       result.witness = {mid, exact};
       return finish(Verdict::Sat);
     }
-    // Bisect the widest variable (relative to its magnitude).
-    std::size_t best = 0;
-    double best_w = -1;
-    for (std::size_t i = 0; i < box.size(); ++i) {
-      const double w = box[i].width() / scale(box[i]);
-      if (w > best_w) {
-        best_w = w;
-        best = i;
+    // Candidate witness from a local search on the surviving box (e.g. points on an equality's manifold
+    // that midpoints never hit); the same re-check decides.
+    std::vector<double> stuck;  // where a local search ended without a witness
+    if (options.local_search && result.stats.ceres_runs < options.max_ceres_runs &&
+        item.depth % stride == 0) {
+      ++result.stats.ceres_runs;
+      if (const auto found = detail::local_search(ctx, f, box, search)) {
+        if (check_witness(ctx, f, found->point, options.eps, &exact)) {
+          ++result.stats.ceres_witnesses;
+          result.witness = {found->point, exact};
+          return finish(Verdict::Sat);
+        }
+        stuck = found->point;
       }
     }
-    const double m = box.empty() ? 0.0 : box[best].mid();
-    if (box.empty() || best_w <= options.min_width || !(box[best].lo < m && m < box[best].hi)) {
+    std::size_t best = 0;
+    double m = 0;
+    if (!split_variable(box, options.min_width, best, m)) {
       undecided.push_back(std::move(box));
       continue;
     }
+    if (options.gap_guided_split) {
+      // The local search's point gives the tighter upper bound; elsewhere the (re-checked) midpoint.
+      const std::vector<char> vars = widest_gap_variables(ctx, f, box, stuck.empty() ? mid : stuck);
+      std::size_t guided = best;
+      double guided_w = -1;
+      for (std::size_t i = 0; i < vars.size(); ++i) {
+        const double w = box[i].width() / scale(box[i]);
+        if (vars[i] && w > options.min_width && w > guided_w) {
+          guided = i;
+          guided_w = w;
+        }
+      }
+      const double gm = box[guided].mid();
+      if (guided != best && box[guided].lo < gm && gm < box[guided].hi) {
+        best = guided;
+        m = gm;
+        ++result.stats.guided_splits;
+      }
+    }
     ++result.stats.bisections;
     Box left = box;
-    Box right = std::move(box);
     left[best].hi = m;
-    right[best].lo = m;
-    stack.push_back(std::move(right));
-    stack.push_back(std::move(left));
+    box[best].lo = m;
+    stack.push_back({std::move(box), item.depth + 1});
+    stack.push_back({std::move(left), item.depth + 1});
   }
-  for (Box& b : stack) undecided.push_back(std::move(b));
+  for (Item& it : stack) undecided.push_back(std::move(it.box));
   if (undecided.empty()) return finish(Verdict::Unsat);
   result.undecided = undecided.size();
   for (std::size_t i = 0; i < undecided.size() && i < options.max_reported_boxes; ++i) {

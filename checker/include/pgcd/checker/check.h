@@ -24,9 +24,14 @@ struct CheckOptions {
   // Partial-order reduction over zero-time steps (explorer's por.h): the same verdict, deadlocks and
   // combination set with fewer states; traces stay valid but need not be the shortest.
   bool partial_order_reduction = true;
-  // Threads expanding the frontier (oneTBB); states are still inserted in the sequential order, so
-  // every result (states, verdict, trace, combinations) is identical for every value.
+  // Threads expanding the frontier and inserting into the concurrent visited set (oneTBB); new states
+  // still get the ids of the sequential order, so every result (states, verdict, trace, combinations)
+  // is identical for every value. The CLI's default is the number of hardware threads.
   unsigned jobs = 1;
+  // Hash compaction: store a 64-bit hash per state instead of its bytes. Not exhaustive: two states
+  // with equal hashes are taken for one; the result says so (CheckResult::exhaustive) and bounds the
+  // probability (CheckResult::omission_probability). Deadlock and Zeno traces stay concrete.
+  bool hash_compact = false;
 };
 
 // Runs the check. Input errors that only show when the processes are put together (a send to an

@@ -71,8 +71,9 @@ struct CheckStats {
   std::uint64_t rounds = 0;          // round transitions explored
   double seconds = 0.0;
   std::uint64_t peak_memory_bytes = 0;
-  double bytes_per_state = 0.0;      // per stored state: the visited set (bytes, offsets, hash table)
-                                     // and the parent link, at their allocated capacities
+  double bytes_per_state = 0.0;      // per stored state: the visited set (bytes or hashes, their
+                                     // index, hash table) and the parent links, at their allocated
+                                     // capacities
   double states_per_second = 0.0;    // states stored / seconds
 };
 
@@ -91,6 +92,12 @@ struct CheckResult {
   bool complete = true;                    // false: a limit stopped the search before it was
                                            // exhaustive (the combination set may lack entries); a
                                            // deadlock or Zeno verdict found before it still holds
+  bool exhaustive = true;                  // false with hash compaction (--hash-compact): states with
+                                           // equal 64-bit hashes were merged, so an Ok verdict and the
+                                           // combination set are probabilistic
+  double omission_probability = 0.0;       // with hash compaction: an upper bound on the probability
+                                           // that any reachable state was omitted (n^2 / 2^65 for n
+                                           // states, assuming a uniform hash)
 };
 
 }  // namespace pgcd::checker

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ namespace pgcd::geometry {
 struct EnclosureOptions {
   int circle_segments = 24;   // sides of the polygon replacing a circle (a full turn)
   int sphere_bands = 6;       // latitude bands of a sphere (a half sphere: half as many)
+  // A piece with more points is reduced to its hull's vertices (extreme_points, exact: same hull). Costs
+  // ~0.5-6 ms per piece, saves ~3x on every later separate(); SIZE_MAX disables it.
+  std::size_t reduce_above = 128;
 };
 
 // Outer enclosure of `shape` over `box` (indexed like ctx.variables()). nullopt and `error` when a term

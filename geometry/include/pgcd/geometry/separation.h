@@ -26,4 +26,9 @@ struct SeparationResult {
 // the centroid difference, with rounding accounted for. Empty sets are Disjoint from everything.
 SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack);
 
+// The vertices of hull(points), decided with exact predicates: the hull is unchanged, so an enclosure
+// may shrink its point sets with it before they are separated many times. Degenerate input is returned
+// as given.
+std::vector<Point3> extreme_points(const std::vector<Point3>& points);
+
 }  // namespace pgcd::geometry

@@ -8,7 +8,9 @@
 #include <array>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -78,6 +80,11 @@ class SymbolicModel {
   // nullopt for a hull (see evaluate).
   std::optional<solver::FormulaId> inside(const SymPoint& p, const SymShape& s);
 
+  // From now on `process`'s root frame is the world frame (call it before anything is evaluated): the
+  // footprint-abstraction VC compares a process's footprints in its own frame, where its ancestors'
+  // state plays no part. Another SymbolicModel on the same context shares its variables.
+  void detach(const std::string& process) { detached_.insert(process); }
+
   solver::Context& context() { return ctx_; }
   const frontend::ModelInfo& info() const { return info_; }
 
@@ -86,8 +93,12 @@ class SymbolicModel {
   const frontend::ModelInfo& info_;
   solver::Context& ctx_;
   std::map<std::string, solver::TermId> variables_;
-  std::map<std::string, SymFrame> frame_cache_;
+  std::map<std::string, SymFrame> frame_cache_;  // "P.frame", "P.frame@start", "world.m"
+  // "P.name" -> (value, whether it reads state variables): parameters fold to constants.
+  std::map<std::string, std::pair<solver::TermId, bool>> param_cache_;
+  long reads_ = 0;  // state variable reads so far (tells constant parameters from state-dependent ones)
   int depth_ = 0;
+  std::set<std::string> detached_;
   friend struct Impl;
 };
 

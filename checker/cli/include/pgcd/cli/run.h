@@ -1,5 +1,6 @@
 // The pgcd-mc command line. Every failure reaches the user as a message and an exit code:
-//   0 ok, 1 deadlock or Zeno cycle, 2 usage or input error, 3 unknown (a limit, or not implemented).
+//   0 the property holds, 1 a violation (deadlock, Zeno cycle, refuted VC), 2 usage or input error,
+//   3 inconclusive (a limit was hit, or a VC is unknown).
 #pragma once
 
 #include <ostream>

@@ -66,7 +66,8 @@ Interval max(const Interval& a, const Interval& b);
 Interval sin(const Interval& a);
 Interval cos(const Interval& a);
 Interval tan(const Interval& a);  // entire when a pole pi/2 + k pi may lie in a
-// atan2(y, x) in (-pi, pi]; the whole [-pi, pi] when the box may touch the origin or the cut x <= 0, y = 0.
+// atan2(y, x) in (-pi, pi] (atan2(0, x < 0) = pi, also for -0.0); the whole [-pi, pi] when the box may
+// touch the origin, or the cut x <= 0, y = 0 other than from above (y >= 0).
 Interval atan2(const Interval& y, const Interval& x);
 
 // Inverse images used by the contractor: every x in `x` with x^n in z (n >= 1).

@@ -1,0 +1,113 @@
+#include "collisions_report.h"
+
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "pgcd/frontend/printer.h"
+
+namespace pgcd::cli {
+
+using geometry::VcResult;
+using geometry::VcVerdict;
+
+namespace {
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3fs", s);
+  return buf;
+}
+
+std::string num(double v) { return frontend::format_number(v); }
+
+std::string witness_text(const geometry::VcWitness& w) {
+  std::string out;
+  for (const auto& [name, value] : w.state) {
+    if (!out.empty()) out += ", ";
+    out += name + " = " + num(value);
+  }
+  if (out.empty()) out = "(no state variable involved)";
+  if (w.point) out += "; point (" + num((*w.point)[0]) + ", " + num((*w.point)[1]) + ", " + num((*w.point)[2]) + ")";
+  return out;
+}
+
+const char* overall(const geometry::CollisionSummary& s) {
+  if (s.refuted > 0) return "refuted";
+  if (s.unknown > 0) return "unknown";
+  return "proved";
+}
+
+}  // namespace
+
+void print_collisions_text(const checker::CheckResult& communication, const geometry::CollisionReport& report,
+                           double eps, std::ostream& out) {
+  out << "communication: ok (" << communication.stats.states << " states, " << communication.combinations.size()
+      << " motion-primitive combinations)\n";
+  for (const std::string& e : report.set.errors) out << "warning: no symbolic form: " << e << "\n";
+  const auto& vcs = report.set.vcs;
+  for (std::size_t i = 0; i < vcs.size(); ++i) {
+    const VcResult& r = report.results[i];
+    const char* tag = r.verdict == VcVerdict::Proved ? "proved " : r.verdict == VcVerdict::Refuted ? "REFUTED" : "unknown";
+    out << tag << "  " << seconds(r.seconds) << "  " << vcs[i].id << "  " << vcs[i].title << "\n";
+    if (r.verdict == VcVerdict::Proved) continue;
+    out << "         " << r.how << "\n";
+    if (r.witness && (r.verdict == VcVerdict::Refuted)) out << "         witness: " << witness_text(*r.witness) << "\n";
+    if (!vcs[i].note.empty()) out << "         " << vcs[i].note << "\n";
+  }
+  const geometry::CollisionSummary& s = report.summary;
+  out << "summary: " << s.vcs << " VCs, " << s.proved << " proved, " << s.refuted << " refuted, " << s.unknown
+      << " unknown, " << seconds(s.seconds) << ", eps = " << num(eps) << "\n";
+  out << "verdict: " << overall(s);
+  if (s.refuted > 0) out << " (a VC is false: see the witnesses above)";
+  else if (s.unknown > 0) out << " (some VCs could not be decided; nothing is claimed for them)";
+  else out << " (every VC proved)";
+  out << "\n";
+}
+
+std::string collisions_json(const checker::CheckResult& communication, const geometry::CollisionReport& report,
+                            double eps) {
+  using nlohmann::json;
+  json j;
+  j["command"] = "collisions";
+  j["verdict"] = overall(report.summary);
+  j["eps"] = eps;
+  j["communication"] = {{"verdict", checker::to_string(communication.verdict)},
+                        {"states", communication.stats.states},
+                        {"combinations", communication.combinations.size()}};
+  j["summary"] = {{"vcs", report.summary.vcs},         {"proved", report.summary.proved},
+                  {"refuted", report.summary.refuted}, {"unknown", report.summary.unknown},
+                  {"seconds", report.summary.seconds}};
+  j["errors"] = report.set.errors;
+  json list = json::array();
+  for (std::size_t i = 0; i < report.set.vcs.size(); ++i) {
+    const geometry::Vc& vc = report.set.vcs[i];
+    const VcResult& r = report.results[i];
+    json v{{"id", vc.id},
+           {"title", vc.title},
+           {"kind", geometry::vc_kind_name(vc.kind)},
+           {"verdict", geometry::to_string(r.verdict)},
+           {"how", r.how},
+           {"seconds", r.seconds},
+           {"boxes", r.boxes}};
+    if (!vc.first.empty()) v["first"] = vc.first;
+    if (!vc.second.empty() && vc.second != vc.first) v["second"] = vc.second;
+    if (vc_shape(vc.kind) == geometry::VcShape::Implication || vc_shape(vc.kind) == geometry::VcShape::Satisfiable) {
+      // nothing more
+    } else {
+      v["touching_allowed"] = vc.touching;
+    }
+    if (r.witness) {
+      json state = json::object();
+      for (const auto& [name, value] : r.witness->state) state[name] = value;
+      v["witness"] = {{"state", state}};
+      if (r.witness->point) v["witness"]["point"] = {(*r.witness->point)[0], (*r.witness->point)[1], (*r.witness->point)[2]};
+    }
+    if (!vc.note.empty()) v["note"] = vc.note;
+    list.push_back(std::move(v));
+  }
+  j["vcs"] = std::move(list);
+  return j.dump();
+}
+
+}  // namespace pgcd::cli

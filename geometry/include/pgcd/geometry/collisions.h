@@ -1,0 +1,42 @@
+// `pgcd-mc --collisions` as a library call (issue 7): the VCs of a model generated from the combinations of
+// its communication check, decided, and summed up. The CLI only formats the report.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "pgcd/checker/check_result.h"
+#include "pgcd/frontend/model_check.h"
+#include "pgcd/geometry/vc.h"
+#include "pgcd/geometry/vc_discharge.h"
+
+namespace pgcd::geometry {
+
+struct CollisionSummary {
+  std::size_t vcs = 0, proved = 0, refuted = 0, unknown = 0;
+  double seconds = 0;  // generation and discharge, wall clock
+};
+
+struct CollisionReport {
+  VcSet set;
+  std::vector<VcResult> results;  // parallel to set.vcs
+  CollisionSummary summary;
+};
+
+// `communication` must be complete and ok (the caller stops on a deadlock or an incomplete search).
+CollisionReport check_collisions(const frontend::ModelInfo& info, const checker::CheckResult& communication,
+                                 const DischargeOptions& options);
+
+// Writes every VC's query as SMT-LIB2 to DIR/<id with '/' as '_'>.smt2 (unsat means proved for
+// implications and footprint VCs; sat means proved for the satisfiability VCs, which the file's header
+// comment says). Returns false and sets `error` when the directory cannot be written.
+bool write_smt2(CollisionReport& report, const std::string& dir, double eps, std::string* error);
+
+// Writes DIR/<id>.svg for every refuted VC with a witness state (svg.h): for a footprint VC its two
+// footprints, otherwise every process's own footprint, at the witness state, with the obstacles. With
+// `all`, also DIR/combination-<k>.svg per combination: the post footprints at a state satisfying the
+// posts (the witness of its post-sat VC). Returns the number of files written, or -1 and `error`.
+int write_svgs(const CollisionReport& report, const std::string& dir, bool all, std::string* error);
+
+}  // namespace pgcd::geometry

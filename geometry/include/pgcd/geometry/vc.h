@@ -1,0 +1,84 @@
+// The verification conditions of SEMANTICS §5, generated from a model and the motion-primitive
+// combinations of the communication check (issue 7). Every VC is a question to one solver context: a
+// logical one ("the hypothesis implies the goal", "the hypothesis is satisfiable") or a footprint one
+// ("under the hypothesis, shapes a and b are disjoint", "a lies inside b").
+//
+// State variables. "P.v" is P's state in the phase the VC speaks of (before the motion for pre VCs,
+// during it for inv, after it for post); "P.v@start" is the state at which the round started. In the
+// inv and post phases the variables that no motion of the combination modifies are the start values
+// themselves, so the annotations constrain them directly; the modified ones are related to the start
+// only through the motion's inv or post (the frame rule, §5 item 2: the annotation is weakened by
+// `modifies`). The start state satisfies the annotations, the invariants and each motion's precondition
+// (the precondition is a VC of its own, so assuming it here is assume-guarantee, not an extra axiom).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pgcd/checker/check_result.h"
+#include "pgcd/frontend/model_check.h"
+#include "pgcd/geometry/symbolic.h"
+#include "pgcd/solver/formula.h"
+
+namespace pgcd::geometry {
+
+enum class VcKind {
+  Abstraction,      // own footprint inside the abstract one, under the process's invariant
+  Precondition,     // annotations imply the motion's precondition
+  PreContainment,   // own footprint inside the pre footprint
+  PreCollision,     // pre footprints disjoint (pairs of processes, process and obstacle)
+  InvSat,           // frame, invariants and the motions' invs are satisfiable together
+  InvContainment,
+  InvCollision,
+  PostSat,
+  PostImpliesNext,  // after the round, the annotation of the next motion point holds
+  PostContainment,
+  PostCollision,
+  Initial,          // the initial state satisfies the first annotations
+};
+const char* vc_kind_name(VcKind kind);  // "abstraction", "precondition", "pre-containment", ...
+
+enum class VcShape { Implication, Satisfiable, Disjoint, Contained };
+VcShape vc_shape(VcKind kind);
+
+struct Vc {
+  std::string id;     // stable across runs: "c3/pre-collision/Arm/Carrier"
+  std::string title;  // "no collision in pre: Arm vs Carrier at (A4: RetractArm, B2: Idle, C1: Idle)"
+  VcKind kind = VcKind::Precondition;
+  std::size_t combination = 0;  // index in VcSet::combinations; unused for Abstraction and Initial
+  solver::FormulaId hypothesis = -1;
+  solver::FormulaId goal = -1;  // Implication: the goal (equalities relaxed by eps when solved);
+                                // Satisfiable: unused (the hypothesis must be satisfiable)
+  // Disjoint: a and b must not share a point (touching allowed when `touching`); Contained: a inside b.
+  std::optional<SymShape> a, b;
+  std::string first, second;    // the components whose footprints a and b are
+  bool touching = false;
+  // The footprint point (three free variables) and the membership formulas of a and b in it (-1 for
+  // a hull): the witness search and the sampling check of collisions and containments use them.
+  SymPoint point;
+  solver::FormulaId in_a = -1, in_b = -1;
+  std::string note;             // a one-line remark (e.g. why a term is unconstrained)
+};
+
+// All VCs of one model. The solver context is shared by every VC; it is complete once generate_vcs
+// returns, so the VCs can be decided in parallel (reading it only).
+struct VcSet {
+  std::unique_ptr<solver::Context> ctx;
+  std::unique_ptr<SymbolicModel> model;
+  std::vector<checker::Combination> combinations;  // in the communication check's discovery order
+  std::vector<Vc> vcs;
+  std::vector<std::pair<std::string, SymShape>> obstacles;  // by name, in the model's order
+  std::vector<std::pair<std::string, SymShape>> own_footprints;  // per process, in the model's order
+  std::vector<std::string> errors;  // expressions without a symbolic form ("file:line:col: ...")
+};
+
+// Generates every VC of SEMANTICS §5, each once, in a stable order: abstraction VCs, the initial-state
+// VCs, then per combination (discovery order) pre, inv, post. `info` and the programs must outlive the set.
+VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication);
+
+// A one-line description of a combination: "(A4: RetractArm, B2: Idle, C1: Idle)".
+std::string describe(const checker::Combination& c);
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,56 @@
+// Deciding the VCs (issue 7): three-valued and honest (SEMANTICS §5).
+//   proved  - a sound argument: the solver refuted the negation (outward-rounded interval arithmetic), or
+//             every box of states satisfying the hypothesis has polytope enclosures that are exactly
+//             separated (collisions) or inside the other footprint's inscribed polytopes (containment);
+//   refuted - a witness re-checked with interval arithmetic: the state (and, for footprints, a point in
+//             both footprints, or in the first and not the second); for "satisfiable" VCs, a proof that
+//             the hypotheses contradict each other;
+//   unknown - anything else (a budget ran out, an expression has no symbolic form), never a success.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pgcd/geometry/enclosure.h"
+#include "pgcd/geometry/vc.h"
+
+namespace pgcd::geometry {
+
+enum class VcVerdict { Proved, Refuted, Unknown };
+const char* to_string(VcVerdict v);  // "proved", "refuted", "unknown"
+
+struct VcWitness {
+  std::vector<std::pair<std::string, double>> state;  // the variables the VC reads, by name
+  std::optional<Point3> point;                        // footprint VCs: the point
+  std::vector<double> values;                         // every variable of the context (by index)
+};
+
+struct VcResult {
+  VcVerdict verdict = VcVerdict::Unknown;
+  std::string how;      // one line: the argument or why it is undecided
+  std::optional<VcWitness> witness;
+  std::size_t boxes = 0;  // state boxes examined by the enclosures, plus solver boxes
+  double seconds = 0;
+};
+
+struct DischargeOptions {
+  double eps = 1e-9;                 // equality tolerance of goals (SEMANTICS §5, --eps); also the
+                                     // depth below which touching footprints do not collide
+  std::size_t enclosure_boxes = 3000;  // state boxes per footprint VC
+  std::size_t solver_boxes = 100000;   // branch-and-prune budget per solver call
+  unsigned jobs = 0;                 // threads (0: all cores)
+  EnclosureOptions enclosure = [] {
+    EnclosureOptions o;
+    o.reduce_above = static_cast<std::size_t>(-1);  // separate() is linear in the points; reducing costs more
+    return o;
+  }();
+};
+
+// Decides every VC of `set` (results in the order of set.vcs). Adds the queries it needs to set.ctx
+// first (single-threaded), then decides the VCs in parallel.
+std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options);
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,75 @@
+#include "pgcd/geometry/collisions.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "pgcd/solver/smt2.h"
+
+namespace pgcd::geometry {
+
+CollisionReport check_collisions(const frontend::ModelInfo& info, const checker::CheckResult& communication,
+                                 const DischargeOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CollisionReport report;
+  report.set = generate_vcs(info, communication);
+  report.results = discharge(report.set, options);
+  CollisionSummary& s = report.summary;
+  s.vcs = report.results.size();
+  for (const VcResult& r : report.results) {
+    switch (r.verdict) {
+      case VcVerdict::Proved: ++s.proved; break;
+      case VcVerdict::Refuted: ++s.refuted; break;
+      case VcVerdict::Unknown: ++s.unknown; break;
+    }
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+bool write_smt2(CollisionReport& report, const std::string& dir, double eps, std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    if (error) *error = "cannot create '" + dir + "': " + ec.message();
+    return false;
+  }
+  solver::Context& ctx = *report.set.ctx;
+  for (const Vc& vc : report.set.vcs) {
+    solver::FormulaId q = -1;
+    std::string expect;
+    switch (vc_shape(vc.kind)) {
+      case VcShape::Implication:
+        q = ctx.vc(vc.hypothesis, vc.goal, eps);
+        expect = "unsat means proved";
+        break;
+      case VcShape::Satisfiable:
+        q = vc.hypothesis;
+        expect = "sat means proved";
+        break;
+      case VcShape::Disjoint:
+        if (vc.in_a >= 0 && vc.in_b >= 0) q = ctx.conj({vc.hypothesis, vc.in_a, vc.in_b});
+        expect = vc.touching ? "unsat means proved (touching is allowed for this pair: sat may be a shared boundary)"
+                             : "unsat means proved (a point in both footprints)";
+        break;
+      case VcShape::Contained:
+        if (vc.in_a >= 0 && vc.in_b >= 0) q = ctx.conj({vc.hypothesis, vc.in_a, ctx.negate(vc.in_b)});
+        expect = "unsat means proved (a point in the first footprint outside the second)";
+        break;
+    }
+    if (q < 0) continue;
+    std::string name = vc.id;
+    for (char& c : name) {
+      if (c == '/' || c == ':' || c == ' ') c = '_';
+    }
+    std::ofstream out(std::filesystem::path(dir) / (name + ".smt2"));
+    if (!out) {
+      if (error) *error = "cannot write to '" + dir + "'";
+      return false;
+    }
+    out << "; " << vc.id << ": " << vc.title << "\n; " << expect << "\n" << solver::to_smt2(ctx, q, ctx.domain());
+  }
+  return true;
+}
+
+}  // namespace pgcd::geometry

@@ -1,0 +1,463 @@
+#include "pgcd/geometry/vc_discharge.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "pgcd/geometry/separation.h"
+#include "pgcd/solver/solver.h"
+#include "substitution.h"
+
+namespace pgcd::geometry {
+
+using solver::Box;
+using solver::FormulaId;
+using solver::Interval;
+
+const char* to_string(VcVerdict v) {
+  switch (v) {
+    case VcVerdict::Proved: return "proved";
+    case VcVerdict::Refuted: return "refuted";
+    case VcVerdict::Unknown: return "unknown";
+  }
+  return "?";
+}
+
+namespace {
+
+// What each VC asks the solver, built before the parallel part (building formulas grows the context).
+struct Query {
+  FormulaId formula = -1;          // Implication: hyp ∧ ¬goal; Satisfiable: hyp; footprints: a witness
+  std::vector<int> variables;      // the variables the query or the shapes read
+  std::vector<int> shape_vars;     // footprint VCs: the state variables the two shapes read
+  std::vector<int> point_vars;     // footprint VCs: p.x, p.y, p.z
+};
+
+SymPoint shifted(solver::Context& ctx, const SymPoint& p, int axis, double by) {
+  SymPoint q = p;
+  q.c[static_cast<std::size_t>(axis)] = ctx.add(p.c[static_cast<std::size_t>(axis)], ctx.constant(by));
+  return q;
+}
+
+void merge(std::vector<int>& into, const std::vector<int>& more) {
+  into.insert(into.end(), more.begin(), more.end());
+  std::sort(into.begin(), into.end());
+  into.erase(std::unique(into.begin(), into.end()), into.end());
+}
+
+Query prepare(VcSet& set, const Vc& vc, double eps) {
+  solver::Context& ctx = *set.ctx;
+  Query q;
+  switch (vc_shape(vc.kind)) {
+    case VcShape::Implication: q.formula = ctx.vc(vc.hypothesis, vc.goal, eps); break;
+    case VcShape::Satisfiable: q.formula = vc.hypothesis; break;
+    case VcShape::Disjoint:
+    case VcShape::Contained: {
+      for (const solver::TermId t : vc.point.c) q.point_vars.push_back(ctx.term(t).n);
+      merge(q.shape_vars, shape_variables(ctx, *vc.a));
+      merge(q.shape_vars, shape_variables(ctx, *vc.b));
+      if (vc.in_a < 0 || vc.in_b < 0) break;
+      if (vc_shape(vc.kind) == VcShape::Contained) {
+        q.formula = ctx.conj({vc.hypothesis, vc.in_a, ctx.negate(vc.in_b)});
+      } else if (!vc.touching) {
+        q.formula = ctx.conj({vc.hypothesis, vc.in_a, vc.in_b});
+      } else {
+        // Touching footprints collide only where they overlap by more than eps: the witness point must
+        // lie in both with its six neighbours at distance eps along the axes (an octahedron of radius eps
+        // is then in the intersection, which a slab of width eps cannot hold).
+        std::vector<FormulaId> fs{vc.hypothesis, vc.in_a, vc.in_b};
+        for (int axis = 0; axis < 3; ++axis) {
+          for (const double d : {-eps, eps}) {
+            const SymPoint s = shifted(ctx, vc.point, axis, d);
+            const auto a = set.model->inside(s, *vc.a);
+            const auto b = set.model->inside(s, *vc.b);
+            if (a && b) {
+              fs.push_back(*a);
+              fs.push_back(*b);
+            }
+          }
+        }
+        q.formula = ctx.conj(fs);
+      }
+      break;
+    }
+  }
+  if (q.formula >= 0) formula_variables(ctx, q.formula, q.variables);
+  std::vector<int> hyp;
+  formula_variables(ctx, vc.hypothesis, hyp);
+  merge(q.variables, hyp);
+  merge(q.variables, q.shape_vars);
+  return q;
+}
+
+// The domain restricted to `vars`: every other variable is fixed at one value, which changes nothing
+// (the formula does not read it) but keeps the solver from splitting it.
+Box restricted_domain(const solver::Context& ctx, const std::vector<int>& vars) {
+  Box box = ctx.domain();
+  std::vector<char> keep(box.size(), 0);
+  for (const int v : vars) keep[static_cast<std::size_t>(v)] = 1;
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    if (keep[i]) continue;
+    const double m = box[i].contains(0.0) ? 0.0 : box[i].mid();
+    box[i] = Interval::point(m);
+  }
+  return box;
+}
+
+VcWitness witness_of(const solver::Context& ctx, const Query& q, const std::vector<double>& point) {
+  VcWitness w;
+  w.values = point;
+  for (const int v : q.variables) {
+    if (std::find(q.point_vars.begin(), q.point_vars.end(), v) != q.point_vars.end()) continue;
+    w.state.emplace_back(ctx.variables()[static_cast<std::size_t>(v)].name, point[static_cast<std::size_t>(v)]);
+  }
+  if (q.point_vars.size() == 3) {
+    w.point = Point3{point[static_cast<std::size_t>(q.point_vars[0])], point[static_cast<std::size_t>(q.point_vars[1])],
+                     point[static_cast<std::size_t>(q.point_vars[2])]};
+  }
+  return w;
+}
+
+struct Bounds {
+  Point3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+            std::numeric_limits<double>::infinity()};
+  Point3 hi{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+            -std::numeric_limits<double>::infinity()};
+  void add(const Point3& p) {
+    for (int i = 0; i < 3; ++i) {
+      lo[static_cast<std::size_t>(i)] = std::min(lo[static_cast<std::size_t>(i)], p[static_cast<std::size_t>(i)]);
+      hi[static_cast<std::size_t>(i)] = std::max(hi[static_cast<std::size_t>(i)], p[static_cast<std::size_t>(i)]);
+    }
+  }
+};
+
+Bounds bounds_of(const std::vector<ConvexPiece>& pieces) {
+  Bounds b;
+  for (const ConvexPiece& piece : pieces) {
+    for (const Point3& p : piece.points) b.add(p);
+  }
+  return b;
+}
+
+class Decider {
+ public:
+  Decider(const VcSet& set, const DischargeOptions& options, SymFrame identity)
+      : ctx_(*set.ctx), options_(options), identity_(identity) {}
+
+  VcResult decide(const Vc& vc, const Query& q) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    VcResult r;
+    switch (vc_shape(vc.kind)) {
+      case VcShape::Implication: r = implication(q); break;
+      case VcShape::Satisfiable: r = satisfiable(q); break;
+      case VcShape::Disjoint:
+      case VcShape::Contained: r = footprint(vc, q); break;
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
+
+ private:
+  solver::Options solver_options() const {
+    solver::Options o;
+    o.max_boxes = options_.solver_boxes;
+    o.eps = options_.eps;
+    return o;
+  }
+
+  VcResult implication(const Query& q) const {
+    VcResult r;
+    const solver::Result s = solver::solve(ctx_, q.formula, restricted_domain(ctx_, q.variables), solver_options());
+    r.boxes = s.stats.boxes;
+    switch (s.verdict) {
+      case solver::Verdict::Unsat:
+        r.verdict = VcVerdict::Proved;
+        r.how = "the negation is unsatisfiable (branch and prune, " + std::to_string(s.stats.boxes) + " boxes)";
+        break;
+      case solver::Verdict::Sat:
+        r.verdict = VcVerdict::Refuted;
+        r.how = "a state satisfies the hypotheses and violates the goal (re-checked with interval arithmetic)";
+        r.witness = witness_of(ctx_, q, s.witness.point);
+        break;
+      case solver::Verdict::Unknown:
+        r.how = "undecided after " + std::to_string(s.stats.boxes) + " boxes (" + std::to_string(s.undecided) + " left)";
+        break;
+    }
+    return r;
+  }
+
+  VcResult satisfiable(const Query& q) const {
+    VcResult r;
+    const solver::Result s = solver::solve(ctx_, q.formula, restricted_domain(ctx_, q.variables), solver_options());
+    r.boxes = s.stats.boxes;
+    switch (s.verdict) {
+      case solver::Verdict::Sat:
+        r.verdict = VcVerdict::Proved;
+        r.how = "satisfied by a state re-checked with interval arithmetic";
+        r.witness = witness_of(ctx_, q, s.witness.point);
+        break;
+      case solver::Verdict::Unsat:
+        r.verdict = VcVerdict::Refuted;
+        r.how = "the hypotheses contradict each other (proved unsatisfiable)";
+        break;
+      case solver::Verdict::Unknown:
+        r.how = "undecided after " + std::to_string(s.stats.boxes) + " boxes";
+        break;
+    }
+    return r;
+  }
+
+  // Whether the footprints are decided on `box`: separated (Disjoint) or a inside b (Contained).
+  // nullopt: an enclosure could not be computed (a term undefined on the box).
+  std::optional<bool> decided_on(const Vc& vc, const Box& box, std::string* error) const {
+    if (vc_shape(vc.kind) == VcShape::Contained) return contained_on(*vc.a, *vc.b, box, error);
+    const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, error);
+    if (!a) return std::nullopt;
+    const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, error);
+    if (!b) return std::nullopt;
+    const double slack = vc.touching ? options_.eps : 0.0;
+    for (const ConvexPiece& pa : *a) {
+      for (const ConvexPiece& pb : *b) {
+        if (separate(pa.points, pb.points, slack).verdict == Separation::Overlapping) return false;
+      }
+    }
+    return true;
+  }
+
+  static void flatten(const SymShape& s, std::vector<const SymShape*>& out) {
+    if (s.kind == frontend::ShapeKind::Union) {
+      for (const SymShape& part : s.parts) flatten(part, out);
+    } else {
+      out.push_back(&s);
+    }
+  }
+
+  static bool same_frame(const SymFrame& a, const SymFrame& b) { return a.r == b.r && a.t == b.t; }
+
+  // a inside b, part by part. A part of a written in the same frame as a part of b (the same terms) is
+  // compared in that frame, where neither moves: containment there is containment in the world at every
+  // state, and the enclosure loses nothing to the motion. Other parts are compared in the world.
+  std::optional<bool> contained_on(const SymShape& a, const SymShape& b, const Box& box, std::string* error) const {
+    std::vector<const SymShape*> a_parts, b_parts;
+    flatten(a, a_parts);
+    flatten(b, b_parts);
+    for (const SymShape* ap : a_parts) {
+      bool inside = false;
+      if (ap->kind != frontend::ShapeKind::Hull) {
+        for (const SymShape* bp : b_parts) {
+          if (bp->kind == frontend::ShapeKind::Hull || !same_frame(ap->frame, bp->frame)) continue;
+          SymShape al = *ap, bl = *bp;
+          al.frame = identity_;
+          bl.frame = identity_;
+          const auto pieces = outer_enclosure(ctx_, al, box, options_.enclosure, error);
+          if (!pieces) return std::nullopt;
+          inside = std::all_of(pieces->begin(), pieces->end(), [&](const ConvexPiece& piece) {
+            return certainly_inside(ctx_, piece.points, bl, box, options_.enclosure);
+          });
+          if (inside) break;
+        }
+      }
+      if (!inside) {
+        const auto pieces = outer_enclosure(ctx_, *ap, box, options_.enclosure, error);
+        if (!pieces) return std::nullopt;
+        inside = std::all_of(pieces->begin(), pieces->end(), [&](const ConvexPiece& piece) {
+          return certainly_inside(ctx_, piece.points, b, box, options_.enclosure);
+        });
+      }
+      if (!inside) return false;
+    }
+    return true;
+  }
+
+  // The widest variable among those the shapes read (nullopt when none can be split further).
+  static std::optional<int> split_variable(const Box& box, const std::vector<int>& vars) {
+    std::optional<int> best;
+    double width = 0;
+    for (const int v : vars) {
+      const Interval& x = box[static_cast<std::size_t>(v)];
+      const double w = x.width();
+      if (!(w > 1e-9 * (1 + std::fabs(x.mid())))) continue;
+      if (w > width) {
+        width = w;
+        best = v;
+      }
+    }
+    return best;
+  }
+
+  // The point's domain: where both footprints (Disjoint) or the first (Contained) can be over `box`.
+  void restrict_point(const Vc& vc, const Query& q, const Box& box, Box& domain) const {
+    std::string ignored;
+    const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, &ignored);
+    if (!a || q.point_vars.size() != 3) return;
+    Bounds bb = bounds_of(*a);
+    if (vc_shape(vc.kind) == VcShape::Disjoint) {
+      if (const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, &ignored)) {
+        const Bounds b2 = bounds_of(*b);
+        for (std::size_t i = 0; i < 3; ++i) {
+          bb.lo[i] = std::max(bb.lo[i], b2.lo[i]);
+          bb.hi[i] = std::min(bb.hi[i], b2.hi[i]);
+        }
+      }
+    }
+    const double margin = 2 * options_.eps + 1e-12;
+    for (std::size_t i = 0; i < 3; ++i) {
+      Interval& x = domain[static_cast<std::size_t>(q.point_vars[i])];
+      x = solver::intersect(x, Interval(bb.lo[i] - margin, bb.hi[i] + margin));
+      if (x.is_empty()) x = Interval::point(bb.lo[i]);  // nothing to find there
+    }
+  }
+
+  std::string witness_how(const Vc& vc) const {
+    if (vc_shape(vc.kind) == VcShape::Contained) {
+      return "a point of the first footprint outside the second, re-checked with interval arithmetic";
+    }
+    return vc.touching ? "a point deeper than eps in both footprints, re-checked with interval arithmetic"
+                       : "a point in both footprints, re-checked with interval arithmetic";
+  }
+
+  // A witness near where the enclosures failed: a state in `box` that satisfies the hypothesis, then,
+  // with the state fixed, a point (a search in three dimensions).
+  std::optional<VcWitness> witness_in(const Vc& vc, const Query& q, const Box& box, std::size_t& boxes) const {
+    solver::Options so = solver_options();
+    so.max_boxes = 2000;
+    const solver::Result state = solver::solve(ctx_, vc.hypothesis, box, so);
+    boxes += state.stats.boxes;
+    if (state.verdict != solver::Verdict::Sat) return std::nullopt;
+    Box fixed = box;
+    for (std::size_t i = 0; i < fixed.size(); ++i) fixed[i] = Interval::point(state.witness.point[i]);
+    for (const int v : q.point_vars) fixed[static_cast<std::size_t>(v)] = restricted_domain(ctx_, q.variables)[static_cast<std::size_t>(v)];
+    restrict_point(vc, q, fixed, fixed);
+    so.max_boxes = 20000;
+    const solver::Result point = solver::solve(ctx_, q.formula, fixed, so);
+    boxes += point.stats.boxes;
+    if (point.verdict != solver::Verdict::Sat) return std::nullopt;
+    return witness_of(ctx_, q, point.witness.point);
+  }
+
+  VcResult footprint(const Vc& vc, const Query& q) const {
+    VcResult r;
+    Box root = restricted_domain(ctx_, q.variables);
+    const solver::Options so = solver_options();
+    if (!solver::contract(ctx_, vc.hypothesis, root, so)) {
+      r.verdict = VcVerdict::Proved;
+      r.how = "vacuous: no state satisfies the hypotheses (proved unsatisfiable)";
+      return r;
+    }
+    std::string error;
+    std::vector<Box> work{root};
+    std::vector<Box> stuck;  // undecided boxes that cannot be split further (or left by the budget)
+    std::size_t enclosure_boxes = 0;
+    while (!work.empty()) {
+      if (enclosure_boxes >= options_.enclosure_boxes) {
+        for (Box& b : work) stuck.push_back(std::move(b));
+        break;
+      }
+      Box box = std::move(work.back());
+      work.pop_back();
+      ++enclosure_boxes;
+      if (!solver::contract(ctx_, vc.hypothesis, box, so)) continue;
+      const auto ok = decided_on(vc, box, &error);
+      if (ok && *ok) continue;
+      const auto v = split_variable(box, q.shape_vars);
+      if (!v) {
+        stuck.push_back(std::move(box));
+        if (stuck.size() >= 8) {
+          for (Box& b : work) stuck.push_back(std::move(b));
+          break;
+        }
+        continue;
+      }
+      Box lo = box, hi = box;
+      const double m = box[static_cast<std::size_t>(*v)].mid();
+      lo[static_cast<std::size_t>(*v)].hi = m;
+      hi[static_cast<std::size_t>(*v)].lo = m;
+      work.push_back(std::move(hi));
+      work.push_back(std::move(lo));
+    }
+    r.boxes = enclosure_boxes;
+    if (stuck.empty()) {
+      r.verdict = VcVerdict::Proved;
+      r.how = vc_shape(vc.kind) == VcShape::Contained
+                  ? "inside the other footprint on " + std::to_string(enclosure_boxes) + " state boxes (interval enclosures)"
+                  : "polytope enclosures separated exactly on " + std::to_string(enclosure_boxes) + " state boxes";
+      return r;
+    }
+    if (q.formula < 0) {
+      r.how = "undecided by the enclosures after " + std::to_string(enclosure_boxes) + " boxes; a hull has no membership formula";
+      return r;
+    }
+    // The smallest stuck boxes first: they are where the footprints most likely meet.
+    std::sort(stuck.begin(), stuck.end(), [](const Box& a, const Box& b) {
+      double wa = 0, wb = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        wa += a[i].width();
+        wb += b[i].width();
+      }
+      return wa < wb;
+    });
+    for (std::size_t k = 0; k < stuck.size() && k < 8; ++k) {
+      if (auto w = witness_in(vc, q, stuck[k], r.boxes)) {
+        r.verdict = VcVerdict::Refuted;
+        r.how = witness_how(vc);
+        r.witness = std::move(*w);
+        return r;
+      }
+    }
+    // Last resort: the whole question to the solver (a proof or a witness anywhere).
+    Box domain = restricted_domain(ctx_, q.variables);
+    restrict_point(vc, q, root, domain);
+    const solver::Result s = solver::solve(ctx_, q.formula, domain, so);
+    r.boxes += s.stats.boxes;
+    switch (s.verdict) {
+      case solver::Verdict::Sat:
+        r.verdict = VcVerdict::Refuted;
+        r.how = witness_how(vc);
+        r.witness = witness_of(ctx_, q, s.witness.point);
+        break;
+      case solver::Verdict::Unsat:
+        r.verdict = VcVerdict::Proved;
+        r.how = "enclosures undecided on some boxes; the solver proved the footprint formula unsatisfiable";
+        break;
+      case solver::Verdict::Unknown:
+        r.how = "undecided: " + std::to_string(stuck.size()) + " state boxes left by the enclosures after " +
+                std::to_string(enclosure_boxes) + " boxes, no witness found, the solver undecided after " +
+                std::to_string(s.stats.boxes) + " boxes" + (error.empty() ? "" : " (" + error + ")");
+        break;
+    }
+    return r;
+  }
+
+  const solver::Context& ctx_;
+  const DischargeOptions& options_;
+  SymFrame identity_;  // the world frame as constant terms
+};
+
+}  // namespace
+
+std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
+  std::vector<Query> queries;
+  queries.reserve(set.vcs.size());
+  for (const Vc& vc : set.vcs) queries.push_back(prepare(set, vc, options.eps));
+  std::vector<VcResult> results(set.vcs.size());
+  SymFrame identity;
+  for (std::size_t i = 0; i < 9; ++i) identity.r[i] = set.ctx->constant(i % 4 == 0 ? 1.0 : 0.0);
+  for (solver::TermId& t : identity.t) t = set.ctx->constant(0.0);
+  const Decider decider(set, options, identity);
+  const auto run = [&] {
+    tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) { results[i] = decider.decide(set.vcs[i], queries[i]); });
+  };
+  if (options.jobs > 0) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);
+    run();
+  } else {
+    run();
+  }
+  return results;
+}
+
+}  // namespace pgcd::geometry

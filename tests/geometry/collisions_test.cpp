@@ -1,0 +1,329 @@
+// pgcd-mc --collisions on the paper's experiments (issue 7): every as-intended model is proved in full;
+// every as-published model is refuted where the fact sheet (§6) shows a real violation, and each witness
+// is re-checked here with the numeric evaluator (Eigen, geometry/evaluator.h), independently of the
+// solver and of the enclosures; mutants of the as-intended models are refuted.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "model_test_support.h"
+#include "pgcd/checker/check.h"
+#include "pgcd/checker/motion_paths.h"
+#include "pgcd/geometry/collisions.h"
+#include "pgcd/geometry/evaluator.h"
+#include "pgcd/geometry/shape_membership.h"
+
+namespace pgcd::geometry {
+namespace {
+
+using frontend::testing::load_and_check;
+using frontend::testing::source_root;
+
+struct Run {
+  std::unique_ptr<frontend::testing::Checked> checked;
+  checker::CheckResult communication;
+  std::optional<CollisionReport> report;
+};
+
+std::unique_ptr<Run> run_collisions(const std::string& path) {
+  auto run = std::make_unique<Run>();
+  run->checked = load_and_check(path);
+  if (!run->checked->info) {
+    ADD_FAILURE() << path << ":\n" << frontend::testing::all_diagnostics(run->checked->diags);
+    return run;
+  }
+  checker::SystemSpec system;
+  for (const frontend::ProcessDecl& p : run->checked->model->files.back()->processes) {
+    system.push_back({p.name.text, run->checked->info->process(p.name.text)->program});
+  }
+  frontend::Diagnostics diags;
+  run->communication = checker::check_communication(system, checker::CheckOptions{}, diags);
+  EXPECT_EQ(run->communication.verdict, checker::Verdict::Ok) << path;
+  if (run->communication.verdict != checker::Verdict::Ok) return run;
+  run->report = check_collisions(*run->checked->info, run->communication, DischargeOptions{});
+  return run;
+}
+
+std::string not_proved(const CollisionReport& r) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.results[i].verdict == VcVerdict::Proved) continue;
+    s << to_string(r.results[i].verdict) << " " << r.set.vcs[i].id << ": " << r.set.vcs[i].title << "\n   " << r.results[i].how
+      << "\n";
+  }
+  for (const std::string& e : r.set.errors) s << "error: " << e << "\n";
+  return s.str();
+}
+
+std::string model_path(const std::string& experiment, const std::string& version) {
+  return (source_root() / "models" / experiment / (version + ".pgcdm")).string();
+}
+
+const std::vector<std::string> kExperiments{"fetch", "handover", "twist-and-turn", "underpass"};
+
+// ---------------------------------------------------------------- independent re-check of witnesses
+
+struct NumericState {
+  StateValues current, start;
+};
+
+NumericState numeric_state(const VcWitness& w) {
+  NumericState s;
+  for (const auto& [name, value] : w.state) {
+    const auto at = name.find('@');
+    if (at == std::string::npos) s.current[name] = value;
+    else if (name.compare(at, std::string::npos, "@start") == 0) s.start[name.substr(0, at)] = value;
+  }
+  return s;
+}
+
+// The motion parameters of a combination entry, as numeric values (points in the parameter's frame).
+std::map<std::string, Value> numeric_bindings(ModelEvaluator& ev, const frontend::ResolvedProcess& p,
+                                             const frontend::MotionDecl& m, const checker::ComboEntry& e) {
+  std::map<std::string, Value> b;
+  std::size_t k = 0;
+  for (const frontend::MotionParam& param : m.params) {
+    if (param.sort == frontend::Sort::Scalar) {
+      b[param.name.text] = e.args.at(k++).value();
+      continue;
+    }
+    const Eigen::Vector3d local(e.args.at(k).value(), e.args.at(k + 1).value(), e.args.at(k + 2).value());
+    k += 3;
+    std::string err;
+    Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+    if (!(param.frame && param.frame->text == "world")) {
+      frame = *ev.frame(p.decl->name.text, param.frame ? param.frame->text : "root", &err);
+    }
+    if (param.sort == frontend::Sort::Point) b[param.name.text] = PointValue{frame * local};
+    else b[param.name.text] = VectorValue{frame.linear() * local};
+  }
+  return b;
+}
+
+// The footprint of `component` in VC `vc`, placed numerically at the witness state; nullopt when this
+// re-check does not cover the case (a parked process).
+std::optional<PlacedShape> numeric_footprint(const frontend::ModelInfo& info, const CollisionReport& r, const Vc& vc,
+                                             const std::string& component, bool own, const NumericState& s) {
+  ModelEvaluator ev(info, s.current);
+  ev.set_start_state(s.start);
+  std::string err;
+  for (const frontend::ObstacleDecl* o : info.obstacles) {
+    if (o->name.text != component) continue;
+    if (o->place.component || o->place.mount) return std::nullopt;  // on the world only, here
+    const auto v = ev.evaluate(*o->shape, "", &err);
+    if (!v || !std::holds_alternative<PlacedShape>(*v)) return std::nullopt;
+    return std::get<PlacedShape>(*v);
+  }
+  const frontend::ResolvedProcess* p = info.process(component);
+  if (!p) return std::nullopt;
+  const frontend::Expr* expr = nullptr;
+  std::map<std::string, Value> bindings;
+  if (own || vc.kind == VcKind::Abstraction) {
+    expr = own ? p->type->own->shape.get() : p->type->abstract->shape.get();
+  } else {
+    const checker::Combination& c = r.set.combinations.at(vc.combination);
+    const auto e = std::find_if(c.begin(), c.end(), [&](const checker::ComboEntry& x) { return x.process == component; });
+    if (e == c.end() || !e->motion) return std::nullopt;
+    const frontend::MotionDecl& m = *p->type->motions.at(*e->motion);
+    const frontend::FootprintRole role = vc.kind == VcKind::PreCollision || vc.kind == VcKind::PreContainment ? frontend::FootprintRole::Pre
+                                         : vc.kind == VcKind::InvCollision || vc.kind == VcKind::InvContainment ? frontend::FootprintRole::Inv
+                                                                                                                  : frontend::FootprintRole::Post;
+    expr = frontend::motion_footprint(m, role);
+    if (!expr) expr = p->type->abstract ? p->type->abstract->shape.get() : p->type->own->shape.get();
+    bindings = numeric_bindings(ev, *p, m, *e);
+  }
+  const auto v = ev.evaluate(*expr, component, &err, bindings);
+  EXPECT_TRUE(v) << err;
+  if (!v || !std::holds_alternative<PlacedShape>(*v)) return std::nullopt;
+  return std::get<PlacedShape>(*v);
+}
+
+// Re-checks every refuted footprint VC's witness point numerically: in both footprints (collisions) or in
+// the first and not the second (containment). Returns how many were re-checked.
+int recheck_footprint_witnesses(const frontend::ModelInfo& info, const CollisionReport& r) {
+  int checked = 0;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    const Vc& vc = r.set.vcs[i];
+    const VcResult& res = r.results[i];
+    if (res.verdict != VcVerdict::Refuted || (vc_shape(vc.kind) != VcShape::Disjoint && vc_shape(vc.kind) != VcShape::Contained)) continue;
+    EXPECT_TRUE(res.witness && res.witness->point) << vc.id;
+    if (!res.witness || !res.witness->point) continue;
+    const NumericState s = numeric_state(*res.witness);
+    const Eigen::Vector3d point((*res.witness->point)[0], (*res.witness->point)[1], (*res.witness->point)[2]);
+    const bool contained = vc_shape(vc.kind) == VcShape::Contained;
+    const auto a = numeric_footprint(info, r, vc, vc.first, contained, s);
+    const auto b = numeric_footprint(info, r, vc, vc.second, false, s);
+    if (!a || !b) continue;
+    const auto in_a = contains(*a, point);
+    const auto in_b = contains(*b, point);
+    if (!in_a || !in_b) continue;  // a hull: no numeric membership
+    EXPECT_TRUE(*in_a) << vc.id << ": the witness point is not in " << vc.first << "'s footprint";
+    if (contained) EXPECT_FALSE(*in_b) << vc.id << ": the witness point is inside the outer footprint";
+    else EXPECT_TRUE(*in_b) << vc.id << ": the witness point is not in " << vc.second << "'s footprint";
+    ++checked;
+  }
+  return checked;
+}
+
+const VcResult* find(const CollisionReport& r, const std::string& id_regex) {
+  const std::regex re(id_regex);
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (std::regex_match(r.set.vcs[i].id, re)) return &r.results[i];
+  }
+  return nullptr;
+}
+
+int refuted_matching(const CollisionReport& r, const std::string& id_regex, const std::string& title_part = "") {
+  const std::regex re(id_regex);
+  int n = 0;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.results[i].verdict == VcVerdict::Refuted && std::regex_match(r.set.vcs[i].id, re) &&
+        r.set.vcs[i].title.find(title_part) != std::string::npos) {
+      ++n;
+    }
+  }
+  return n;
+}
+
+// ---------------------------------------------------------------- the experiments
+
+class AsIntended : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AsIntended, EveryVcIsProved) {
+  const auto run = run_collisions(model_path(GetParam(), "as-intended"));
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_GT(r.summary.vcs, 20u);
+  EXPECT_EQ(r.summary.refuted, 0u) << not_proved(r);
+  EXPECT_EQ(r.summary.unknown, 0u) << not_proved(r);
+  EXPECT_EQ(r.summary.proved, r.summary.vcs);
+  EXPECT_TRUE(r.set.errors.empty()) << not_proved(r);
+}
+
+INSTANTIATE_TEST_SUITE_P(Experiments, AsIntended, ::testing::ValuesIn(kExperiments));
+
+class AsPublished : public ::testing::TestWithParam<std::string> {};
+
+// Fact sheet §6 item 1: the published AbsArm is not an over-approximation of the arm, in every experiment.
+TEST_P(AsPublished, TheArmAbstractionIsRefutedWithARecheckedWitness) {
+  const auto run = run_collisions(model_path(GetParam(), "as-published"));
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(refuted_matching(r, "abstraction/(A|Arm)"), 1) << not_proved(r);
+  EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, r), 0);
+  EXPECT_GT(r.summary.refuted, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Experiments, AsPublished, ::testing::ValuesIn(kExperiments));
+
+// The arm's abstraction VC at the folded pose (fact sheet §6 item 1): the base-rim point (0.13, 0, 0.229)
+// of the mount frame is outside the half-ball of radius 0.2276.
+TEST(AsPublishedFetch, TheFoldedArmLeavesItsHalfBall) {
+  const auto run = run_collisions(model_path("fetch", "as-published"));
+  ASSERT_TRUE(run->report);
+  const VcResult* abs = find(*run->report, "abstraction/A");
+  ASSERT_TRUE(abs);
+  EXPECT_EQ(abs->verdict, VcVerdict::Refuted) << abs->how;
+}
+
+// Fact sheet §6 item 3: in Handover the carts overlap at the start (both at their mounts' origins, and the
+// Carrier's mount at (1, 0) puts the two hulls within reach at the handover).
+TEST(AsPublishedHandover, TheCartsCollide) {
+  const auto run = run_collisions(model_path("handover", "as-published"));
+  ASSERT_TRUE(run->report);
+  EXPECT_GE(refuted_matching(*run->report, "c[0-9]+/(pre|inv|post)-collision/Cart/Carrier"), 1) << not_proved(*run->report);
+  EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, *run->report), 0);
+}
+
+// Fact sheet §6 item 2: Twist and Turn's C2 claims the Carrier ends at (0.5, 0.5); the Swipe's post does not.
+TEST(AsPublishedTwistAndTurn, TheCarrierAnnotationAfterTheSwipeIsRefuted) {
+  const auto run = run_collisions(model_path("twist-and-turn", "as-published"));
+  ASSERT_TRUE(run->report);
+  EXPECT_GE(refuted_matching(*run->report, "c[0-9]+/post-implies-next/Carrier/C2.*"), 1) << not_proved(*run->report);
+}
+
+// Fact sheet §6 item 2: Underpass A5 to A11 claim a = 13π/18 while the program leaves a = −π/9.
+TEST(AsPublishedUnderpass, TheArmAnnotationsFromA5AreRefuted) {
+  const auto run = run_collisions(model_path("underpass", "as-published"));
+  ASSERT_TRUE(run->report);
+  EXPECT_GE(refuted_matching(*run->report, "c[0-9]+/post-implies-next/Arm/A5.*"), 1) << not_proved(*run->report);
+}
+
+// ---------------------------------------------------------------- mutants of the as-intended models
+
+// Copies an experiment to a temporary folder (models/robots too, for the imports), applies `edit` to one
+// of its files, and runs the collisions check on the copied as-intended model.
+std::unique_ptr<Run> run_mutant(const std::string& experiment, const std::string& file,
+                                const std::function<std::string(std::string)>& edit) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-mutant-" + std::to_string(::getpid()) + "-" + experiment + "-" +
+                                                     std::to_string(std::hash<std::string>{}(file + edit(file))));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "models");
+  fs::copy(source_root() / "models" / "robots", dir / "models" / "robots", fs::copy_options::recursive);
+  fs::copy(source_root() / "models" / experiment, dir / "models" / experiment, fs::copy_options::recursive);
+  const fs::path target = dir / "models" / experiment / file;
+  std::ifstream in(target);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string original = text.str();
+  const std::string changed = edit(original);
+  EXPECT_NE(changed, original) << "the mutation did not apply to " << file;
+  std::ofstream(target) << changed;
+  return run_collisions((dir / "models" / experiment / "as-intended.pgcdm").string());
+}
+
+std::string replace_once(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(Mutants, AnObstacleInTheCarriersPathIsHit) {
+  const auto run = run_mutant("handover", "as-intended.pgcdm", [](std::string t) {
+    return t + "\nobstacle crate = box(world, point(0.75, 0, 0.05), vector(0.03, 0.03, 0.05));\n";
+  });
+  ASSERT_TRUE(run->report);
+  EXPECT_GE(refuted_matching(*run->report, ".*-collision/Carrier/crate"), 1) << not_proved(*run->report);
+  EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, *run->report), 0);
+}
+
+TEST(Mutants, AnEnlargedFootprintCollides) {
+  // The Carrier three times as long: at the handover spot it reaches into the Cart.
+  const auto run = run_mutant("handover", "as-intended.pgcdm", [](std::string t) {
+    return replace_once(t, "process Carrier : RepairedCarrier on", "process Carrier : RepairedCarrier(length = 0.6) on");
+  });
+  ASSERT_TRUE(run->report);
+  EXPECT_GE(refuted_matching(*run->report, ".*-collision/Cart/Carrier"), 1) << not_proved(*run->report);
+  EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, *run->report), 0);
+}
+
+TEST(Mutants, AFalseAnnotationIsRefuted) {
+  const auto run = run_mutant("handover", "as-intended.pgcdm", [](std::string t) {
+    return replace_once(t, "B1, B2, B3: theta == 0 && x == 0.3 && y == 0;", "B1, B2, B3: theta == 0 && x == 0.35 && y == 0;");
+  });
+  ASSERT_TRUE(run->report);
+  EXPECT_GE(refuted_matching(*run->report, ".*/post-implies-next/Cart/B1.*"), 1) << not_proved(*run->report);
+}
+
+// Without the Carrier's wait for the Cart's OK, the Carrier drives back while the arm still holds out:
+// two motions in the same round, so the carts' combinations change; the communication check or a VC
+// must object.
+TEST(Mutants, ARemovedWaitIsCaught) {
+  const auto run = run_mutant("handover", "carrier.pgcd", [](std::string t) {
+    return replace_once(t, "C1: receive(Idle) {\n  case OK() => skip;\n}\n", "");
+  });
+  const bool stopped = run->communication.verdict != checker::Verdict::Ok;
+  const bool refuted = run->report && run->report->summary.refuted > 0;
+  EXPECT_TRUE(stopped || refuted) << (run->report ? not_proved(*run->report) : std::string("no report"));
+}
+
+}  // namespace
+}  // namespace pgcd::geometry

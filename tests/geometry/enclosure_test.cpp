@@ -1,0 +1,454 @@
+// Polytope enclosures of symbolic shapes over boxes of states (issue 7): soundness by sampling against
+// the exact membership of shape_membership.h, tightness, the inner test, and shape_variables.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "pgcd/geometry/enclosure.h"
+#include "pgcd/geometry/separation.h"
+#include "pgcd/geometry/shape_membership.h"
+
+namespace pgcd::geometry {
+namespace {
+
+using frontend::ShapeKind;
+using solver::Interval;
+using solver::TermId;
+
+// A context with a few variables and the frame rotz(theta) * rotx(phi), translated by (tx, 0.5, -0.2).
+struct Fixture {
+  solver::Context ctx;
+  TermId theta = ctx.var("theta", {-3, 3});
+  TermId phi = ctx.var("phi", {-1, 1});
+  TermId tx = ctx.var("tx", {-1, 1});
+  TermId r = ctx.var("r", {0.5, 1.5});
+  TermId u = ctx.var("u", {-1, 1});
+
+  TermId c(double v) { return ctx.constant(v); }
+
+  SymFrame frame() {
+    const TermId ct = ctx.cos(theta), st = ctx.sin(theta), cp = ctx.cos(phi), sp = ctx.sin(phi);
+    SymFrame f;
+    f.r = {ct, ctx.neg(ctx.mul(st, cp)), ctx.mul(st, sp),  //
+           st, ctx.mul(ct, cp),          ctx.neg(ctx.mul(ct, sp)),  //
+           c(0), sp,                     cp};
+    f.t = {tx, c(0.5), c(-0.2)};
+    return f;
+  }
+  SymPoint pt(TermId x, TermId y, TermId z) { return {{x, y, z}}; }
+  SymPoint ptc(double x, double y, double z) { return {{c(x), c(y), c(z)}}; }
+  SymShape shape(ShapeKind k, std::vector<TermId> scalars, std::vector<SymPoint> points = {}) {
+    SymShape s;
+    s.kind = k;
+    s.frame = frame();
+    s.scalars = std::move(scalars);
+    s.points = std::move(points);
+    return s;
+  }
+};
+
+// The placed shape at one state (terms evaluated on the degenerate box; midpoints of the ulp-wide results).
+PlacedShape place(const solver::Context& ctx, const SymShape& s, const std::vector<double>& state) {
+  solver::Box box;
+  for (const double v : state) box.push_back(Interval::point(v));
+  std::vector<Interval> val;
+  ctx.evaluate(box, val);
+  auto at = [&](TermId t) { return val[static_cast<std::size_t>(t)].mid(); };
+  std::function<PlacedShape(const SymShape&)> go = [&](const SymShape& x) {
+    PlacedShape p;
+    p.kind = x.kind;
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) m(i, j) = at(x.frame.r[static_cast<std::size_t>(3 * i + j)]);
+    }
+    p.frame.linear() = m;
+    p.frame.translation() = Eigen::Vector3d(at(x.frame.t[0]), at(x.frame.t[1]), at(x.frame.t[2]));
+    for (const TermId t : x.scalars) p.scalars.push_back(at(t));
+    for (const SymPoint& q : x.points) p.points.emplace_back(at(q.c[0]), at(q.c[1]), at(q.c[2]));
+    for (const SymShape& part : x.parts) p.parts.push_back(go(part));
+    return p;
+  };
+  return go(s);
+}
+
+bool in_enclosure(const std::vector<ConvexPiece>& pieces, const Eigen::Vector3d& w) {
+  for (const ConvexPiece& piece : pieces) {
+    if (separate(piece.points, {{w.x(), w.y(), w.z()}}, 0).verdict != Separation::Disjoint) return true;
+  }
+  return false;
+}
+
+// A random sub-box of the domain: each variable fixed, narrow, or wide.
+solver::Box random_box(const solver::Context& ctx, std::mt19937& rng, bool degenerate = false) {
+  solver::Box box;
+  std::uniform_real_distribution<double> unit(0, 1);
+  const double widths[] = {0, 1e-6, 1e-2, 0.2};
+  for (const solver::Variable& v : ctx.variables()) {
+    const double w = degenerate ? 0.0 : widths[rng() % 4] * (v.domain.hi - v.domain.lo);
+    const double lo = v.domain.lo + unit(rng) * (v.domain.hi - v.domain.lo - w);
+    box.push_back({lo, lo + w});
+  }
+  return box;
+}
+
+std::vector<double> random_state(const solver::Box& box, std::mt19937& rng) {
+  std::vector<double> s;
+  for (const Interval& i : box) s.push_back(std::uniform_real_distribution<double>(i.lo, i.hi)(rng));
+  return s;
+}
+
+struct Stats {
+  int inside = 0;        // sampled points of the shape (all must be enclosed)
+  int far_outside = 0;   // sampled points far outside the shape at every... at the sampled state
+  int far_excluded = 0;  // of those, excluded by the enclosure on degenerate boxes
+};
+
+// Soundness: points of the exact shape at random states of random boxes lie in the enclosure of the box.
+// `extent` bounds the shape in its local frame. Hull shapes, which contains() does not decide, pass
+// `member` instead.
+Stats check_outer(Fixture& f, const SymShape& s, double extent, int boxes, int states, int samples,
+                  const std::function<std::optional<bool>(const PlacedShape&, const Eigen::Vector3d&)>& member = contains) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-extent, extent);
+  Stats st;
+  for (int b = 0; b < boxes; ++b) {
+    const solver::Box box = random_box(f.ctx, rng, b % 4 == 0);
+    std::string error;
+    const auto pieces = outer_enclosure(f.ctx, s, box, EnclosureOptions{}, &error);
+    EXPECT_TRUE(pieces.has_value()) << error;
+    if (!pieces) return st;
+    const bool degenerate = std::all_of(box.begin(), box.end(), [](const Interval& i) { return i.is_point(); });
+    for (int k = 0; k < states; ++k) {
+      const std::vector<double> state = random_state(box, rng);
+      const PlacedShape placed = place(f.ctx, s, state);
+      for (int n = 0; n < samples; ++n) {
+        const Eigen::Vector3d local(u(rng), u(rng), u(rng));
+        const Eigen::Vector3d w = s.kind == ShapeKind::Hull || s.kind == ShapeKind::Union ? local : placed.frame * local;
+        const std::optional<bool> in = member(placed, w);
+        EXPECT_TRUE(in.has_value());
+        if (!in) return st;
+        if (*in) {
+          ++st.inside;
+          const bool enclosed = in_enclosure(*pieces, w);
+          EXPECT_TRUE(enclosed) << "box " << b << " state " << k << " point " << w.transpose();
+          if (!enclosed) return st;
+        } else if (degenerate) {
+          // Tightness: a point 15% of the extent outside (in every direction) must be excluded.
+          bool far = true;
+          for (int d = 0; d < 26 && far; ++d) {
+            const int dx = d % 3 - 1, dy = d / 3 % 3 - 1, dz = d / 9 - 1;
+            const Eigen::Vector3d off = Eigen::Vector3d(dx, dy, dz) * 0.15 * extent;
+            const Eigen::Vector3d l = (s.kind == ShapeKind::Hull || s.kind == ShapeKind::Union ? w : local) + off;
+            const Eigen::Vector3d ww = s.kind == ShapeKind::Hull || s.kind == ShapeKind::Union ? l : placed.frame * l;
+            const auto o = member(placed, ww);
+            far = o && !*o;
+          }
+          if (far) {
+            ++st.far_outside;
+            if (!in_enclosure(*pieces, w)) ++st.far_excluded;
+          }
+        }
+      }
+    }
+  }
+  return st;
+}
+
+void expect_sound_and_tight(const Stats& st) {
+  EXPECT_GT(st.inside, 200);  // the test sampled the shape
+  EXPECT_EQ(st.far_excluded, st.far_outside);
+  EXPECT_GT(st.far_outside, 0);
+}
+
+constexpr int kBoxes = 40, kStates = 10, kSamples = 80;  // 32000 sampled points per kind
+
+TEST(Enclosure, Box) {
+  Fixture f;
+  const SymShape s = f.shape(ShapeKind::Box, {f.c(0.05), f.ctx.mul(f.c(0.1), f.u), f.c(0)},
+                             {f.pt(f.u, f.c(0.1), f.c(0)), f.pt(f.c(0.4), f.r, f.c(-0.3))});
+  expect_sound_and_tight(check_outer(f, s, 2, kBoxes, kStates, kSamples));
+}
+
+TEST(Enclosure, BoxCorners) {
+  Fixture f;
+  const SymShape s = f.shape(ShapeKind::BoxCorners, {f.c(0.0), f.c(0.1), f.c(0.02)},
+                             {f.pt(f.u, f.c(-0.5), f.c(0)), f.pt(f.c(0.3), f.r, f.ctx.neg(f.r))});
+  expect_sound_and_tight(check_outer(f, s, 2, kBoxes, kStates, kSamples));
+}
+
+TEST(Enclosure, Cylinder) {
+  Fixture f;
+  const SymShape s = f.shape(ShapeKind::Cylinder, {f.r, f.ctx.add(f.c(1), f.u), f.c(0.05)});
+  expect_sound_and_tight(check_outer(f, s, 2.5, kBoxes, kStates, kSamples));
+}
+
+TEST(Enclosure, SphereAndHalfSphere) {
+  Fixture f;
+  expect_sound_and_tight(check_outer(f, f.shape(ShapeKind::Sphere, {f.r}), 1.6, kBoxes, kStates, kSamples));
+  expect_sound_and_tight(check_outer(f, f.shape(ShapeKind::HalfSphere, {f.r}), 1.6, kBoxes, kStates, kSamples));
+}
+
+TEST(Enclosure, Capsule) {
+  Fixture f;
+  const SymShape s = f.shape(ShapeKind::Capsule, {f.ctx.mul(f.c(0.5), f.r), f.u});
+  expect_sound_and_tight(check_outer(f, s, 1.8, kBoxes, kStates, kSamples));
+}
+
+TEST(Enclosure, HexPrism) {
+  Fixture f;
+  expect_sound_and_tight(
+      check_outer(f, f.shape(ShapeKind::HexPrism, {f.r, f.c(0.8), f.c(0.5)}), 2, kBoxes, kStates, kSamples));
+  // d1 > 2 d2: the odd sides are redundant (a triangle).
+  expect_sound_and_tight(
+      check_outer(f, f.shape(ShapeKind::HexPrism, {f.c(1.5), f.ctx.mul(f.c(0.5), f.r), f.c(0.5)}), 2, kBoxes,
+                  kStates, kSamples));
+}
+
+TEST(Enclosure, Prism) {
+  Fixture f;
+  const SymShape s = f.shape(ShapeKind::Prism, {f.r},
+                             {f.ptc(0, 0, 0), f.ptc(1, 0, 0.3), f.pt(f.c(1.2), f.ctx.add(f.c(0.8), f.ctx.mul(f.c(0.2), f.u)), f.c(0)),
+                              f.ptc(0.2, 1, 0), f.ptc(-0.5, 0.4, 0)});
+  expect_sound_and_tight(check_outer(f, s, 1.6, kBoxes, kStates, kSamples));
+  // Collinear polygon: no bounded enclosure.
+  const SymShape bad = f.shape(ShapeKind::Prism, {f.r}, {f.ptc(0, 0, 0), f.ptc(1, 0, 0), f.ptc(2, 0, 0)});
+  std::string error;
+  EXPECT_FALSE(outer_enclosure(f.ctx, bad, f.ctx.domain(), {}, &error).has_value());
+  EXPECT_FALSE(error.empty());
+}
+
+TEST(Enclosure, RingAndSector) {
+  Fixture f;
+  expect_sound_and_tight(check_outer(f, f.shape(ShapeKind::Ring, {f.ctx.mul(f.c(0.5), f.r), f.c(1.6), f.c(0.4)}),
+                                     1.7, kBoxes, kStates, kSamples));
+  expect_sound_and_tight(check_outer(
+      f, f.shape(ShapeKind::Sector, {f.c(0.5), f.r, f.c(0.4), f.u, f.c(2.0)}), 1.6, kBoxes, kStates, kSamples));
+  // A sector wider than pi, angles given high-to-low.
+  expect_sound_and_tight(check_outer(
+      f, f.shape(ShapeKind::Sector, {f.c(0.3), f.c(1.0), f.c(0.4), f.c(4.5), f.ctx.mul(f.c(0.5), f.u)}), 1.1,
+      kBoxes, kStates, kSamples));
+}
+
+TEST(Enclosure, UnionAndHull) {
+  Fixture f;
+  SymShape un;
+  un.kind = ShapeKind::Union;
+  un.parts = {f.shape(ShapeKind::Sphere, {f.ctx.mul(f.c(0.5), f.r)}),
+              f.shape(ShapeKind::Box, {}, {f.ptc(1, 0, 0), f.ptc(0.3, 0.3, 0.3)})};
+  const Stats su = check_outer(f, un, 2.0, kBoxes, kStates, kSamples);
+  EXPECT_GT(su.inside, 200);
+
+  // hull(sphere, box, point): membership by sampling convex combinations is not exact, so test that
+  // points of the parts, the point and random combinations of them are enclosed.
+  SymShape hull;
+  hull.kind = ShapeKind::Hull;
+  hull.parts = un.parts;
+  hull.points = {f.pt(f.tx, f.c(2), f.u)};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  int checked = 0;
+  for (int b = 0; b < 40; ++b) {
+    const solver::Box box = random_box(f.ctx, rng);
+    const auto pieces = outer_enclosure(f.ctx, hull, box, {}, nullptr);
+    ASSERT_TRUE(pieces.has_value());
+    ASSERT_EQ(pieces->size(), 1u);
+    for (int k = 0; k < 5; ++k) {
+      const std::vector<double> state = random_state(box, rng);
+      const PlacedShape p = place(f.ctx, hull, state);
+      const Eigen::Vector3d q = [&] {
+        solver::Box pb;
+        for (const double v : state) pb.push_back(Interval::point(v));
+        std::vector<Interval> val;
+        f.ctx.evaluate(pb, val);
+        return Eigen::Vector3d(val[static_cast<std::size_t>(hull.points[0].c[0])].mid(),
+                               val[static_cast<std::size_t>(hull.points[0].c[1])].mid(),
+                               val[static_cast<std::size_t>(hull.points[0].c[2])].mid());
+      }();
+      for (int n = 0; n < 10; ++n) {
+        Eigen::Vector3d a, c;
+        do a = Eigen::Vector3d(sym(rng), sym(rng), sym(rng)) * 1.5; while (!*contains(p.parts[0], p.parts[0].frame * a));
+        do c = Eigen::Vector3d(sym(rng), sym(rng), sym(rng)) * 1.5; while (!*contains(p.parts[1], p.parts[1].frame * c));
+        double l1 = unit(rng), l2 = unit(rng), l3 = unit(rng);
+        const double sum = l1 + l2 + l3;
+        const Eigen::Vector3d w = (l1 * (p.parts[0].frame * a) + l2 * (p.parts[1].frame * c) + l3 * q) / sum;
+        ASSERT_TRUE(in_enclosure(*pieces, w));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 2000);
+}
+
+TEST(Enclosure, UndefinedTermIsAnError) {
+  Fixture f;
+  const SymShape s = f.shape(ShapeKind::Sphere, {f.ctx.sqrt(f.u)});
+  std::string error;
+  solver::Box negative = f.ctx.domain();
+  negative[4] = {-1, -0.5};
+  EXPECT_FALSE(outer_enclosure(f.ctx, s, negative, {}, &error).has_value());
+  EXPECT_FALSE(error.empty());
+  solver::Box positive = f.ctx.domain();
+  positive[4] = {0.25, 1};
+  EXPECT_TRUE(outer_enclosure(f.ctx, s, positive, {}, &error).has_value());
+}
+
+TEST(Enclosure, PointCountsStaySmall) {
+  Fixture f;
+  solver::Box box = f.ctx.domain();
+  for (Interval& i : box) i = Interval::point(i.mid());
+  const auto cyl = outer_enclosure(f.ctx, f.shape(ShapeKind::Cylinder, {f.r, f.c(1)}), box, {}, nullptr);
+  ASSERT_TRUE(cyl.has_value());
+  ASSERT_EQ(cyl->size(), 1u);
+  EXPECT_LE((*cyl)[0].points.size(), 48u * 8);
+  const auto ring = outer_enclosure(f.ctx, f.shape(ShapeKind::Ring, {f.c(0.5), f.r, f.c(1)}), box, {}, nullptr);
+  ASSERT_TRUE(ring.has_value());
+  EXPECT_EQ(ring->size(), 24u);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// certainly_inside: when it says yes, random states and random points of the hull are inside.
+
+int check_inner(Fixture& f, const SymShape& s, double spread) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  int proved = 0;
+  for (int b = 0; b < 200; ++b) {
+    solver::Box box = random_box(f.ctx, rng);
+    for (Interval& i : box) i.hi = i.lo + (i.hi - i.lo) * 0.05;  // narrow boxes, where proofs happen
+    // Four points near a point of the shape at the box's lower corner.
+    std::vector<double> corner;
+    for (const Interval& i : box) corner.push_back(i.lo);
+    const PlacedShape p0 = place(f.ctx, s, corner);
+    Eigen::Vector3d centre;
+    int tries = 0;
+    do centre = Eigen::Vector3d(sym(rng), sym(rng), sym(rng)) * 1.5;
+    while (!*contains(p0, p0.frame * centre) && ++tries < 1000);
+    if (tries >= 1000) continue;
+    std::vector<Point3> pts;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d w = p0.frame * (centre + Eigen::Vector3d(sym(rng), sym(rng), sym(rng)) * spread);
+      pts.push_back({w.x(), w.y(), w.z()});
+    }
+    if (!certainly_inside(f.ctx, pts, s, box, {})) continue;
+    ++proved;
+    for (int k = 0; k < 30; ++k) {
+      const PlacedShape p = place(f.ctx, s, random_state(box, rng));
+      double l[4], sum = 0;
+      for (double& x : l) sum += (x = unit(rng));
+      Eigen::Vector3d w = Eigen::Vector3d::Zero();
+      for (int j = 0; j < 4; ++j) w += l[j] / sum * Eigen::Vector3d(pts[j][0], pts[j][1], pts[j][2]);
+      if (k < 4) w = Eigen::Vector3d(pts[k][0], pts[k][1], pts[k][2]);
+      const bool in = *contains(p, w);
+      EXPECT_TRUE(in) << "box " << b;
+      if (!in) return proved;
+    }
+  }
+  return proved;
+}
+
+TEST(CertainlyInside, SoundOnEveryKind) {
+  Fixture f;
+  std::vector<SymShape> shapes{
+      f.shape(ShapeKind::Box, {f.c(0.05), f.c(0), f.c(0.1)}, {f.pt(f.u, f.c(0.1), f.c(0)), f.pt(f.c(0.6), f.r, f.c(-0.5))}),
+      f.shape(ShapeKind::BoxCorners, {}, {f.pt(f.u, f.c(-0.5), f.c(0)), f.pt(f.c(0.6), f.r, f.ctx.neg(f.r))}),
+      f.shape(ShapeKind::Cylinder, {f.r, f.c(1), f.c(0.05)}),
+      f.shape(ShapeKind::Sphere, {f.r}),
+      f.shape(ShapeKind::HalfSphere, {f.r}),
+      f.shape(ShapeKind::Capsule, {f.ctx.mul(f.c(0.5), f.r), f.u}),
+      f.shape(ShapeKind::HexPrism, {f.r, f.c(0.8), f.c(0.5)}),
+      f.shape(ShapeKind::Prism, {f.r}, {f.ptc(0, 0, 0), f.ptc(1, 0, 0), f.ptc(1, 1, 0), f.ptc(0, 1, 0)}),
+      f.shape(ShapeKind::Ring, {f.ctx.mul(f.c(0.5), f.r), f.c(1.6), f.c(0.8)}),
+      f.shape(ShapeKind::Sector, {f.c(0.3), f.c(1.4), f.c(0.8), f.u, f.c(2.0)}),
+      f.shape(ShapeKind::Sector, {f.c(0.3), f.c(1.4), f.c(0.8), f.c(4.5), f.ctx.mul(f.c(0.5), f.u)}),
+  };
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    const int proved = check_inner(f, shapes[i], 0.05);
+    EXPECT_GT(proved, 10) << "shape " << i;
+  }
+  SymShape un;
+  un.kind = ShapeKind::Union;
+  un.parts = {shapes[3], shapes[0]};
+  EXPECT_GT(check_inner(f, un, 0.05), 10);
+}
+
+TEST(CertainlyInside, RejectsPointsOutside) {
+  Fixture f;
+  solver::Box box = f.ctx.domain();
+  for (Interval& i : box) i = Interval::point(0.7);  // theta = phi = tx = u = 0.7, r = 0.7
+  const SymShape sphere = f.shape(ShapeKind::Sphere, {f.r});
+  const PlacedShape p = place(f.ctx, sphere, {0.7, 0.7, 0.7, 0.7, 0.7});
+  const Eigen::Vector3d centre = p.frame.translation();
+  EXPECT_TRUE(certainly_inside(f.ctx, {{centre.x(), centre.y(), centre.z()}}, sphere, box, {}));
+  EXPECT_FALSE(certainly_inside(f.ctx, {{centre.x() + 0.71, centre.y(), centre.z()}}, sphere, box, {}));
+  // The hole of a ring: a point set straddling it is not inside even though every point is.
+  const SymShape ring = f.shape(ShapeKind::Ring, {f.c(0.3), f.c(1), f.c(1)});
+  const Eigen::Vector3d a = p.frame * Eigen::Vector3d(0.6, 0, 0.5), b = p.frame * Eigen::Vector3d(-0.6, 0, 0.5);
+  EXPECT_TRUE(certainly_inside(f.ctx, {{a.x(), a.y(), a.z()}}, ring, box, {}));
+  EXPECT_TRUE(certainly_inside(f.ctx, {{b.x(), b.y(), b.z()}}, ring, box, {}));
+  EXPECT_FALSE(certainly_inside(f.ctx, {{a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}}, ring, box, {}));
+  SymShape hull;
+  hull.kind = ShapeKind::Hull;
+  hull.parts = {sphere};
+  EXPECT_FALSE(certainly_inside(f.ctx, {{centre.x(), centre.y(), centre.z()}}, hull, box, {}));
+}
+
+TEST(ShapeVariables, WalksTheDag) {
+  Fixture f;
+  SymShape s = f.shape(ShapeKind::Sphere, {f.c(1)});
+  EXPECT_EQ(shape_variables(f.ctx, s), (std::vector<int>{0, 1, 2}));  // theta, phi, tx via the frame
+  s = f.shape(ShapeKind::Cylinder, {f.ctx.add(f.r, f.ctx.sqrt(f.ctx.mul(f.u, f.u))), f.c(1)});
+  EXPECT_EQ(shape_variables(f.ctx, s), (std::vector<int>{0, 1, 2, 3, 4}));
+  SymShape h;
+  h.kind = ShapeKind::Hull;
+  h.points = {f.pt(f.u, f.c(0), f.c(1))};
+  EXPECT_EQ(shape_variables(f.ctx, h), (std::vector<int>{4}));  // a hull's frame is unused
+  SymShape fixed;
+  fixed.kind = ShapeKind::Box;
+  fixed.frame.r = {f.c(1), f.c(0), f.c(0), f.c(0), f.c(1), f.c(0), f.c(0), f.c(0), f.c(1)};
+  fixed.frame.t = {f.c(0), f.c(0), f.c(0)};
+  fixed.points = {f.ptc(0, 0, 0), f.pt(f.r, f.c(1), f.c(1))};
+  EXPECT_EQ(shape_variables(f.ctx, fixed), (std::vector<int>{3}));
+}
+
+}  // namespace
+}  // namespace pgcd::geometry
+
+namespace pgcd::geometry {
+namespace {
+
+TEST(Enclosure, TimingOfTypicalPieces) {
+  Fixture f;
+  solver::Box box = f.ctx.domain();
+  for (Interval& i : box) i = {i.mid(), i.mid() + 0.01 * (i.hi - i.lo)};
+  const SymShape sph = f.shape(ShapeKind::Sphere, {f.r});
+  const SymShape cyl = f.shape(ShapeKind::Cylinder, {f.ctx.mul(f.c(0.3), f.r), f.c(1)});
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto a = outer_enclosure(f.ctx, sph, box, {}, nullptr);
+  const auto b = outer_enclosure(f.ctx, cyl, box, {}, nullptr);
+  const double enc = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 2;
+  ASSERT_TRUE(a && b);
+  // Overlapping (same frame origin) and, shifted, disjoint.
+  const std::vector<Point3> near = (*b)[0].points;
+  std::vector<Point3> far = near;
+  for (Point3& p : far) p[0] += 5;
+  const std::vector<Point3>* const sets[] = {&near, &far};
+  for (const std::vector<Point3>* other : sets) {
+    const int reps = 50;
+    const auto t1 = std::chrono::steady_clock::now();
+    Separation v{};
+    for (int i = 0; i < reps; ++i) v = separate((*a)[0].points, *other, 0).verdict;
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t1).count() / reps;
+    std::printf("sphere %zu points vs cylinder %zu points: verdict %d, %.1f us per separate (enclosure %.0f us)\n",
+                (*a)[0].points.size(), other->size(), static_cast<int>(v), us, enc);
+  }
+}
+
+}  // namespace
+}  // namespace pgcd::geometry
