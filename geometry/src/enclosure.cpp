@@ -20,6 +20,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
+#include <vector>
 
 #include "pgcd/geometry/separation.h"
 
@@ -46,16 +48,18 @@ Interval hex_sin(int k) {
   return solver::hull(solver::sin(solver::pi_interval() * P(k) / P(3)), P(std::sin(k * M_PI / 3)));
 }
 
+// The intervals of the shape's terms over a box, computed on demand: the context is shared by every VC
+// of a model (tens of thousands of terms), and a shape reads only a few hundred of them.
 class Values {
  public:
-  Values(const solver::Context& ctx, const solver::Box& box) { ctx.evaluate(box, values_); }
+  Values(const solver::Context& ctx, const solver::Box& box) : ctx_(ctx), box_(box) {}
   // The interval of a term; an empty interval (undefined somewhere on the box) marks failure.
   Interval operator()(TermId t) {
-    if (t < 0 || static_cast<std::size_t>(t) >= values_.size()) {
+    if (t < 0 || static_cast<std::size_t>(t) >= ctx_.term_count()) {
       ok_ = false;
       return P(0);
     }
-    const Interval v = values_[static_cast<std::size_t>(t)];
+    const Interval v = value(t);
     if (v.is_empty()) {
       ok_ = false;
       return P(0);
@@ -69,7 +73,25 @@ class Values {
   [[nodiscard]] bool ok() const { return ok_; }
 
  private:
-  std::vector<Interval> values_;
+  Interval value(TermId t) {
+    if (const auto it = memo_.find(t); it != memo_.end()) return it->second;
+    const solver::TermNode& n = ctx_.term(t);
+    Interval v;
+    if (n.op == solver::Op::Var) {
+      v = box_[static_cast<std::size_t>(n.n)];
+    } else {
+      const Interval none = Interval::empty();
+      const Interval a = n.a >= 0 ? value(n.a) : none;
+      const Interval b = n.b >= 0 ? value(n.b) : none;
+      v = solver::apply(n, a, b);
+    }
+    memo_.emplace(t, v);
+    return v;
+  }
+
+  const solver::Context& ctx_;
+  const solver::Box& box_;
+  std::unordered_map<TermId, Interval> memo_;
   bool ok_ = true;
 };
 

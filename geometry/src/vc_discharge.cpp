@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -273,20 +274,114 @@ class Decider {
     return true;
   }
 
+  static bool splittable(const Interval& x) { return x.width() > 1e-9 * (1 + std::fabs(x.mid())); }
+
   // The widest variable among those the shapes read (nullopt when none can be split further).
-  static std::optional<int> split_variable(const Box& box, const std::vector<int>& vars) {
+  static std::optional<int> widest(const Box& box, const std::vector<int>& vars) {
     std::optional<int> best;
     double width = 0;
     for (const int v : vars) {
       const Interval& x = box[static_cast<std::size_t>(v)];
-      const double w = x.width();
-      if (!(w > 1e-9 * (1 + std::fabs(x.mid())))) continue;
-      if (w > width) {
-        width = w;
+      if (splittable(x) && x.width() > width) {
+        width = x.width();
         best = v;
       }
     }
     return best;
+  }
+
+  // How far the enclosures of a and b overlap along n (negative: separated along n).
+  static double overlap_along(const std::vector<ConvexPiece>& a, const std::vector<ConvexPiece>& b, const Point3& n) {
+    auto range = [&](const std::vector<ConvexPiece>& pieces) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const ConvexPiece& piece : pieces) {
+        for (const Point3& p : piece.points) {
+          const double d = n[0] * p[0] + n[1] * p[1] + n[2] * p[2];
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+      }
+      return std::pair{lo, hi};
+    };
+    const auto [alo, ahi] = range(a);
+    const auto [blo, bhi] = range(b);
+    return std::min(ahi - blo, bhi - alo);
+  }
+
+  // A measure of how undecided `box` is, to be made small by splitting: for collisions the overlap of
+  // the enclosures along the direction that almost separates them (found once per box), for
+  // containment the extent of the inner shape's enclosure. +inf when an enclosure fails.
+  double undecidedness(const Vc& vc, const Box& box, const std::optional<Point3>& direction) const {
+    std::string ignored;
+    const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, &ignored);
+    if (!a) return std::numeric_limits<double>::infinity();
+    if (vc_shape(vc.kind) == VcShape::Contained || !direction) {
+      const Bounds bb = bounds_of(*a);
+      return (bb.hi[0] - bb.lo[0]) + (bb.hi[1] - bb.lo[1]) + (bb.hi[2] - bb.lo[2]);
+    }
+    const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, &ignored);
+    if (!b) return std::numeric_limits<double>::infinity();
+    // The direction that separates best after the split counts, not the one chosen before it.
+    double best = overlap_along(*a, *b, *direction);
+    for (const Point3& n : separating_candidates(*a, *b)) best = std::min(best, overlap_along(*a, *b, n));
+    return best;
+  }
+
+  // The coordinate axes and the direction between the centres of the two enclosures' bounding boxes.
+  static std::vector<Point3> separating_candidates(const std::vector<ConvexPiece>& a, const std::vector<ConvexPiece>& b) {
+    const Bounds ba = bounds_of(a), bb = bounds_of(b);
+    std::vector<Point3> dirs{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    Point3 d{};
+    double norm = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      d[i] = (bb.lo[i] + bb.hi[i] - ba.lo[i] - ba.hi[i]) / 2;
+      norm += d[i] * d[i];
+    }
+    if (norm > 0) {
+      for (double& x : d) x /= std::sqrt(norm);
+      dirs.push_back(d);
+    }
+    return dirs;
+  }
+
+  // The variable whose split helps most: each candidate is fixed at its midpoint in turn, and the one
+  // that leaves the box least undecided wins (so a turntable angle that cannot separate two footprints
+  // stacked in z is not split just because its range is the widest). nullopt: nothing to split.
+  std::optional<int> split_variable(const Vc& vc, const Box& box, const std::vector<int>& vars) const {
+    std::vector<int> candidates;
+    for (const int v : vars) {
+      if (splittable(box[static_cast<std::size_t>(v)])) candidates.push_back(v);
+    }
+    if (candidates.size() <= 1) return candidates.empty() ? std::nullopt : std::optional<int>(candidates[0]);
+    std::optional<Point3> direction;
+    if (vc_shape(vc.kind) == VcShape::Disjoint) {
+      std::string ignored;
+      const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, &ignored);
+      const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, &ignored);
+      if (a && b) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const Point3& n : separating_candidates(*a, *b)) {
+          const double o = overlap_along(*a, *b, n);
+          if (o < best) {
+            best = o;
+            direction = n;
+          }
+        }
+      }
+    }
+    std::optional<int> best;
+    double best_measure = std::numeric_limits<double>::infinity();
+    for (const int v : candidates) {
+      Box fixed = box;
+      fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
+      const double m = undecidedness(vc, fixed, direction);
+      if (m < best_measure || (m == best_measure && best &&
+                               box[static_cast<std::size_t>(v)].width() > box[static_cast<std::size_t>(*best)].width())) {
+        best_measure = m;
+        best = v;
+      }
+    }
+    return best ? best : widest(box, candidates);
   }
 
   // The point's domain: where both footprints (Disjoint) or the first (Contained) can be over `box`.
@@ -363,7 +458,7 @@ class Decider {
       if (!solver::contract(ctx_, vc.hypothesis, box, so)) continue;
       const auto ok = decided_on(vc, box, &error);
       if (ok && *ok) continue;
-      const auto v = split_variable(box, q.shape_vars);
+      const auto v = split_variable(vc, box, q.shape_vars);
       if (!v) {
         stuck.push_back(std::move(box));
         if (stuck.size() >= 8) {
@@ -391,27 +486,30 @@ class Decider {
       r.how = "undecided by the enclosures after " + std::to_string(enclosure_boxes) + " boxes; a hull has no membership formula";
       return r;
     }
-    // The smallest stuck boxes first: they are where the footprints most likely meet.
-    std::sort(stuck.begin(), stuck.end(), [](const Box& a, const Box& b) {
-      double wa = 0, wb = 0;
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        wa += a[i].width();
-        wb += b[i].width();
-      }
-      return wa < wb;
-    });
-    for (std::size_t k = 0; k < stuck.size() && k < 8; ++k) {
-      if (auto w = witness_in(vc, q, stuck[k], r.boxes)) {
+    // Witness candidates: the stuck boxes (tiny, often on the boundary of the meeting region) and the
+    // boxes left by the budget; those whose enclosures overlap most first, where a point deep in both
+    // footprints (or far outside the outer one) is likeliest.
+    std::optional<Point3> up = Point3{0, 0, 1};
+    std::vector<std::pair<double, std::size_t>> order;
+    for (std::size_t k = 0; k < stuck.size() && k < 64; ++k) {
+      order.emplace_back(-undecidedness(vc, stuck[k], vc_shape(vc.kind) == VcShape::Disjoint ? up : std::nullopt), k);
+    }
+    std::sort(order.begin(), order.end());
+    for (std::size_t k = 0; k < order.size() && k < 12; ++k) {
+      if (auto w = witness_in(vc, q, stuck[order[k].second], r.boxes)) {
         r.verdict = VcVerdict::Refuted;
         r.how = witness_how(vc);
         r.witness = std::move(*w);
         return r;
       }
     }
-    // Last resort: the whole question to the solver (a proof or a witness anywhere).
+    // Last resort: the whole question to the solver (a proof or a witness anywhere), on a small budget:
+    // where the enclosures failed, branch and prune over state and point rarely succeeds.
     Box domain = restricted_domain(ctx_, q.variables);
     restrict_point(vc, q, root, domain);
-    const solver::Result s = solver::solve(ctx_, q.formula, domain, so);
+    solver::Options last = so;
+    last.max_boxes = std::min<std::size_t>(so.max_boxes, 10000);
+    const solver::Result s = solver::solve(ctx_, q.formula, domain, last);
     r.boxes += s.stats.boxes;
     switch (s.verdict) {
       case solver::Verdict::Sat:
@@ -448,8 +546,16 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   for (std::size_t i = 0; i < 9; ++i) identity.r[i] = set.ctx->constant(i % 4 == 0 ? 1.0 : 0.0);
   for (solver::TermId& t : identity.t) t = set.ctx->constant(0.0);
   const Decider decider(set, options, identity);
+  std::mutex progress;
+  std::size_t done = 0;
   const auto run = [&] {
-    tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) { results[i] = decider.decide(set.vcs[i], queries[i]); });
+    tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
+      results[i] = decider.decide(set.vcs[i], queries[i]);
+      if (options.on_done) {
+        const std::lock_guard<std::mutex> lock(progress);
+        options.on_done(set.vcs[i], results[i], ++done, set.vcs.size());
+      }
+    });
   };
   if (options.jobs > 0) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);

@@ -155,6 +155,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
   };
   if (!count("max-states", o.max_states) || !count("max-memory", o.max_memory_mib) || !count("jobs", o.jobs))
     return std::nullopt;
+  o.jobs_given = vm.count("jobs") > 0;
   if (o.jobs == 0 || o.jobs > 256) {
     error = "--jobs must be between 1 and 256";
     return std::nullopt;

@@ -125,7 +125,18 @@ int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool 
   }
   geometry::DischargeOptions dopt;
   dopt.eps = o.eps;
-  dopt.jobs = static_cast<unsigned>(o.jobs);
+  dopt.jobs = o.jobs_given ? static_cast<unsigned>(o.jobs) : 0;  // independent VCs: all cores by default
+  if (!o.quiet) {
+    // Progress on stderr: every VC that takes a while, and a count now and then.
+    dopt.on_done = [&err](const geometry::Vc& vc, const geometry::VcResult& res, std::size_t done, std::size_t total) {
+      if (res.seconds >= 1.0) {
+        err << "pgcd-mc: [" << done << "/" << total << "] " << geometry::to_string(res.verdict) << " after "
+            << static_cast<int>(res.seconds) << " s: " << vc.id << "\n";
+      } else if (done % 100 == 0) {
+        err << "pgcd-mc: [" << done << "/" << total << "] VCs decided\n";
+      }
+    };
+  }
   geometry::CollisionReport report = geometry::check_collisions(*model.info, r, dopt);
   if (o.smt2_dir && !geometry::write_smt2(report, *o.smt2_dir, o.eps, &error)) {
     err << "pgcd-mc: --emit-smt2: " << error << "\n";

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -39,9 +40,11 @@ struct VcResult {
 struct DischargeOptions {
   double eps = 1e-9;                 // equality tolerance of goals (SEMANTICS §5, --eps); also the
                                      // depth below which touching footprints do not collide
-  std::size_t enclosure_boxes = 3000;  // state boxes per footprint VC
+  std::size_t enclosure_boxes = 20000;  // state boxes per footprint VC
   std::size_t solver_boxes = 100000;   // branch-and-prune budget per solver call
   unsigned jobs = 0;                 // threads (0: all cores)
+  // Called after each VC (from the worker threads, serialised): the CLI's progress line.
+  std::function<void(const Vc&, const VcResult&, std::size_t done, std::size_t total)> on_done;
   EnclosureOptions enclosure = [] {
     EnclosureOptions o;
     o.reduce_above = static_cast<std::size_t>(-1);  // separate() is linear in the points; reducing costs more

@@ -1,0 +1,534 @@
+// Soundness of `pgcd-mc --collisions` by random sampling (issue 7): for every VC of the paper's models
+// that the tool proves, random states satisfying its hypotheses never violate it.
+//   footprint (disjoint) VCs: a point sampled in one footprint is never in the other (touching pairs:
+//     never in both together with its six neighbours at distance kTouchDelta along the axes);
+//   containment VCs: a point sampled in the first footprint is never outside the second (beyond
+//     kContainTol on the inequality atoms);
+//   implication VCs: a state satisfying the hypothesis never violates the goal beyond eps.
+// Satisfiability VCs (inv-sat, post-sat) are not sampled: they are proved by a re-checked witness.
+//
+// What one sample is. Footprint and containment VCs: one (state, point) pair -- a state accepted by the
+// hypothesis and a point sampled in a footprint at that state and tested against the other footprint.
+// Each VC gets kStates states x kPointsPerState points = kSamplesPerVc = 10^5 samples (disjoint VCs:
+// half the points sampled in a and tested against b, half the other way round). Implication VCs: one
+// sample is one accepted state; they get kImplicationSamples = 10^5 too. The sanitizer build uses 1/100.
+//
+// States. The domain is restricted to the variables that the VC's formulas and shapes read (every other
+// variable fixed, like the discharge does), contracted by the hypothesis (solver::contract; an empty box
+// makes the VC vacuous: counted, not sampled). States are drawn uniformly in the contracted box and
+// accepted when the hypothesis holds in doubles (equalities within 1e-9). When uniform sampling accepts
+// too few (nonlinear equalities, thin sets), states are drawn sequentially instead: each variable in turn
+// is fixed at a uniform value of its interval in the box contracted by the hypothesis with the earlier
+// variables fixed (so equalities pin the later variables). VCs whose hypothesis could not be sampled
+// either way are counted and printed, never silently ignored.
+//
+// Points. A point of footprint a at a state is rejection-sampled in the bounding box of a's outer
+// enclosure at that state (enclosure.h, on the degenerate box of the state), accepted when the membership
+// formula in_a holds in doubles.
+//
+// Every candidate violation is printed with the VC id, the state and the point, together with the
+// interval re-check of the formulas at that point (solver::evaluate on the degenerate box), and fails.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "model_test_support.h"
+#include "pgcd/checker/check.h"
+#include "pgcd/geometry/collisions.h"
+#include "pgcd/geometry/enclosure.h"
+#include "pgcd/solver/solver.h"
+#include "sampling_support.h"
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define PGCD_SAMPLING_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define PGCD_SAMPLING_SANITIZED 1
+#endif
+#endif
+
+namespace pgcd::geometry {
+namespace {
+
+using solver::Box;
+using solver::FormulaId;
+using solver::Interval;
+using testing::FastEvaluator;
+using testing::Tolerance;
+
+#ifdef PGCD_SAMPLING_SANITIZED
+constexpr std::size_t kScale = 100;
+#else
+constexpr std::size_t kScale = 1;
+#endif
+constexpr std::size_t kSamplesPerVc = 100000 / kScale;
+constexpr std::size_t kPointsPerState = 100;
+constexpr std::size_t kStates = kSamplesPerVc / kPointsPerState;  // per footprint VC
+constexpr std::size_t kImplicationSamples = 100000 / kScale;      // accepted states per implication VC
+constexpr std::size_t kPointAttempts = 400;        // rejection attempts per point
+constexpr std::size_t kUniformProbe = 2000;        // uniform attempts before judging the acceptance rate
+constexpr double kUniformMinRate = 0.02;           // below this the sequential sampler takes over
+constexpr std::size_t kSequentialMaxFailures = 200;  // sequential attempts without any acceptance
+constexpr double kEqTol = 1e-9;      // hypothesis equalities
+constexpr double kContainTol = 1e-12;  // containment: b's inequality atoms may exceed 0 by this much
+constexpr double kGoalEps = 1e-9;    // implication goals: equalities and inequalities within eps
+constexpr double kTouchDelta = 1e-6;
+
+std::string model_path(const std::string& name) {
+  return (frontend::testing::source_root() / "models" / (name + ".pgcdm")).string();
+}
+
+struct Run {
+  std::unique_ptr<frontend::testing::Checked> checked;
+  checker::CheckResult communication;
+  std::optional<CollisionReport> report;
+};
+
+std::unique_ptr<Run> run_collisions(const std::string& path) {
+  auto run = std::make_unique<Run>();
+  run->checked = frontend::testing::load_and_check(path);
+  if (!run->checked->info) {
+    ADD_FAILURE() << path << ":\n" << frontend::testing::all_diagnostics(run->checked->diags);
+    return run;
+  }
+  checker::SystemSpec system;
+  for (const frontend::ProcessDecl& p : run->checked->model->files.back()->processes) {
+    system.push_back({p.name.text, run->checked->info->process(p.name.text)->program});
+  }
+  frontend::Diagnostics diags;
+  run->communication = checker::check_communication(system, checker::CheckOptions{}, diags);
+  EXPECT_EQ(run->communication.verdict, checker::Verdict::Ok) << path;
+  if (run->communication.verdict != checker::Verdict::Ok) return run;
+  run->report = check_collisions(*run->checked->info, run->communication, DischargeOptions{});
+  return run;
+}
+
+// ---------------------------------------------------------------- one VC
+
+enum class Outcome { Sampled, Vacuous, Unsampleable, NoMembership, Skipped };
+
+struct VcStats {
+  Outcome outcome = Outcome::Skipped;
+  VcShape shape = VcShape::Implication;
+  std::size_t attempts = 0;   // states drawn
+  std::size_t accepted = 0;   // states accepted by the hypothesis
+  bool sequential = false;    // the sequential sampler was used
+  std::size_t points = 0;     // points sampled in a footprint and tested (footprint VCs)
+  std::size_t missed_points = 0;  // points not found within kPointAttempts
+  std::size_t enclosure_failures = 0;  // states at which an enclosure could not be computed
+  std::size_t samples = 0;    // see the header comment
+  std::vector<std::string> violations;
+  std::size_t terms = 0;      // terms of the hypothesis
+  double seconds = 0;
+};
+
+std::uint64_t seed_of(const std::string& id) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : id) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+class VcSampler {
+ public:
+  VcSampler(const solver::Context& ctx, const Vc& vc, const EnclosureOptions& enclosure)
+      : ctx_(ctx), vc_(vc), enclosure_(enclosure), rng_(seed_of(vc.id)) {}
+
+  VcStats run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    stats_.shape = vc_shape(vc_.kind);
+    sample();
+    stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::move(stats_);
+  }
+
+ private:
+  void sample() {
+    const VcShape shape = stats_.shape;
+    if (shape == VcShape::Satisfiable) return;
+    const bool footprint = shape == VcShape::Disjoint || shape == VcShape::Contained;
+    if (footprint && (vc_.in_a < 0 || vc_.in_b < 0 || !vc_.a || !vc_.b)) {
+      stats_.outcome = Outcome::NoMembership;
+      return;
+    }
+    for (const solver::TermId t : vc_.point.c) {
+      if (footprint) point_vars_.push_back(ctx_.term(t).n);
+    }
+    std::vector<FormulaId> roots{vc_.hypothesis};
+    if (shape == VcShape::Implication) roots.push_back(vc_.goal);
+    if (footprint) {
+      roots.push_back(vc_.in_a);
+      roots.push_back(vc_.in_b);
+    }
+    hyp_ = std::make_unique<FastEvaluator>(ctx_, std::vector<FormulaId>{vc_.hypothesis}, std::vector<int>{});
+    eval_ = std::make_unique<FastEvaluator>(ctx_, roots, point_vars_);
+    stats_.terms = hyp_->state_terms();
+    // The variables the VC reads: its formulas and its shapes.
+    std::vector<int> vars = eval_->variables();
+    if (footprint) {
+      for (const SymShape* s : {&*vc_.a, &*vc_.b}) {
+        const std::vector<int> more = shape_variables(ctx_, *s);
+        vars.insert(vars.end(), more.begin(), more.end());
+      }
+    }
+    std::sort(vars.begin(), vars.end());
+    vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+    for (const int v : vars) {
+      if (std::find(point_vars_.begin(), point_vars_.end(), v) == point_vars_.end()) state_vars_.push_back(v);
+    }
+    box_ = ctx_.domain();
+    values_.assign(box_.size(), 0.0);
+    std::vector<char> keep(box_.size(), 0);
+    for (const int v : vars) keep[static_cast<std::size_t>(v)] = 1;
+    for (std::size_t i = 0; i < box_.size(); ++i) {
+      if (keep[i]) continue;
+      const double m = box_[i].contains(0.0) ? 0.0 : box_[i].mid();
+      box_[i] = Interval::point(m);
+    }
+    if (!solver::contract(ctx_, vc_.hypothesis, box_)) {
+      stats_.outcome = Outcome::Vacuous;
+      return;
+    }
+    for (std::size_t i = 0; i < box_.size(); ++i) values_[i] = clamp_mid(box_[i]);
+
+    const std::size_t wanted = footprint ? kStates : kImplicationSamples;
+    while (stats_.accepted < wanted) {
+      if (!next_state()) break;
+      ++stats_.accepted;
+      if (shape == VcShape::Implication) check_goal();
+      else check_points();
+    }
+    stats_.samples = footprint ? stats_.points : stats_.accepted;
+    stats_.outcome = stats_.accepted == 0 ? Outcome::Unsampleable : Outcome::Sampled;
+  }
+
+  static double clamp_mid(const Interval& i) {
+    const double lo = std::max(i.lo, -1e6), hi = std::min(i.hi, 1e6);
+    return lo <= hi ? 0.5 * (lo + hi) : i.mid();
+  }
+  double uniform_in(const Interval& i) {
+    const double lo = std::max(i.lo, -1e6), hi = std::min(i.hi, 1e6);
+    if (!(lo < hi)) return lo <= hi ? lo : i.mid();
+    const double x = std::uniform_real_distribution<double>(lo, hi)(rng_);
+    return std::min(std::max(x, lo), hi);
+  }
+
+  bool hypothesis_holds() {
+    hyp_->set_state(values_);
+    return hyp_->holds(vc_.hypothesis, Tolerance{kEqTol, 0, 0});
+  }
+
+  // Draws the next state satisfying the hypothesis into values_; false when the sampler gives up.
+  bool next_state() {
+    if (!stats_.sequential) {
+      // Uniform in the contracted box while its acceptance rate is high enough.
+      for (;;) {
+        if (stats_.attempts >= kUniformProbe &&
+            static_cast<double>(stats_.accepted) < kUniformMinRate * static_cast<double>(stats_.attempts)) {
+          stats_.sequential = true;
+          break;
+        }
+        ++stats_.attempts;
+        for (const int v : state_vars_) values_[static_cast<std::size_t>(v)] = uniform_in(box_[static_cast<std::size_t>(v)]);
+        if (hypothesis_holds()) return true;
+      }
+    }
+    std::size_t failures = 0;
+    std::vector<int> order = state_vars_;
+    while (failures < kSequentialMaxFailures || (seq_accepted_ > 0 && failures < 20 * kSequentialMaxFailures)) {
+      ++stats_.attempts;
+      std::shuffle(order.begin(), order.end(), rng_);
+      Box b = box_;
+      bool ok = true;
+      for (const int v : order) {
+        if (!solver::contract(ctx_, vc_.hypothesis, b)) {
+          ok = false;
+          break;
+        }
+        const double x = uniform_in(b[static_cast<std::size_t>(v)]);
+        b[static_cast<std::size_t>(v)] = Interval::point(x);
+        values_[static_cast<std::size_t>(v)] = x;
+      }
+      if (ok && hypothesis_holds()) {
+        ++seq_accepted_;
+        return true;
+      }
+      ++failures;
+    }
+    return false;
+  }
+
+  std::string describe_state(const std::vector<double>& point = {}) const {
+    std::ostringstream s;
+    s.precision(17);
+    s << "state:";
+    for (const int v : state_vars_) s << " " << ctx_.variables()[static_cast<std::size_t>(v)].name << "=" << values_[static_cast<std::size_t>(v)];
+    if (!point.empty()) s << "\n  point: (" << point[0] << ", " << point[1] << ", " << point[2] << ")";
+    return s.str();
+  }
+
+  // The interval truth of f at the degenerate box of the current values (the solver's own semantics).
+  std::string interval_truth(FormulaId f, double eps) const {
+    Box b(values_.size());
+    for (std::size_t i = 0; i < values_.size(); ++i) b[i] = Interval::point(values_[i]);
+    switch (solver::evaluate(ctx_, f, b, eps)) {
+      case solver::Truth::True: return "true";
+      case solver::Truth::False: return "false";
+      case solver::Truth::Unknown: return "unknown";
+    }
+    return "?";
+  }
+
+  void violation(const std::string& what, const std::vector<double>& point = {}) {
+    if (stats_.violations.size() >= 5) return;
+    std::ostringstream s;
+    s << vc_.id << ": " << what << "\n  " << describe_state(point) << "\n  interval re-check: hypothesis "
+      << interval_truth(vc_.hypothesis, kEqTol);
+    if (stats_.shape == VcShape::Implication) s << ", goal " << interval_truth(vc_.goal, kGoalEps);
+    else s << ", in_a " << interval_truth(vc_.in_a, 0) << ", in_b " << interval_truth(vc_.in_b, 0);
+    stats_.violations.push_back(s.str());
+  }
+
+  void check_goal() {
+    eval_->set_state(values_);
+    if (!eval_->holds(vc_.goal, Tolerance{kGoalEps, 0, kGoalEps})) violation("the goal is violated beyond eps");
+  }
+
+  // The bounding box of shape's outer enclosure at the current state; false when it cannot be computed.
+  bool bounds(const SymShape& shape, std::array<double, 3>& lo, std::array<double, 3>& hi) {
+    Box b(values_.size());
+    for (std::size_t i = 0; i < values_.size(); ++i) b[i] = Interval::point(values_[i]);
+    std::string error;
+    const auto pieces = outer_enclosure(ctx_, shape, b, enclosure_, &error);
+    if (!pieces) return false;
+    lo.fill(std::numeric_limits<double>::infinity());
+    hi.fill(-std::numeric_limits<double>::infinity());
+    for (const ConvexPiece& p : *pieces) {
+      for (const Point3& q : p.points) {
+        for (std::size_t k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], q[k]);
+          hi[k] = std::max(hi[k], q[k]);
+        }
+      }
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!(lo[k] <= hi[k]) || !std::isfinite(lo[k]) || !std::isfinite(hi[k])) return false;
+    }
+    return true;
+  }
+
+  void set_point(const std::array<double, 3>& p) {
+    for (std::size_t k = 0; k < 3; ++k) values_[static_cast<std::size_t>(point_vars_[k])] = p[k];
+    eval_->set_point(values_);
+  }
+
+  // Rejection-samples `count` points of `in` (whose shape is `shape`) and tests each with `test`.
+  void points_in(const SymShape& shape, FormulaId in, std::size_t count,
+                 const std::function<void(const std::array<double, 3>&)>& test) {
+    std::array<double, 3> lo{}, hi{};
+    if (!bounds(shape, lo, hi)) {
+      ++stats_.enclosure_failures;
+      return;
+    }
+    std::array<std::uniform_real_distribution<double>, 3> d{std::uniform_real_distribution<double>(lo[0], hi[0]),
+                                                             std::uniform_real_distribution<double>(lo[1], hi[1]),
+                                                             std::uniform_real_distribution<double>(lo[2], hi[2])};
+    for (std::size_t i = 0; i < count; ++i) {
+      bool found = false;
+      for (std::size_t attempt = 0; attempt < kPointAttempts && !found; ++attempt) {
+        std::array<double, 3> p{};
+        for (std::size_t k = 0; k < 3; ++k) p[k] = lo[k] < hi[k] ? d[k](rng_) : lo[k];
+        set_point(p);
+        if (!eval_->holds(in, Tolerance{})) continue;
+        found = true;
+        ++stats_.points;
+        test(p);
+      }
+      if (!found) ++stats_.missed_points;
+    }
+  }
+
+  // Whether p is in both footprints; for touching pairs, together with its six axis neighbours.
+  bool in_both(const std::array<double, 3>& p) {
+    set_point(p);
+    if (!eval_->holds(vc_.in_a, Tolerance{}) || !eval_->holds(vc_.in_b, Tolerance{})) return false;
+    if (!vc_.touching) return true;
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      for (const double by : {-kTouchDelta, kTouchDelta}) {
+        std::array<double, 3> q = p;
+        q[axis] += by;
+        set_point(q);
+        if (!eval_->holds(vc_.in_a, Tolerance{}) || !eval_->holds(vc_.in_b, Tolerance{})) return false;
+      }
+    }
+    set_point(p);
+    return true;
+  }
+
+  void check_points() {
+    eval_->set_state(values_);
+    if (stats_.shape == VcShape::Contained) {
+      points_in(*vc_.a, vc_.in_a, kPointsPerState, [&](const std::array<double, 3>& p) {
+        if (!eval_->holds(vc_.in_b, Tolerance{kContainTol, 0, kContainTol})) {
+          violation("a point of " + vc_.first + "'s footprint is outside " + vc_.second + "'s", {p[0], p[1], p[2]});
+        }
+      });
+      return;
+    }
+    const std::size_t half = kPointsPerState / 2;
+    points_in(*vc_.a, vc_.in_a, half, [&](const std::array<double, 3>& p) {
+      if (in_both(p)) violation("a point of " + vc_.first + "'s footprint is in " + vc_.second + "'s", {p[0], p[1], p[2]});
+    });
+    points_in(*vc_.b, vc_.in_b, kPointsPerState - half, [&](const std::array<double, 3>& p) {
+      if (in_both(p)) violation("a point of " + vc_.second + "'s footprint is in " + vc_.first + "'s", {p[0], p[1], p[2]});
+    });
+  }
+
+  const solver::Context& ctx_;
+  const Vc& vc_;
+  const EnclosureOptions& enclosure_;
+  std::mt19937_64 rng_;
+  std::unique_ptr<FastEvaluator> hyp_, eval_;
+  std::vector<int> point_vars_, state_vars_;
+  Box box_;
+  std::vector<double> values_;
+  std::size_t seq_accepted_ = 0;
+  VcStats stats_;
+};
+
+// ---------------------------------------------------------------- the models
+
+class SamplingModels : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto run = run_collisions(model_path(GetParam()));
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  const double discharge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<std::size_t> proved;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.results[i].verdict == VcVerdict::Proved) proved.push_back(i);
+  }
+  const DischargeOptions defaults;
+  std::vector<VcStats> stats(proved.size());
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < proved.size(); k = next++) {
+      stats[k] = VcSampler(*r.set.ctx, r.set.vcs[proved[k]], defaults.enclosure).run();
+    }
+  };
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<std::thread> threads;
+  const unsigned n_threads = std::max(1u, std::thread::hardware_concurrency());
+  for (unsigned i = 0; i < n_threads; ++i) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  const double sampling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+
+  // Per shape: VCs, sampled, vacuous, unsampleable, no membership formula, full budget reached.
+  struct Row {
+    std::size_t vcs = 0, sampled = 0, vacuous = 0, unsampleable = 0, no_membership = 0, full = 0, sequential = 0;
+    std::size_t attempts = 0, accepted = 0, points = 0, missed = 0, enclosure_failures = 0;
+    double seconds = 0;
+  };
+  std::map<VcShape, Row> rows;
+  std::size_t violations = 0;
+  std::ostringstream unsampleable;
+  for (std::size_t k = 0; k < proved.size(); ++k) {
+    const VcStats& s = stats[k];
+    const Vc& vc = r.set.vcs[proved[k]];
+    if (s.shape == VcShape::Satisfiable) continue;
+    Row& row = rows[s.shape];
+    ++row.vcs;
+    row.attempts += s.attempts;
+    row.accepted += s.accepted;
+    row.points += s.points;
+    row.missed += s.missed_points;
+    row.enclosure_failures += s.enclosure_failures;
+    row.seconds += s.seconds;
+    if (s.sequential) ++row.sequential;
+    switch (s.outcome) {
+      case Outcome::Sampled:
+        ++row.sampled;
+        if (s.samples >= (s.shape == VcShape::Implication ? kImplicationSamples : kSamplesPerVc)) ++row.full;
+        else unsampleable << "  partly sampled: " << vc.id << " (" << s.samples << " samples, " << s.accepted << "/" << s.attempts
+                          << " states, " << s.missed_points << " points missed)\n";
+        break;
+      case Outcome::Vacuous: ++row.vacuous; break;
+      case Outcome::Unsampleable:
+        ++row.unsampleable;
+        unsampleable << "  hypothesis not sampled: " << vc.id << " (" << s.attempts << " attempts): " << vc.title << "\n";
+        break;
+      case Outcome::NoMembership:
+        ++row.no_membership;
+        unsampleable << "  no membership formula (a hull): " << vc.id << "\n";
+        break;
+      case Outcome::Skipped: break;
+    }
+    if (std::getenv("PGCD_SAMPLING_VERBOSE")) {
+      std::printf("  vc %-60s %d seq=%d att=%zu acc=%zu pts=%zu miss=%zu terms=%zu %.2fs\n", vc.id.c_str(), static_cast<int>(s.outcome),
+                  s.sequential ? 1 : 0, s.attempts, s.accepted, s.points, s.missed_points, s.terms, s.seconds);
+    }
+    for (const std::string& v : s.violations) {
+      ADD_FAILURE() << "soundness violation of a proved VC: " << v;
+      ++violations;
+    }
+  }
+
+  std::printf("\n[sampling] %s: %zu VCs, %zu proved; discharge %.1f s, sampling %.1f s (%u threads)\n", GetParam().c_str(),
+              r.set.vcs.size(), proved.size(), discharge_seconds, sampling_seconds, n_threads);
+  std::printf("  %-12s %5s %7s %5s %7s %6s %6s %5s %10s %10s %11s %8s %7s\n", "shape", "VCs", "sampled", "full", "vacuous",
+              "unsmpl", "hull", "seq", "states", "accepted", "points", "missed", "cpu s");
+  for (const auto& [shape, row] : rows) {
+    const char* name = shape == VcShape::Implication ? "implication" : shape == VcShape::Disjoint ? "disjoint" : "contained";
+    std::printf("  %-12s %5zu %7zu %5zu %7zu %6zu %6zu %5zu %10zu %10zu %11zu %8zu %7.1f\n", name, row.vcs, row.sampled, row.full,
+                row.vacuous, row.unsampleable, row.no_membership, row.sequential, row.attempts, row.accepted, row.points, row.missed,
+                row.seconds);
+  }
+  std::printf("%s", unsampleable.str().c_str());
+  std::printf("  violations: %zu\n", violations);
+  std::fflush(stdout);
+
+  EXPECT_EQ(violations, 0u);
+  // The test must not pass vacuously: most sampleable footprint VCs get the full budget, and some do.
+  const Row& disjoint = rows[VcShape::Disjoint];
+  const Row& contained = rows[VcShape::Contained];
+  const std::size_t footprint_full = disjoint.full + contained.full;
+  const std::size_t footprint_sampled = disjoint.sampled + contained.sampled;
+  EXPECT_GE(disjoint.full, 1u) << "no disjoint VC got " << kSamplesPerVc << " samples";
+  EXPECT_GE(4 * footprint_full, 3 * footprint_sampled) << "too few footprint VCs got the full budget";
+  EXPECT_GE(rows[VcShape::Implication].full, 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sampling, SamplingModels,
+                         ::testing::Values("fetch/as-published", "fetch/as-intended", "handover/as-published",
+                                           "handover/as-intended", "twist-and-turn/as-published",
+                                           "twist-and-turn/as-intended", "underpass/as-published",
+                                           "underpass/as-intended"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& c : name) {
+                             if (c == '/' || c == '-') c = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace pgcd::geometry
