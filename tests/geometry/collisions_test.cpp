@@ -32,8 +32,8 @@ struct Run {
   std::optional<CollisionReport> report;
 };
 
-std::unique_ptr<Run> run_collisions(const std::string& path) {
-  auto run = std::make_unique<Run>();
+std::shared_ptr<Run> run_collisions(const std::string& path, bool expect_ok = true) {
+  auto run = std::make_shared<Run>();
   run->checked = load_and_check(path);
   if (!run->checked->info) {
     ADD_FAILURE() << path << ":\n" << frontend::testing::all_diagnostics(run->checked->diags);
@@ -45,7 +45,9 @@ std::unique_ptr<Run> run_collisions(const std::string& path) {
   }
   frontend::Diagnostics diags;
   run->communication = checker::check_communication(system, checker::CheckOptions{}, diags);
-  EXPECT_EQ(run->communication.verdict, checker::Verdict::Ok) << path;
+  if (expect_ok) {
+    EXPECT_EQ(run->communication.verdict, checker::Verdict::Ok) << path;
+  }
   if (run->communication.verdict != checker::Verdict::Ok) return run;
   run->report = check_collisions(*run->checked->info, run->communication, DischargeOptions{});
   return run;
@@ -64,6 +66,15 @@ std::string not_proved(const CollisionReport& r) {
 
 std::string model_path(const std::string& experiment, const std::string& version) {
   return (source_root() / "models" / experiment / (version + ".pgcdm")).string();
+}
+
+// The bundled models are checked once per test run (several tests read the same report).
+std::shared_ptr<Run> bundled(const std::string& experiment, const std::string& version) {
+  static std::map<std::string, std::shared_ptr<Run>> cache;
+  const std::string path = model_path(experiment, version);
+  auto& run = cache[path];
+  if (!run) run = run_collisions(path);
+  return run;
 }
 
 const std::vector<std::string> kExperiments{"fetch", "handover", "twist-and-turn", "underpass"};
@@ -156,7 +167,17 @@ int recheck_footprint_witnesses(const frontend::ModelInfo& info, const Collision
     EXPECT_TRUE(res.witness && res.witness->point) << vc.id;
     if (!res.witness || !res.witness->point) continue;
     const NumericState s = numeric_state(*res.witness);
-    const Eigen::Vector3d point((*res.witness->point)[0], (*res.witness->point)[1], (*res.witness->point)[2]);
+    Eigen::Vector3d point((*res.witness->point)[0], (*res.witness->point)[1], (*res.witness->point)[2]);
+    if (vc.kind == VcKind::Abstraction) {
+      // The abstraction VC speaks of the process's own frame; the evaluator places it in the world (its
+      // ancestors at the witness state, where the VC leaves them at 0): move the point along.
+      ModelEvaluator ev(info, s.current);
+      std::string err;
+      const auto root = ev.frame(vc.first, "root", &err);
+      EXPECT_TRUE(root) << err;
+      if (!root) continue;
+      point = *root * point;
+    }
     const bool contained = vc_shape(vc.kind) == VcShape::Contained;
     const auto a = numeric_footprint(info, r, vc, vc.first, contained, s);
     const auto b = numeric_footprint(info, r, vc, vc.second, false, s);
@@ -170,14 +191,6 @@ int recheck_footprint_witnesses(const frontend::ModelInfo& info, const Collision
     ++checked;
   }
   return checked;
-}
-
-const VcResult* find(const CollisionReport& r, const std::string& id_regex) {
-  const std::regex re(id_regex);
-  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
-    if (std::regex_match(r.set.vcs[i].id, re)) return &r.results[i];
-  }
-  return nullptr;
 }
 
 int refuted_matching(const CollisionReport& r, const std::string& id_regex, const std::string& title_part = "") {
@@ -197,7 +210,7 @@ int refuted_matching(const CollisionReport& r, const std::string& id_regex, cons
 class AsIntended : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(AsIntended, EveryVcIsProved) {
-  const auto run = run_collisions(model_path(GetParam(), "as-intended"));
+  const auto run = bundled(GetParam(), "as-intended");
   ASSERT_TRUE(run->report);
   const CollisionReport& r = *run->report;
   EXPECT_GT(r.summary.vcs, 20u);
@@ -211,57 +224,39 @@ INSTANTIATE_TEST_SUITE_P(Experiments, AsIntended, ::testing::ValuesIn(kExperimen
 
 class AsPublished : public ::testing::TestWithParam<std::string> {};
 
-// Fact sheet §6 item 1: the published AbsArm is not an over-approximation of the arm, in every experiment.
-TEST_P(AsPublished, TheArmAbstractionIsRefutedWithARecheckedWitness) {
-  const auto run = run_collisions(model_path(GetParam(), "as-published"));
+// Each as-published model is refuted where the fact sheet (§6) shows a real violation, with witnesses
+// that are re-checked numerically. One test per model, so each model is checked once per ctest run.
+TEST_P(AsPublished, TheFactSheetViolationsAreRefuted) {
+  const auto run = bundled(GetParam(), "as-published");
   ASSERT_TRUE(run->report);
   const CollisionReport& r = *run->report;
-  EXPECT_EQ(refuted_matching(r, "abstraction/(A|Arm)"), 1) << not_proved(r);
-  EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, r), 0);
   EXPECT_GT(r.summary.refuted, 0u);
+  EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, r), 0);
+  // §6 item 1: the published AbsArm is not an over-approximation of the arm, in every experiment (at
+  // the folded pose the base-rim point (0.13, 0, 0.229) of the mount frame is outside the half-ball).
+  EXPECT_EQ(refuted_matching(r, "abstraction/(A|Arm)"), 1) << not_proved(r);
+  if (GetParam() == "handover") {
+    // §6 item 3: the carts overlap (the Carrier's mount at (1, 0) puts its box into the Cart's cylinders).
+    EXPECT_GE(refuted_matching(r, "c[0-9]+/(pre|inv|post)-collision/Cart/Carrier"), 1) << not_proved(r);
+  }
+  if (GetParam() == "twist-and-turn") {
+    // §6 item 2: C2 claims the Carrier ends at (0.5, 0.5); the Swipe's post does not put it there.
+    EXPECT_GE(refuted_matching(r, "c[0-9]+/post-implies-next/Carrier/C2.*"), 1) << not_proved(r);
+  }
+  if (GetParam() == "underpass") {
+    // §6 item 2: A5 to A11 claim a = 13π/18 while the program leaves a = −π/9 after A2.
+    EXPECT_GE(refuted_matching(r, "c[0-9]+/post-implies-next/Arm/A5.*"), 1) << not_proved(r);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Experiments, AsPublished, ::testing::ValuesIn(kExperiments));
-
-// The arm's abstraction VC at the folded pose (fact sheet §6 item 1): the base-rim point (0.13, 0, 0.229)
-// of the mount frame is outside the half-ball of radius 0.2276.
-TEST(AsPublishedFetch, TheFoldedArmLeavesItsHalfBall) {
-  const auto run = run_collisions(model_path("fetch", "as-published"));
-  ASSERT_TRUE(run->report);
-  const VcResult* abs = find(*run->report, "abstraction/A");
-  ASSERT_TRUE(abs);
-  EXPECT_EQ(abs->verdict, VcVerdict::Refuted) << abs->how;
-}
-
-// Fact sheet §6 item 3: in Handover the carts overlap at the start (both at their mounts' origins, and the
-// Carrier's mount at (1, 0) puts the two hulls within reach at the handover).
-TEST(AsPublishedHandover, TheCartsCollide) {
-  const auto run = run_collisions(model_path("handover", "as-published"));
-  ASSERT_TRUE(run->report);
-  EXPECT_GE(refuted_matching(*run->report, "c[0-9]+/(pre|inv|post)-collision/Cart/Carrier"), 1) << not_proved(*run->report);
-  EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, *run->report), 0);
-}
-
-// Fact sheet §6 item 2: Twist and Turn's C2 claims the Carrier ends at (0.5, 0.5); the Swipe's post does not.
-TEST(AsPublishedTwistAndTurn, TheCarrierAnnotationAfterTheSwipeIsRefuted) {
-  const auto run = run_collisions(model_path("twist-and-turn", "as-published"));
-  ASSERT_TRUE(run->report);
-  EXPECT_GE(refuted_matching(*run->report, "c[0-9]+/post-implies-next/Carrier/C2.*"), 1) << not_proved(*run->report);
-}
-
-// Fact sheet §6 item 2: Underpass A5 to A11 claim a = 13π/18 while the program leaves a = −π/9.
-TEST(AsPublishedUnderpass, TheArmAnnotationsFromA5AreRefuted) {
-  const auto run = run_collisions(model_path("underpass", "as-published"));
-  ASSERT_TRUE(run->report);
-  EXPECT_GE(refuted_matching(*run->report, "c[0-9]+/post-implies-next/Arm/A5.*"), 1) << not_proved(*run->report);
-}
 
 // ---------------------------------------------------------------- mutants of the as-intended models
 
 // Copies an experiment to a temporary folder (models/robots too, for the imports), applies `edit` to one
 // of its files, and runs the collisions check on the copied as-intended model.
-std::unique_ptr<Run> run_mutant(const std::string& experiment, const std::string& file,
-                                const std::function<std::string(std::string)>& edit) {
+std::shared_ptr<Run> run_mutant(const std::string& experiment, const std::string& file,
+                                const std::function<std::string(std::string)>& edit, bool expect_ok = true) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("pgcd-mutant-" + std::to_string(::getpid()) + "-" + experiment + "-" +
                                                      std::to_string(std::hash<std::string>{}(file + edit(file))));
@@ -277,7 +272,7 @@ std::unique_ptr<Run> run_mutant(const std::string& experiment, const std::string
   const std::string changed = edit(original);
   EXPECT_NE(changed, original) << "the mutation did not apply to " << file;
   std::ofstream(target) << changed;
-  return run_collisions((dir / "models" / experiment / "as-intended.pgcdm").string());
+  return run_collisions((dir / "models" / experiment / "as-intended.pgcdm").string(), expect_ok);
 }
 
 std::string replace_once(std::string text, const std::string& from, const std::string& to) {
@@ -318,8 +313,8 @@ TEST(Mutants, AFalseAnnotationIsRefuted) {
 // must object.
 TEST(Mutants, ARemovedWaitIsCaught) {
   const auto run = run_mutant("handover", "carrier.pgcd", [](std::string t) {
-    return replace_once(t, "C1: receive(Idle) {\n  case OK() => skip;\n}\n", "");
-  });
+    return replace_once(t, "C1: receive(Idle) {\n  case OK() => skip;\n}\n", "C1: Idle;\n");
+  }, false);
   const bool stopped = run->communication.verdict != checker::Verdict::Ok;
   const bool refuted = run->report && run->report->summary.refuted > 0;
   EXPECT_TRUE(stopped || refuted) << (run->report ? not_proved(*run->report) : std::string("no report"));

@@ -82,10 +82,15 @@ constexpr std::size_t kSamplesPerVc = 100000 / kScale;
 constexpr std::size_t kPointsPerState = 100;
 constexpr std::size_t kStates = kSamplesPerVc / kPointsPerState;  // per footprint VC
 constexpr std::size_t kImplicationSamples = 100000 / kScale;      // accepted states per implication VC
+// Implication VCs whose hypothesis needs the sequential sampler (one HC4 contraction per state, ~0.15 ms)
+// get 10^4 states: at 10^5 each such VC would take ~15 s, several minutes per model.
+constexpr std::size_t kSequentialImplicationSamples = 10000 / kScale;
 constexpr std::size_t kPointAttempts = 400;        // rejection attempts per point
 constexpr std::size_t kUniformProbe = 2000;        // uniform attempts before judging the acceptance rate
 constexpr double kUniformMinRate = 0.02;           // below this the sequential sampler takes over
 constexpr std::size_t kSequentialMaxFailures = 200;  // sequential attempts without any acceptance
+constexpr std::size_t kFastProbe = 500;      // fast (partitioned) draws before judging their acceptance
+constexpr double kFastMinRate = 0.05;
 constexpr double kEqTol = 1e-9;      // hypothesis equalities
 constexpr double kContainTol = 1e-12;  // containment: b's inequality atoms may exceed 0 by this much
 constexpr double kGoalEps = 1e-9;    // implication goals: equalities and inequalities within eps
@@ -207,8 +212,7 @@ class VcSampler {
     }
     for (std::size_t i = 0; i < box_.size(); ++i) values_[i] = clamp_mid(box_[i]);
 
-    const std::size_t wanted = footprint ? kStates : kImplicationSamples;
-    while (stats_.accepted < wanted) {
+    while (stats_.accepted < (footprint ? kStates : stats_.sequential ? kSequentialImplicationSamples : kImplicationSamples)) {
       if (!next_state()) break;
       ++stats_.accepted;
       if (shape == VcShape::Implication) check_goal();
@@ -234,6 +238,55 @@ class VcSampler {
     return hyp_->holds(vc_.hypothesis, Tolerance{kEqTol, 0, 0});
   }
 
+  static bool narrow(const Interval& i) { return i.width() <= 1e-12 * (1 + std::fabs(i.mid())); }
+
+  // One sequential draw: each variable in a random order fixed at a uniform value of its interval in the
+  // box contracted with the earlier ones fixed. Records which variables were already pinned (narrow)
+  // when their turn came: the partition of the fast draws.
+  bool sequential_draw() {
+    ++stats_.attempts;
+    std::vector<int> order = state_vars_;
+    std::shuffle(order.begin(), order.end(), rng_);
+    Box b = box_;
+    std::vector<int> free, pinned;
+    for (const int v : order) {
+      if (!solver::contract(ctx_, vc_.hypothesis, b)) return false;
+      const Interval& i = b[static_cast<std::size_t>(v)];
+      (narrow(i) ? pinned : free).push_back(v);
+      const double x = uniform_in(i);
+      b[static_cast<std::size_t>(v)] = Interval::point(x);
+      values_[static_cast<std::size_t>(v)] = x;
+    }
+    if (!hypothesis_holds()) return false;
+    if (!partition_) {
+      partition_ = true;
+      free_ = std::move(free);
+      pinned_ = std::move(pinned);
+    }
+    return true;
+  }
+
+  // One fast draw: the free variables uniform in the root box, the pinned ones from a single contraction.
+  bool fast_draw() {
+    ++stats_.attempts;
+    ++fast_attempts_;
+    Box b = box_;
+    for (const int v : free_) {
+      const double x = uniform_in(box_[static_cast<std::size_t>(v)]);
+      b[static_cast<std::size_t>(v)] = Interval::point(x);
+      values_[static_cast<std::size_t>(v)] = x;
+    }
+    if (!pinned_.empty() && !solver::contract(ctx_, vc_.hypothesis, b)) return false;
+    for (const int v : pinned_) {
+      const Interval& i = b[static_cast<std::size_t>(v)];
+      if (!narrow(i)) return false;
+      values_[static_cast<std::size_t>(v)] = uniform_in(i);
+    }
+    if (!hypothesis_holds()) return false;
+    ++fast_accepted_;
+    return true;
+  }
+
   // Draws the next state satisfying the hypothesis into values_; false when the sampler gives up.
   bool next_state() {
     if (!stats_.sequential) {
@@ -249,27 +302,15 @@ class VcSampler {
         if (hypothesis_holds()) return true;
       }
     }
-    std::size_t failures = 0;
-    std::vector<int> order = state_vars_;
-    while (failures < kSequentialMaxFailures || (seq_accepted_ > 0 && failures < 20 * kSequentialMaxFailures)) {
-      ++stats_.attempts;
-      std::shuffle(order.begin(), order.end(), rng_);
-      Box b = box_;
-      bool ok = true;
-      for (const int v : order) {
-        if (!solver::contract(ctx_, vc_.hypothesis, b)) {
-          ok = false;
-          break;
-        }
-        const double x = uniform_in(b[static_cast<std::size_t>(v)]);
-        b[static_cast<std::size_t>(v)] = Interval::point(x);
-        values_[static_cast<std::size_t>(v)] = x;
-      }
-      if (ok && hypothesis_holds()) {
-        ++seq_accepted_;
-        return true;
-      }
-      ++failures;
+    // Fast draws while they are accepted often enough (judged after kFastProbe of them).
+    const bool fast_ok = fast_attempts_ < kFastProbe ||
+                         static_cast<double>(fast_accepted_) >= kFastMinRate * static_cast<double>(fast_attempts_);
+    for (std::size_t failures = 0; partition_ && fast_ok && failures < kFastProbe; ++failures) {
+      if (fast_draw()) return true;
+    }
+    const std::size_t limit = (partition_ ? 20 : 1) * kSequentialMaxFailures;
+    for (std::size_t failures = 0; failures < limit; ++failures) {
+      if (sequential_draw()) return true;
     }
     return false;
   }
@@ -408,7 +449,9 @@ class VcSampler {
   std::vector<int> point_vars_, state_vars_;
   Box box_;
   std::vector<double> values_;
-  std::size_t seq_accepted_ = 0;
+  bool partition_ = false;           // free_ and pinned_ learned from a sequential draw
+  std::vector<int> free_, pinned_;
+  std::size_t fast_attempts_ = 0, fast_accepted_ = 0;
   VcStats stats_;
 };
 
@@ -467,7 +510,11 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
     switch (s.outcome) {
       case Outcome::Sampled:
         ++row.sampled;
-        if (s.samples >= (s.shape == VcShape::Implication ? kImplicationSamples : kSamplesPerVc)) ++row.full;
+        if (s.samples >= (s.shape != VcShape::Implication ? kSamplesPerVc
+                          : s.sequential                   ? kSequentialImplicationSamples
+                                                           : kImplicationSamples)) {
+          ++row.full;
+        }
         else unsampleable << "  partly sampled: " << vc.id << " (" << s.samples << " samples, " << s.accepted << "/" << s.attempts
                           << " states, " << s.missed_points << " points missed)\n";
         break;
