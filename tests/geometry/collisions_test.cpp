@@ -13,7 +13,10 @@
 #include <regex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "model_test_support.h"
+#include "pgcd/cli/run.h"
 #include "pgcd/checker/check.h"
 #include "pgcd/checker/motion_paths.h"
 #include "pgcd/geometry/collisions.h"
@@ -319,6 +322,106 @@ TEST(Mutants, ARemovedWaitIsCaught) {
   const bool refuted = run->report && run->report->summary.refuted > 0;
   EXPECT_TRUE(stopped || refuted) << (run->report ? not_proved(*run->report) : std::string("no report"));
 }
+
+
+// ---------------------------------------------------------------- the command line
+
+namespace cli_tests {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+CliRun pgcd_mc(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  CliRun r;
+  r.status = ::pgcd::cli::run(args, out, err, false);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+std::string model(const std::string& experiment, const std::string& version) { return model_path(experiment, version); }
+
+TEST(CollisionsCli, ARefutedModelExitsOneWithWitnessesAndPictures) {
+  namespace fs = std::filesystem;
+  const fs::path svg = fs::temp_directory_path() / ("pgcd-svg-" + std::to_string(::getpid()));
+  const fs::path smt = fs::temp_directory_path() / ("pgcd-smt2-" + std::to_string(::getpid()));
+  fs::remove_all(svg);
+  fs::remove_all(smt);
+  const CliRun r = pgcd_mc({"--collisions", model("handover", "as-published"), "--quiet", "--svg", svg.string(),
+                            "--emit-smt2", smt.string()});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.out.find("REFUTED"), std::string::npos);
+  EXPECT_NE(r.out.find("witness: "), std::string::npos);
+  EXPECT_NE(r.out.find("summary: 168 VCs"), std::string::npos) << r.out.substr(r.out.size() > 400 ? r.out.size() - 400 : 0);
+  EXPECT_NE(r.out.find("eps = 1e-09"), std::string::npos);
+  EXPECT_NE(r.out.find("verdict: refuted"), std::string::npos);
+  int pictures = 0;
+  for (const auto& f : fs::directory_iterator(svg)) {
+    std::ifstream in(f.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str().rfind("<?xml", 0), 0u) << f.path();
+    EXPECT_NE(text.str().find("top view"), std::string::npos);
+    EXPECT_NE(text.str().find("side view"), std::string::npos);
+    ++pictures;
+  }
+  EXPECT_GT(pictures, 10);
+  int queries = 0;
+  for (const auto& f : fs::directory_iterator(smt)) {
+    std::ifstream in(f.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("(check-sat)"), std::string::npos) << f.path();
+    ++queries;
+  }
+  EXPECT_GT(queries, 100);
+  fs::remove_all(svg);
+  fs::remove_all(smt);
+}
+
+TEST(CollisionsCli, JsonIsOneObjectWithEveryVc) {
+  const CliRun r = pgcd_mc({"--collisions", model("handover", "as-published"), "--json", "--quiet"});
+  EXPECT_EQ(r.status, 1);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["command"], "collisions");
+  EXPECT_EQ(j["verdict"], "refuted");
+  EXPECT_EQ(j["communication"]["verdict"], "ok");
+  EXPECT_EQ(j["summary"]["vcs"].get<std::size_t>(), j["vcs"].size());
+  std::size_t refuted = 0, with_witness = 0;
+  for (const auto& vc : j["vcs"]) {
+    if (vc["verdict"] != "refuted") continue;
+    ++refuted;
+    if (vc.contains("witness")) ++with_witness;
+  }
+  EXPECT_EQ(refuted, j["summary"]["refuted"].get<std::size_t>());
+  EXPECT_GT(with_witness, 0u);
+}
+
+TEST(CollisionsCli, AProvedModelExitsZero) {
+  const CliRun r = pgcd_mc({"--collisions", model("fetch", "as-intended"), "--quiet"});
+  EXPECT_EQ(r.status, 0) << r.out.substr(r.out.size() > 2000 ? r.out.size() - 2000 : 0);
+  EXPECT_NE(r.out.find("verdict: proved (every VC proved)"), std::string::npos);
+  EXPECT_EQ(r.out.find("REFUTED"), std::string::npos);
+  EXPECT_EQ(r.out.find("unknown "), std::string::npos);
+}
+
+TEST(CollisionsCli, ADeadlockStopsBeforeTheVcs) {
+  const auto run = run_mutant("handover", "carrier.pgcd", [](std::string t) {
+    return replace_once(t, "C1: receive(Idle) {\n  case OK() => skip;\n}\n", "C1: Idle;\n");
+  }, false);
+  ASSERT_TRUE(run->checked->info);
+  // The mutant's folder: the model path the checked model was loaded from.
+  const std::string path = run->checked->model->files.back()->file->path;
+  const CliRun r = pgcd_mc({"--collisions", path, "--quiet"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("the VCs were not checked"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("summary:"), std::string::npos);
+}
+
+}  // namespace cli_tests
 
 }  // namespace
 }  // namespace pgcd::geometry

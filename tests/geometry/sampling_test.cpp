@@ -9,18 +9,25 @@
 //
 // What one sample is. Footprint and containment VCs: one (state, point) pair -- a state accepted by the
 // hypothesis and a point sampled in a footprint at that state and tested against the other footprint.
-// Each VC gets kStates states x kPointsPerState points = kSamplesPerVc = 10^5 samples (disjoint VCs:
-// half the points sampled in a and tested against b, half the other way round). Implication VCs: one
-// sample is one accepted state; they get kImplicationSamples = 10^5 too. The sanitizer build uses 1/100.
+// Each footprint VC gets kSamplesPerVc = 10^5 samples (the requirement): normally kStates = 1000
+// states x kPointsPerState = 100 points; disjoint VCs sample half the points in a (tested against b) and
+// half in b (tested against a). Implication VCs: one sample is one accepted state; 10^5 when uniform
+// sampling works, 10^4 when the hypothesis needs the sequential sampler (below; ~0.15 ms per state).
+// When only the slow sequential sampler works (~0.1 s per state on the largest hypotheses), a footprint
+// VC gets kSlowStates = 20 states x 5000 points (still 10^5 samples) and an implication VC 50 states. The
+// sanitizer build uses 1/100 of every budget. The summary table says how many VCs took which path.
 //
 // States. The domain is restricted to the variables that the VC's formulas and shapes read (every other
 // variable fixed, like the discharge does), contracted by the hypothesis (solver::contract; an empty box
 // makes the VC vacuous: counted, not sampled). States are drawn uniformly in the contracted box and
 // accepted when the hypothesis holds in doubles (equalities within 1e-9). When uniform sampling accepts
-// too few (nonlinear equalities, thin sets), states are drawn sequentially instead: each variable in turn
-// is fixed at a uniform value of its interval in the box contracted by the hypothesis with the earlier
-// variables fixed (so equalities pin the later variables). VCs whose hypothesis could not be sampled
-// either way are counted and printed, never silently ignored.
+// too few (equalities between free variables, thin sets), states are drawn sequentially instead: each
+// variable in turn (random order) is fixed at a uniform value of its interval in the box contracted by the
+// hypothesis with the earlier variables fixed (so equalities pin the later variables). The first such
+// draw tells the variables that were pinned from the free ones; later draws fix the free ones uniformly
+// and contract once for the pinned ones (fast), falling back to the variable-by-variable draw (slow) when
+// that is rarely accepted. VCs whose hypothesis could not be sampled either way are counted and printed,
+// never silently ignored.
 //
 // Points. A point of footprint a at a state is rejection-sampled in the bounding box of a's outer
 // enclosure at that state (enclosure.h, on the degenerate box of the state), accepted when the membership
@@ -34,7 +41,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -85,6 +91,11 @@ constexpr std::size_t kImplicationSamples = 100000 / kScale;      // accepted st
 // Implication VCs whose hypothesis needs the sequential sampler (one HC4 contraction per state, ~0.15 ms)
 // get 10^4 states: at 10^5 each such VC would take ~15 s, several minutes per model.
 constexpr std::size_t kSequentialImplicationSamples = 10000 / kScale;
+// When even the partitioned draws fail and every state needs one contraction per variable (~0.1 s per
+// state on the largest hypotheses), a footprint VC gets kSlowStates states x kSamplesPerVc / kSlowStates
+// points, and an implication VC kSlowImplicationStates states.
+constexpr std::size_t kSlowStates = std::max<std::size_t>(1, 20 / kScale);
+constexpr std::size_t kSlowImplicationStates = std::max<std::size_t>(1, 50 / kScale);
 constexpr std::size_t kPointAttempts = 400;        // rejection attempts per point
 constexpr std::size_t kUniformProbe = 2000;        // uniform attempts before judging the acceptance rate
 constexpr double kUniformMinRate = 0.02;           // below this the sequential sampler takes over
@@ -135,6 +146,7 @@ struct VcStats {
   std::size_t attempts = 0;   // states drawn
   std::size_t accepted = 0;   // states accepted by the hypothesis
   bool sequential = false;    // the sequential sampler was used
+  bool slow = false;          // ... and only its slow form (one contraction per variable) worked
   std::size_t points = 0;     // points sampled in a footprint and tested (footprint VCs)
   std::size_t missed_points = 0;  // points not found within kPointAttempts
   std::size_t enclosure_failures = 0;  // states at which an enclosure could not be computed
@@ -212,7 +224,11 @@ class VcSampler {
     }
     for (std::size_t i = 0; i < box_.size(); ++i) values_[i] = clamp_mid(box_[i]);
 
-    while (stats_.accepted < (footprint ? kStates : stats_.sequential ? kSequentialImplicationSamples : kImplicationSamples)) {
+    const auto more = [&] {
+      if (footprint) return stats_.points < kSamplesPerVc && stats_.accepted < 2 * kStates;
+      return stats_.accepted < (stats_.slow ? kSlowImplicationStates : stats_.sequential ? kSequentialImplicationSamples : kImplicationSamples);
+    };
+    while (more()) {
       if (!next_state()) break;
       ++stats_.accepted;
       if (shape == VcShape::Implication) check_goal();
@@ -302,11 +318,15 @@ class VcSampler {
         if (hypothesis_holds()) return true;
       }
     }
-    // Fast draws while they are accepted often enough (judged after kFastProbe of them).
-    const bool fast_ok = fast_attempts_ < kFastProbe ||
-                         static_cast<double>(fast_accepted_) >= kFastMinRate * static_cast<double>(fast_attempts_);
-    for (std::size_t failures = 0; partition_ && fast_ok && failures < kFastProbe; ++failures) {
-      if (fast_draw()) return true;
+    // Fast draws while they are accepted often enough (judged after kFastProbe of them); after that, the
+    // slow draws for good.
+    if (partition_ && !stats_.slow) {
+      const bool fast_ok = fast_attempts_ < kFastProbe ||
+                           static_cast<double>(fast_accepted_) >= kFastMinRate * static_cast<double>(fast_attempts_);
+      for (std::size_t failures = 0; fast_ok && failures < kFastProbe; ++failures) {
+        if (fast_draw()) return true;
+      }
+      stats_.slow = true;
     }
     const std::size_t limit = (partition_ ? 20 : 1) * kSequentialMaxFailures;
     for (std::size_t failures = 0; failures < limit; ++failures) {
@@ -422,21 +442,23 @@ class VcSampler {
     return true;
   }
 
+  std::size_t points_per_state() const { return stats_.slow ? kSamplesPerVc / kSlowStates : kPointsPerState; }
+
   void check_points() {
     eval_->set_state(values_);
     if (stats_.shape == VcShape::Contained) {
-      points_in(*vc_.a, vc_.in_a, kPointsPerState, [&](const std::array<double, 3>& p) {
+      points_in(*vc_.a, vc_.in_a, points_per_state(), [&](const std::array<double, 3>& p) {
         if (!eval_->holds(vc_.in_b, Tolerance{kContainTol, 0, kContainTol})) {
           violation("a point of " + vc_.first + "'s footprint is outside " + vc_.second + "'s", {p[0], p[1], p[2]});
         }
       });
       return;
     }
-    const std::size_t half = kPointsPerState / 2;
+    const std::size_t half = points_per_state() / 2;
     points_in(*vc_.a, vc_.in_a, half, [&](const std::array<double, 3>& p) {
       if (in_both(p)) violation("a point of " + vc_.first + "'s footprint is in " + vc_.second + "'s", {p[0], p[1], p[2]});
     });
-    points_in(*vc_.b, vc_.in_b, kPointsPerState - half, [&](const std::array<double, 3>& p) {
+    points_in(*vc_.b, vc_.in_b, points_per_state() - half, [&](const std::array<double, 3>& p) {
       if (in_both(p)) violation("a point of " + vc_.second + "'s footprint is in " + vc_.first + "'s", {p[0], p[1], p[2]});
     });
   }
@@ -487,7 +509,7 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
 
   // Per shape: VCs, sampled, vacuous, unsampleable, no membership formula, full budget reached.
   struct Row {
-    std::size_t vcs = 0, sampled = 0, vacuous = 0, unsampleable = 0, no_membership = 0, full = 0, sequential = 0;
+    std::size_t vcs = 0, sampled = 0, vacuous = 0, unsampleable = 0, no_membership = 0, full = 0, sequential = 0, slow = 0;
     std::size_t attempts = 0, accepted = 0, points = 0, missed = 0, enclosure_failures = 0;
     double seconds = 0;
   };
@@ -507,10 +529,12 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
     row.enclosure_failures += s.enclosure_failures;
     row.seconds += s.seconds;
     if (s.sequential) ++row.sequential;
+    if (s.slow) ++row.slow;
     switch (s.outcome) {
       case Outcome::Sampled:
         ++row.sampled;
         if (s.samples >= (s.shape != VcShape::Implication ? kSamplesPerVc
+                          : s.slow                         ? kSlowImplicationStates
                           : s.sequential                   ? kSequentialImplicationSamples
                                                            : kImplicationSamples)) {
           ++row.full;
@@ -541,12 +565,12 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
 
   std::printf("\n[sampling] %s: %zu VCs, %zu proved; discharge %.1f s, sampling %.1f s (%u threads)\n", GetParam().c_str(),
               r.set.vcs.size(), proved.size(), discharge_seconds, sampling_seconds, n_threads);
-  std::printf("  %-12s %5s %7s %5s %7s %6s %6s %5s %10s %10s %11s %8s %7s\n", "shape", "VCs", "sampled", "full", "vacuous",
-              "unsmpl", "hull", "seq", "states", "accepted", "points", "missed", "cpu s");
+  std::printf("  %-12s %5s %7s %5s %7s %6s %5s %4s %5s %10s %10s %11s %7s %7s\n", "shape", "VCs", "sampled", "full", "vacuous",
+              "unsmpl", "hull", "seq", "slow", "states", "accepted", "points", "missed", "cpu s");
   for (const auto& [shape, row] : rows) {
     const char* name = shape == VcShape::Implication ? "implication" : shape == VcShape::Disjoint ? "disjoint" : "contained";
-    std::printf("  %-12s %5zu %7zu %5zu %7zu %6zu %6zu %5zu %10zu %10zu %11zu %8zu %7.1f\n", name, row.vcs, row.sampled, row.full,
-                row.vacuous, row.unsampleable, row.no_membership, row.sequential, row.attempts, row.accepted, row.points, row.missed,
+    std::printf("  %-12s %5zu %7zu %5zu %7zu %6zu %5zu %4zu %5zu %10zu %10zu %11zu %7zu %7.1f\n", name, row.vcs, row.sampled, row.full,
+                row.vacuous, row.unsampleable, row.no_membership, row.sequential, row.slow, row.attempts, row.accepted, row.points, row.missed,
                 row.seconds);
   }
   std::printf("%s", unsampleable.str().c_str());
