@@ -56,6 +56,23 @@ std::string escape(const std::string& s) {
   return out;
 }
 
+// Caption lines broken after ", " so that a long witness state stays inside the picture.
+std::vector<std::string> wrapped(const std::vector<std::string>& lines, std::size_t width) {
+  std::vector<std::string> out;
+  for (const std::string& line : lines) {
+    std::string rest = line;
+    while (rest.size() > width) {
+      std::size_t cut = rest.rfind(", ", width);
+      if (cut == std::string::npos || cut == 0) cut = width;
+      else cut += 1;
+      out.push_back(rest.substr(0, cut));
+      rest = "    " + rest.substr(cut + (rest[cut] == ' ' ? 1 : 0));
+    }
+    out.push_back(rest);
+  }
+  return out;
+}
+
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
 
 struct View {
@@ -98,7 +115,8 @@ std::string render_svg(const SvgScene& scene) {
   View side{0, 2, 40 + top.size_h + 60, 60, lo[0], lo[2], scale, (hi[0] - lo[0]) * scale, (hi[2] - lo[2]) * scale};
   const double width = side.x0 + side.size_h + 40;
   const double legend_y = 60 + std::max(top.size_v, side.size_v) + 40;
-  const double height = legend_y + 22.0 * static_cast<double>(scene.items.size() + scene.caption.size() + 2) + 20;
+  const double height = legend_y + 22.0 * static_cast<double>(scene.items.size() + 2) +
+                        18.0 * static_cast<double>(wrapped(scene.caption, static_cast<std::size_t>(width / 6.2)).size()) + 20;
 
   std::string s;
   s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
@@ -166,9 +184,9 @@ std::string render_svg(const SvgScene& scene) {
          ")</text>\n";
     y += 22;
   }
-  for (const std::string& line : scene.caption) {
+  for (const std::string& line : wrapped(scene.caption, static_cast<std::size_t>(width / 6.2))) {
     s += "<text x=\"40\" y=\"" + fmt(y) + "\" font-size=\"11\">" + escape(line) + "</text>\n";
-    y += 22;
+    y += 18;
   }
   s += "</svg>\n";
   return s;
