@@ -259,7 +259,8 @@ INSTANTIATE_TEST_SUITE_P(Experiments, AsPublished, ::testing::ValuesIn(kExperime
 // Copies an experiment to a temporary folder (models/robots too, for the imports), applies `edit` to one
 // of its files, and runs the collisions check on the copied as-intended model.
 std::shared_ptr<Run> run_mutant(const std::string& experiment, const std::string& file,
-                                const std::function<std::string(std::string)>& edit, bool expect_ok = true) {
+                                const std::function<std::string(std::string)>& edit, bool expect_ok = true,
+                                const std::string& version = "as-intended") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("pgcd-mutant-" + std::to_string(::getpid()) + "-" + experiment + "-" +
                                                      std::to_string(std::hash<std::string>{}(file + edit(file))));
@@ -275,7 +276,7 @@ std::shared_ptr<Run> run_mutant(const std::string& experiment, const std::string
   const std::string changed = edit(original);
   EXPECT_NE(changed, original) << "the mutation did not apply to " << file;
   std::ofstream(target) << changed;
-  return run_collisions((dir / "models" / experiment / "as-intended.pgcdm").string(), expect_ok);
+  return run_collisions((dir / "models" / experiment / (version + ".pgcdm")).string(), expect_ok);
 }
 
 std::string replace_once(std::string text, const std::string& from, const std::string& to) {
@@ -422,6 +423,81 @@ TEST(CollisionsCli, ADeadlockStopsBeforeTheVcs) {
 }
 
 }  // namespace cli_tests
+
+}  // namespace
+}  // namespace pgcd::geometry
+
+namespace pgcd::geometry {
+namespace {
+
+// ---------------------------------------------------------------- the fact sheet's two examples (§6 item 1)
+
+int variable_index(const solver::Context& ctx, const std::string& name) {
+  const auto& vars = ctx.variables();
+  for (std::size_t i = 0; i < vars.size(); ++i) {
+    if (vars[i].name == name) return static_cast<int>(i);
+  }
+  ADD_FAILURE() << "no variable " << name;
+  return 0;
+}
+
+// The arm's abstraction VC at the folded pose is satisfiable, and a point at the base rim (0.13, 0, 0.229)
+// of the mount frame is a witness: it lies in the arm's base cylinder but not in the published half-ball
+// of radius 0.2276.
+TEST(FactSheet, TheFoldedArmLeavesItsHalfBallAtTheBaseRim) {
+  auto run = run_collisions(model_path("fetch", "as-published"));
+  ASSERT_TRUE(run->report);
+  CollisionReport& r = *run->report;
+  const auto it = std::find_if(r.set.vcs.begin(), r.set.vcs.end(), [](const Vc& vc) { return vc.id == "abstraction/A"; });
+  ASSERT_NE(it, r.set.vcs.end());
+  solver::Context& ctx = *r.set.ctx;
+  const solver::FormulaId outside = ctx.conj({it->hypothesis, it->in_a, ctx.negate(it->in_b)});
+  std::vector<double> point(ctx.variables().size(), 0.0);
+  point[static_cast<std::size_t>(variable_index(ctx, "A.a"))] = 2.2689280275926285;
+  point[static_cast<std::size_t>(variable_index(ctx, "A.b"))] = -2.2689280275926285;
+  point[static_cast<std::size_t>(variable_index(ctx, "A.c"))] = 0;
+  // Just inside the rim (on the rim itself the membership is a tie that rounding cannot certify).
+  point[static_cast<std::size_t>(ctx.term(it->point.c[0]).n)] = 0.1299;
+  point[static_cast<std::size_t>(ctx.term(it->point.c[1]).n)] = 0;
+  point[static_cast<std::size_t>(ctx.term(it->point.c[2]).n)] = 0.2289;
+  EXPECT_TRUE(solver::check_witness(ctx, outside, point, 1e-9));
+  // The solver finds a witness by itself with the arm folded.
+  solver::Box box = ctx.domain();
+  for (const char* v : {"A.a", "A.b", "A.c"}) {
+    const auto i = static_cast<std::size_t>(variable_index(ctx, v));
+    box[i] = solver::Interval::point(point[i]);
+  }
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    const std::string& name = ctx.variables()[i].name;
+    if (name.rfind("A.", 0) != 0 && name.rfind("p.", 0) != 0) box[i] = solver::Interval::point(0);
+  }
+  for (int k = 0; k < 3; ++k) box[static_cast<std::size_t>(ctx.term(it->point.c[static_cast<std::size_t>(k)]).n)] = solver::Interval(-1, 1);
+  const solver::Result s = solver::solve(ctx, outside, box);
+  EXPECT_EQ(s.verdict, solver::Verdict::Sat);
+}
+
+// "No collision in precondition for Carrier and Cart" in Handover's first combination, in the cd75135
+// world where both carts stand at the world origin, is satisfiable: the point (0, 0, 0.05) is in both.
+TEST(FactSheet, HandoverCartsAtTheOriginCollideBeforeTheyMove) {
+  const auto run = run_mutant("handover", "as-published.pgcdm", [](std::string t) {
+    return replace_once(t, "mount m1 = translate(1, 0, 0) * rotz(pi);", "mount m1 = translate(0, 0, 0) * rotz(0);");
+  }, true, "as-published");
+  ASSERT_TRUE(run->report);
+  CollisionReport& r = *run->report;
+  const auto it = std::find_if(r.set.vcs.begin(), r.set.vcs.end(), [&](const Vc& vc) {
+    return vc.kind == VcKind::PreCollision && vc.first == "Cart" && vc.second == "Carrier" &&
+           vc.title.find("B0: MoveCart") != std::string::npos;
+  });
+  ASSERT_NE(it, r.set.vcs.end());
+  EXPECT_EQ(r.results[static_cast<std::size_t>(it - r.set.vcs.begin())].verdict, VcVerdict::Refuted);
+  solver::Context& ctx = *r.set.ctx;
+  std::vector<double> point(ctx.variables().size(), 0.0);
+  point[static_cast<std::size_t>(ctx.term(it->point.c[2]).n)] = 0.05;
+  // The arm's annotation at A0 is the folded pose; it plays no part in the two carts' footprints.
+  point[static_cast<std::size_t>(variable_index(ctx, "Arm.a"))] = 2.2689280275926285;
+  point[static_cast<std::size_t>(variable_index(ctx, "Arm.b"))] = -2.2689280275926285;
+  EXPECT_TRUE(solver::check_witness(ctx, ctx.conj({it->hypothesis, it->in_a, it->in_b}), point, 1e-9));
+}
 
 }  // namespace
 }  // namespace pgcd::geometry
