@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <optional>
 
 #include "collisions_report.h"
 #include "inputs.h"
@@ -63,6 +64,26 @@ checker::CheckOptions communication_options(const Options& o, bool err_is_termin
 // A single argument that is not NAME=FILE is a model file (docs/model-language.md).
 bool is_model_form(const Options& o) { return o.inputs.size() == 1 && !split_binding(o.inputs[0]); }
 
+// Runs the communication check on a loaded system. Returns the exit code when the inputs were not usable
+// (diagnostics printed, and the JSON error object with --json); otherwise nullopt and the result in `r`.
+std::optional<int> communicate(const Options& o, LoadStatus st, const std::string& error, const checker::SystemSpec& system,
+                               frontend::Diagnostics& diags, checker::CheckResult& r, std::ostream& out,
+                               std::ostream& err, bool err_is_terminal) {
+  if (st == LoadStatus::UsageError) return usage_error(err, error);
+  if (st == LoadStatus::ParseError) {
+    diags.print(err);
+    if (o.json) out << json_input_error("syntax errors", diags) << "\n";
+    return kExitInputError;
+  }
+  r = checker::check_communication(system, communication_options(o, err_is_terminal), diags);
+  diags.print(err);
+  if (diags.has_errors()) {
+    if (o.json) out << json_input_error("input errors", diags) << "\n";
+    return kExitInputError;
+  }
+  return std::nullopt;
+}
+
 int run_deadlock(const Options& o, std::ostream& out, std::ostream& err, bool err_is_terminal) {
   LoadedSystem loaded;
   LoadedModel model;
@@ -71,19 +92,8 @@ int run_deadlock(const Options& o, std::ostream& out, std::ostream& err, bool er
   const LoadStatus st = is_model_form(o) ? load_model_system(o.inputs[0], model, diags, error)
                                          : load_system(o.inputs, loaded, diags, error);
   if (is_model_form(o)) loaded.system = model.system;
-  if (st == LoadStatus::UsageError) return usage_error(err, error);
-  if (st == LoadStatus::ParseError) {
-    diags.print(err);
-    if (o.json) out << json_input_error("syntax errors", diags) << "\n";
-    return kExitInputError;
-  }
-  const checker::CheckResult r =
-      checker::check_communication(loaded.system, communication_options(o, err_is_terminal), diags);
-  diags.print(err);
-  if (diags.has_errors()) {
-    if (o.json) out << json_input_error("input errors", diags) << "\n";
-    return kExitInputError;
-  }
+  checker::CheckResult r;
+  if (const auto failed = communicate(o, st, error, loaded.system, diags, r, out, err, err_is_terminal)) return *failed;
   if (o.json) out << json_report(r) << "\n";
   else print_text_report(r, out);
   switch (r.verdict) {
@@ -101,19 +111,8 @@ int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool 
   frontend::Diagnostics diags;
   std::string error;
   const LoadStatus st = load_model_system(o.inputs[0], model, diags, error);
-  if (st == LoadStatus::UsageError) return usage_error(err, error);
-  if (st == LoadStatus::ParseError) {
-    diags.print(err);
-    if (o.json) out << json_input_error("syntax errors", diags) << "\n";
-    return kExitInputError;
-  }
-  const checker::CheckResult r =
-      checker::check_communication(model.system, communication_options(o, err_is_terminal), diags);
-  diags.print(err);
-  if (diags.has_errors()) {
-    if (o.json) out << json_input_error("input errors", diags) << "\n";
-    return kExitInputError;
-  }
+  checker::CheckResult r;
+  if (const auto failed = communicate(o, st, error, model.system, diags, r, out, err, err_is_terminal)) return *failed;
   if (r.verdict != checker::Verdict::Ok || !r.complete) {
     // No VC is meaningful without the complete set of combinations.
     if (o.json) out << json_report(r) << "\n";
