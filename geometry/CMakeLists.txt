@@ -10,6 +10,9 @@ find_package(CGAL REQUIRED)
 add_library(pgcd_separation src/separation.cpp)
 target_include_directories(pgcd_separation PUBLIC include)
 target_link_libraries(pgcd_separation PRIVATE CGAL::CGAL)
+# GCC 12's middle-end reports a false "used uninitialized" inside CGAL's Access_coordinates_begin_3 at -O2
+# with the sanitizers (system-header suppression does not reach optimiser warnings).
+target_compile_options(pgcd_separation PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
 
 add_library(pgcd_geometry
   src/evaluator.cpp
