@@ -27,6 +27,11 @@ endif()
 if(PGCD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's -Wmaybe-uninitialized misfires on std::variant and std::function moves once the sanitizers
+  # instrument them (the Release build keeps the warning, with -Werror).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Threads REQUIRED)
