@@ -592,26 +592,25 @@ class Generator {
     const FormulaId hyp_inv = ctx_->conj(invs);
     const FormulaId hyp_post = ctx_->conj(posts);
 
-    Vc inv_sat;
-    inv_sat.kind = VcKind::InvSat;
-    inv_sat.combination = k;
-    inv_sat.id = tag + "/inv-sat";
-    inv_sat.title = "the invs are satisfiable at " + ctext;
-    inv_sat.hypothesis = hyp_inv;
-    out_.vcs.push_back(std::move(inv_sat));
+    satisfiable_vc(k, VcKind::InvSat, "the invs are satisfiable at " + ctext, hyp_inv);
     containment_vcs(k, ctext, parts, hyp_inv, VcKind::InvContainment, FootprintRole::Inv, "inv");
     collision_vcs(k, ctext, parts, hyp_inv, VcKind::InvCollision, FootprintRole::Inv, "inv");
 
-    Vc post_sat;
-    post_sat.kind = VcKind::PostSat;
-    post_sat.combination = k;
-    post_sat.id = tag + "/post-sat";
-    post_sat.title = "the posts are satisfiable at " + ctext;
-    post_sat.hypothesis = hyp_post;
-    out_.vcs.push_back(std::move(post_sat));
+    satisfiable_vc(k, VcKind::PostSat, "the posts are satisfiable at " + ctext, hyp_post);
     next_annotation_vcs(k, ctext, combo, parts, hyp_post);
     containment_vcs(k, ctext, parts, hyp_post, VcKind::PostContainment, FootprintRole::Post, "post");
     collision_vcs(k, ctext, parts, hyp_post, VcKind::PostCollision, FootprintRole::Post, "post");
+  }
+
+  // "The invs (posts) of combination k are satisfiable together": id cK/inv-sat (cK/post-sat).
+  void satisfiable_vc(std::size_t k, VcKind kind, std::string title, FormulaId hypothesis) {
+    Vc vc;
+    vc.kind = kind;
+    vc.combination = k;
+    vc.id = combo_tag(k) + "/" + vc_kind_name(kind);
+    vc.title = std::move(title);
+    vc.hypothesis = hypothesis;
+    out_.vcs.push_back(std::move(vc));
   }
 
   void next_annotation_vcs(std::size_t k, const std::string& ctext, const checker::Combination& combo,

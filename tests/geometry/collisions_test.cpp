@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "collisions_support.h"
 #include "model_test_support.h"
 #include "pgcd/cli/run.h"
 #include "pgcd/checker/check.h"
@@ -29,32 +30,8 @@ namespace {
 using frontend::testing::load_and_check;
 using frontend::testing::source_root;
 
-struct Run {
-  std::unique_ptr<frontend::testing::Checked> checked;
-  checker::CheckResult communication;
-  std::optional<CollisionReport> report;
-};
-
-std::shared_ptr<Run> run_collisions(const std::string& path, bool expect_ok = true) {
-  auto run = std::make_shared<Run>();
-  run->checked = load_and_check(path);
-  if (!run->checked->info) {
-    ADD_FAILURE() << path << ":\n" << frontend::testing::all_diagnostics(run->checked->diags);
-    return run;
-  }
-  checker::SystemSpec system;
-  for (const frontend::ProcessDecl& p : run->checked->model->files.back()->processes) {
-    system.push_back({p.name.text, run->checked->info->process(p.name.text)->program});
-  }
-  frontend::Diagnostics diags;
-  run->communication = checker::check_communication(system, checker::CheckOptions{}, diags);
-  if (expect_ok) {
-    EXPECT_EQ(run->communication.verdict, checker::Verdict::Ok) << path;
-  }
-  if (run->communication.verdict != checker::Verdict::Ok) return run;
-  run->report = check_collisions(*run->checked->info, run->communication, DischargeOptions{});
-  return run;
-}
+using testing::run_collisions;
+using Run = testing::CollisionRun;
 
 std::string not_proved(const CollisionReport& r) {
   std::ostringstream s;

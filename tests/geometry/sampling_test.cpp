@@ -55,6 +55,7 @@
 #include <thread>
 #include <vector>
 
+#include "collisions_support.h"
 #include "model_test_support.h"
 #include "pgcd/checker/check.h"
 #include "pgcd/geometry/collisions.h"
@@ -111,30 +112,7 @@ std::string model_path(const std::string& name) {
   return (frontend::testing::source_root() / "models" / (name + ".pgcdm")).string();
 }
 
-struct Run {
-  std::unique_ptr<frontend::testing::Checked> checked;
-  checker::CheckResult communication;
-  std::optional<CollisionReport> report;
-};
-
-std::unique_ptr<Run> run_collisions(const std::string& path) {
-  auto run = std::make_unique<Run>();
-  run->checked = frontend::testing::load_and_check(path);
-  if (!run->checked->info) {
-    ADD_FAILURE() << path << ":\n" << frontend::testing::all_diagnostics(run->checked->diags);
-    return run;
-  }
-  checker::SystemSpec system;
-  for (const frontend::ProcessDecl& p : run->checked->model->files.back()->processes) {
-    system.push_back({p.name.text, run->checked->info->process(p.name.text)->program});
-  }
-  frontend::Diagnostics diags;
-  run->communication = checker::check_communication(system, checker::CheckOptions{}, diags);
-  EXPECT_EQ(run->communication.verdict, checker::Verdict::Ok) << path;
-  if (run->communication.verdict != checker::Verdict::Ok) return run;
-  run->report = check_collisions(*run->checked->info, run->communication, DischargeOptions{});
-  return run;
-}
+using testing::run_collisions;
 
 // ---------------------------------------------------------------- one VC
 
