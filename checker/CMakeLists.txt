@@ -17,6 +17,7 @@ add_library(pgcd_checker
   src/check.cpp
   src/promela_emitter.cpp
   src/motion_paths.cpp
+  src/system.cpp
 )
 target_include_directories(pgcd_checker PUBLIC include PRIVATE src)
 target_link_libraries(pgcd_checker PUBLIC pgcd_frontend PRIVATE TBB::tbb Threads::Threads)

@@ -1,5 +1,7 @@
 #include "pgcd/checker/check_result.h"
 
+#include "pgcd/frontend/printer.h"
+
 namespace pgcd::checker {
 
 const char* to_string(Verdict v) {
@@ -23,6 +25,37 @@ const char* to_string(StepKind k) {
     case StepKind::Branch: return "branch";
   }
   return "local";
+}
+
+std::string describe_args(const ComboEntry& e) {
+  std::string out;
+  std::size_t k = 0;
+  auto values = [&](std::size_t n) {
+    std::string v;
+    for (std::size_t i = 0; i < n && k < e.args.size(); ++i, ++k) {
+      if (i) v += ", ";
+      v += e.args[k] ? frontend::format_number(*e.args[k]) : "?";
+    }
+    return v;
+  };
+  auto append = [&](const std::string& part) {
+    if (part.empty()) return;
+    if (!out.empty()) out += ", ";
+    out += part;
+  };
+  for (const ArgFrame& f : e.arg_frames) {
+    if (!f.process.empty() && f.process != e.process) {
+      std::string shifted = "Pnt(";  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "..." + string
+      shifted += values(f.width);
+      shifted += ") from ";
+      shifted += f.process;
+      append(shifted);
+    } else {
+      append(values(f.width));
+    }
+  }
+  append(values(e.args.size() - k));  // entries without a frame record
+  return out;
 }
 
 }  // namespace pgcd::checker

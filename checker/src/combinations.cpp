@@ -47,7 +47,20 @@ Combination make_combination(const Model& m, const State& s) {
       e.loc = l.where;
       e.waiting = l.kind == LocKind::Receive;
       const Value* slots = s.slots.data() + pm.slot_base;
-      for (const auto& a : pm.locs[s.loc[p]].motion_args) flatten_args(eval(a, slots), e.args);
+      const auto& compiled = pm.locs[s.loc[p]].motion_args;
+      for (std::size_t i = 0; i < compiled.size(); ++i) {
+        const Value v = eval(compiled[i], slots);
+        const std::size_t before = e.args.size();
+        flatten_args(v, e.args);
+        ArgFrame f;
+        f.width = static_cast<std::uint32_t>(e.args.size() - before);
+        const frontend::Expr* written = i < l.motion_args.size() ? l.motion_args[i] : nullptr;
+        const bool literal = written && written->kind == frontend::ExprKind::Call &&
+                             (written->text == "Pnt" || written->text == "Vec");
+        if (v.kind == Value::Kind::Point && !literal)
+          f.process = v.in_sender_frame() ? m.procs[v.sender_frame - 1u].name : pm.name;
+        e.arg_frames.push_back(std::move(f));
+      }
       e.arg_texts = l.arg_texts;
     }
     combo.push_back(std::move(e));
@@ -69,12 +82,9 @@ std::string describe_combination(const Combination& c) {
     out += e.label ? *e.label + ": " : e.process + ": ";
     out += *e.motion;
     if (!e.args.empty()) {
-      out += "(";
-      for (std::size_t k = 0; k < e.args.size(); ++k) {
-        if (k) out += ", ";
-        out += e.args[k] ? frontend::format_number(*e.args[k]) : "?";
-      }
-      out += ")";
+      out += '(';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "(" + std::string
+      out += describe_args(e);
+      out += ')';
     }
     if (e.waiting) out += " (waiting)";
   }

@@ -82,6 +82,7 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
   for (std::size_t p = 0; p < cfas.size(); ++p) {
     ProcessModel pm;
     pm.name = cfas[p].process;
+    pm.place = system[p].place;
     pm.data = std::move(data[p]);
     pm.slot_base = m.total_slots;
     m.total_slots += pm.data.slot_names.size();

@@ -46,6 +46,7 @@ struct MLoc {
 
 struct ProcessModel {
   std::string name;
+  std::string place;  // ProcessSpec::place
   Cfa cfa;
   ProcessData data;
   std::vector<MLoc> locs;   // parallel to cfa.locs

@@ -12,6 +12,14 @@ const Value* slots_of(const Model& m, const State& s, std::size_t p) {
 
 std::uint16_t loc16(std::uint32_t l) { return static_cast<std::uint16_t>(l); }
 
+// A payload as the receiver holds it (SEMANTICS §3): scalars unchanged; a point between processes attached
+// at different places keeps the sender's coordinates, marked with the sender (value.h).
+Value received(const Model& m, std::size_t sender, std::size_t receiver, Value v) {
+  if (v.kind == Value::Kind::Point && !v.in_sender_frame() && m.procs[sender].place != m.procs[receiver].place)
+    v.sender_frame = static_cast<std::uint16_t>(sender + 1);
+  return v;
+}
+
 }  // namespace
 
 void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
@@ -64,12 +72,10 @@ void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vect
         const MCase& mc = r.cases[c];
         if (mc.message != l.message) continue;
         Successor succ{{StepKind::Send, pid, static_cast<std::uint16_t>(q), static_cast<std::uint16_t>(c)}, s};
-        // Payloads pass unchanged: there are no frames until the model language exists, so the
-        // shift of SEMANTICS §3 (points by the transform, vectors by its rotation) is the identity.
         for (std::size_t j = 0; j < mc.param_slots.size(); ++j) {
           if (mc.param_slots[j] < 0) continue;
           succ.state.slots[qm.slot_base + static_cast<std::size_t>(mc.param_slots[j])] =
-              j < l.payload.size() ? eval(l.payload[j], slots_of(m, s, p)) : Value::unknown();
+              j < l.payload.size() ? received(m, p, q, eval(l.payload[j], slots_of(m, s, p))) : Value::unknown();
         }
         succ.state.loc[p] = loc16(l.next);
         succ.state.loc[q] = loc16(mc.target);
@@ -106,6 +112,9 @@ State round_successor(const Model& m, const State& s) {
     t.last[p] = at;
     if (l.kind == LocKind::Motion) t.loc[p] = loc16(l.next);
   }
+  // The sender's frame moves in the round: the shifted coordinates are no longer known (value.h).
+  for (Value& v : t.slots)
+    if (v.in_sender_frame()) v = Value::unknown();
   return t;
 }
 

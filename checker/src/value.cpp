@@ -70,7 +70,7 @@ std::string to_text(const Value& v) {
     case Value::Kind::Number: return frontend::format_number(v.v[0]);
     case Value::Kind::Bool: return v.boolean ? "true" : "false";
     case Value::Kind::Point: {
-      std::string s = "Pnt(";
+      std::string s = v.in_sender_frame() ? "shifted Pnt(" : "Pnt(";
       for (int i = 0; i < 3; ++i) {
         if (i) s += ", ";
         s += (v.known & (1u << i)) ? frontend::format_number(v.v[i]) : "?";
@@ -107,6 +107,8 @@ double floored_mod(double a, double b) {
 }
 
 Value eval_binary(BinaryOp op, const Value& a, const Value& b) {
+  // Coordinates in another process's frame are not comparable with this process's (value.h).
+  if (a.in_sender_frame() || b.in_sender_frame()) return Value::unknown();
   switch (op) {
     case BinaryOp::And: {
       const Truth ta = truth_of(a), tb = truth_of(b);
@@ -167,6 +169,8 @@ Value eval_binary(BinaryOp op, const Value& a, const Value& b) {
 }
 
 Value eval_call(CExpr::Fn fn, const std::vector<Value>& args) {
+  for (const Value& a : args)
+    if (a.in_sender_frame()) return Value::unknown();
   auto num1 = [&](double (*f)(double)) {
     if (args.size() == 1 && is_num(args[0])) return Value::number(f(args[0].v[0]));
     return Value::unknown();
@@ -251,6 +255,7 @@ Value eval(const CExpr& e, const Value* slots) {
     case CExpr::Op::Unary: {
       if (e.args.size() != 1) return Value::unknown();
       const Value a = eval(e.args[0], slots);
+      if (a.in_sender_frame()) return Value::unknown();
       if (e.unary == UnaryOp::Not) {
         const Truth t = truth_of(a);
         return t == Truth::Unknown ? Value::unknown() : Value::from_bool(t == Truth::False);
@@ -272,7 +277,7 @@ Value eval(const CExpr& e, const Value* slots) {
     case CExpr::Op::Field: {
       if (e.args.size() != 1 || e.field < 0) return Value::unknown();
       const Value a = eval(e.args[0], slots);
-      if (is_pnt(a) && (a.known & (1u << e.field))) return Value::number(a.v[e.field]);
+      if (is_pnt(a) && !a.in_sender_frame() && (a.known & (1u << e.field))) return Value::number(a.v[e.field]);
       return Value::unknown();
     }
   }

@@ -4,6 +4,14 @@
 // not) or Unknown. Unknown is not an error: it stands for "any value" (a physical state variable, a
 // sensor, a never-assigned variable, a payload the sender does not track), and a condition that
 // depends on it is a nondeterministic choice of both branches.
+//
+// Frames. A point (or vector) is in the root frame of the process that holds it. A point received from
+// a process attached at another place (ProcessSpec::place) is shifted into the receiver's frame by a
+// transform over the physical state (SEMANTICS §3), which the checker does not compute: it keeps the
+// sender's coordinates and the sender (`sender_frame`), so that the VCs can build the shifted term. Such a
+// value is Unknown to every operation but passing it on (a payload, a motion argument). The shift is
+// taken at the state of the send, which is the state at the start of the next round (zero-time steps do
+// not move anything); a round therefore turns every such value into Unknown.
 #pragma once
 
 #include <array>
@@ -23,6 +31,7 @@ struct Value {
   bool boolean = false;              // Bool
   std::array<double, 3> v{0, 0, 0};  // Number: v[0]; Point: the coordinates
   std::uint8_t known = 0;            // Point: bit i set when v[i] is known
+  std::uint16_t sender_frame = 0;    // Point: 0, or 1 + the process in whose root frame v is written
 
   static Value unknown() { return {}; }
   static Value number(double d);
@@ -30,6 +39,7 @@ struct Value {
   static Value point(std::array<std::optional<double>, 3> c);
 
   bool is_unknown() const { return kind == Kind::Unknown; }
+  bool in_sender_frame() const { return sender_frame != 0; }
   friend bool operator==(const Value&, const Value&) = default;
 };
 

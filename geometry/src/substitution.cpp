@@ -116,4 +116,11 @@ void formula_variables(const solver::Context& ctx, solver::FormulaId f, std::vec
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
+void term_variables(const solver::Context& ctx, TermId t, std::vector<int>& out) {
+  std::vector<char> seen(ctx.term_count(), 0);
+  term_variables(ctx, t, seen, out);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
 }  // namespace pgcd::geometry

@@ -13,7 +13,8 @@ namespace pgcd::geometry {
 solver::FormulaId substitute(solver::Context& ctx, solver::FormulaId f, const std::map<int, solver::TermId>& map);
 solver::TermId substitute_term(solver::Context& ctx, solver::TermId t, const std::map<int, solver::TermId>& map);
 
-// The variable indices (ctx.variables()) that `f` reads.
+// The variable indices (ctx.variables()) that `f` (the term `t`) reads, sorted, appended to `out`.
 void formula_variables(const solver::Context& ctx, solver::FormulaId f, std::vector<int>& out);
+void term_variables(const solver::Context& ctx, solver::TermId t, std::vector<int>& out);
 
 }  // namespace pgcd::geometry

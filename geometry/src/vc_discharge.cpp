@@ -535,6 +535,25 @@ class Decider {
   SymFrame identity_;  // the world frame as constant terms
 };
 
+// A witness that reads a variable standing for an unknown motion argument (VcSet::unknown_values) shows
+// the VC false for some argument value, perhaps not the real one: the verdict it supports is unknown.
+void demote_unknown_argument_witness(const VcSet& set, const Vc& vc, const Query& q, VcResult& r) {
+  const bool witness_verdict = vc_shape(vc.kind) == VcShape::Satisfiable ? r.verdict == VcVerdict::Proved
+                                                                          : r.verdict == VcVerdict::Refuted;
+  if (!witness_verdict) return;
+  std::vector<std::string> names;
+  for (const int v : q.variables) {
+    if (std::find(set.unknown_values.begin(), set.unknown_values.end(), v) != set.unknown_values.end())
+      names.push_back(set.ctx->variables()[static_cast<std::size_t>(v)].name);
+  }
+  if (names.empty()) return;
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  r.verdict = VcVerdict::Unknown;
+  r.how = "a witness exists only for chosen values of motion arguments the checker does not know (" + list +
+          "): " + r.how;
+}
+
 }  // namespace
 
 std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
@@ -551,6 +570,7 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   const auto run = [&] {
     tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
       results[i] = decider.decide(set.vcs[i], queries[i]);
+      demote_unknown_argument_witness(set, set.vcs[i], queries[i], results[i]);
       if (options.on_done) {
         const std::lock_guard<std::mutex> lock(progress);
         options.on_done(set.vcs[i], results[i], ++done, set.vcs.size());

@@ -75,13 +75,20 @@ std::string where(const checker::StmtLocation& loc) {
   return loc.file + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.col);
 }
 
+// A combination entry's argument values (checker::ComboEntry::args and arg_frames).
+struct ArgValues {
+  std::vector<std::optional<double>> values;
+  std::vector<checker::ArgFrame> frames;
+};
+
 // One process's part in a round: what it runs and the formulas that describe it.
 struct Part {
   const ResolvedProcess* process = nullptr;
   std::string name;
   bool moving = false;           // false: parked
   const MotionDecl* motion = nullptr;  // the motion of the round (moving) or the last one (parked)
-  std::map<std::string, SymValue> bindings;
+  std::map<std::string, SymValue> bindings;        // at the start of the round (pre phase)
+  std::map<std::string, SymValue> start_bindings;  // the same for the inv and post phases
   std::optional<std::string> label;
   std::set<std::string> modifies;      // state variables the round's motion may change (moving only)
 };
@@ -221,34 +228,61 @@ class Generator {
     return v;
   }
 
-  // Binds a motion's parameters to the argument values of a combination entry (points are flattened to
-  // three coordinates in the parameter's frame). Unknown values become unconstrained variables.
-  std::map<std::string, SymValue> bind(const ResolvedProcess& p, const MotionDecl& m,
-                                       const std::vector<std::optional<double>>& args, const std::string& tag) {
+  // A motion argument value the checker does not know (an untracked expression, a point whose frame has
+  // moved since it was received): an unconstrained variable, recorded so that a witness which picks its
+  // value is not reported as a refutation (VcSet::unknown_values).
+  TermId unknown_value(const std::string& name) {
+    const TermId t = model_->free_variable(name, solver::Interval(-1e6, 1e6));
+    out_.unknown_values.push_back(var_index(t));
+    return t;
+  }
+
+  SymFrame world_frame() {
+    SymFrame id;
+    for (int i = 0; i < 9; ++i) id.r[static_cast<std::size_t>(i)] = ctx_->constant(i % 4 == 0 ? 1.0 : 0.0);
+    for (auto& t : id.t) t = ctx_->constant(0.0);
+    return id;
+  }
+
+  // Binds a motion's parameters to the argument values of a combination entry, as world terms at the
+  // round's start state (the "current" state of the pre phase). A scalar is its value. A point or
+  // vector is read in the frame its ArgFrame names: a `Pnt` written in the call in the parameter's frame
+  // (`in world`, default the process's root); a point the process holds in its root frame; a point
+  // received this round from a process attached elsewhere in the sender's root frame, which is that
+  // point shifted into the receiver's frame and back out to the world (SEMANTICS §3) without the
+  // round trip. Unknown values become unconstrained variables.
+  std::map<std::string, SymValue> bind(const ResolvedProcess& p, const MotionDecl& m, const ArgValues& args,
+                                       const std::string& tag) {
     std::map<std::string, SymValue> b;
-    std::size_t k = 0;
     const std::string& process = p.decl->name.text;
-    auto value = [&](std::size_t i) {
-      if (i < args.size() && args[i]) return ctx_->constant(*args[i]);
-      return model_->free_variable(tag + "." + process + ".arg" + std::to_string(i), solver::Interval(-1e6, 1e6));
-    };
-    for (const frontend::MotionParam& param : m.params) {
+    std::size_t k = 0;  // the argument's first entry in args.values
+    for (std::size_t i = 0; i < m.params.size(); ++i) {
+      const frontend::MotionParam& param = m.params[i];
+      const checker::ArgFrame f = i < args.frames.size() ? args.frames[i] : checker::ArgFrame{1, {}};
+      const std::string name = tag + "." + process + ".arg" + std::to_string(i);
+      const std::size_t width = param.sort == frontend::Sort::Scalar ? 1 : 3;
+      auto entry = [&](std::size_t c) {
+        if (f.width == width && k + c < args.values.size() && args.values[k + c]) return ctx_->constant(*args.values[k + c]);
+        return unknown_value(width == 1 ? name : name + "." + "xyz"[c]);
+      };
       if (param.sort == frontend::Sort::Scalar) {
-        b[param.name.text] = SymScalar{value(k++)};
+        b[param.name.text] = SymScalar{entry(0)};
+        k += f.width;
         continue;
       }
-      const std::array<TermId, 3> local{value(k), value(k + 1), value(k + 2)};
-      k += 3;
+      const std::array<TermId, 3> local{entry(0), entry(1), entry(2)};
       std::string err;
       std::optional<SymFrame> frame;
-      if (param.frame && param.frame->text == frontend::kWorldFrame) {
-        SymFrame id;
-        for (int i = 0; i < 9; ++i) id.r[static_cast<std::size_t>(i)] = ctx_->constant(i % 4 == 0 ? 1.0 : 0.0);
-        for (auto& t : id.t) t = ctx_->constant(0.0);
-        frame = id;
+      if (f.width != 3) {
+        frame = world_frame();  // three free coordinates: any point, in any frame
+      } else if (!f.process.empty()) {
+        frame = model_->frame(f.process, std::string(frontend::kRootFrame), &err);
+      } else if (param.frame && param.frame->text == frontend::kWorldFrame) {
+        frame = world_frame();
       } else {
         frame = model_->frame(process, param.frame ? param.frame->text : std::string(frontend::kRootFrame), &err);
       }
+      k += f.width;
       if (!frame) {
         error(process + ": " + err);
         continue;
@@ -259,19 +293,67 @@ class Generator {
     return b;
   }
 
+  // The bindings with every state variable read at the round's start: an argument is fixed when its
+  // motion starts, so a point given in a frame that moves during the round stays where it was.
+  std::map<std::string, SymValue> at_start(const std::map<std::string, SymValue>& bindings,
+                                           const std::map<int, TermId>& start) {
+    std::map<std::string, SymValue> out;
+    const auto moved = [&](TermId t) { return substitute_term(*ctx_, t, start); };
+    for (const auto& [name, v] : bindings) {
+      if (const SymScalar* s = std::get_if<SymScalar>(&v)) {
+        out[name] = SymScalar{moved(s->t)};
+      } else if (const SymPoint* pt = std::get_if<SymPoint>(&v)) {
+        SymPoint q;
+        for (std::size_t c = 0; c < 3; ++c) q.c[c] = moved(pt->c[c]);
+        out[name] = q;
+      } else if (const SymVector* vec = std::get_if<SymVector>(&v)) {
+        SymVector q;
+        for (std::size_t c = 0; c < 3; ++c) q.c[c] = moved(vec->c[c]);
+        out[name] = q;
+      } else {
+        out[name] = v;
+      }
+    }
+    return out;
+  }
+
+  // A parked process's last motion was bound at a state that is gone: an argument whose world term
+  // reads the state (a point given in a frame that may have moved since) is not known any more.
+  void forget_moved_arguments(std::map<std::string, SymValue>& bindings, const std::string& tag) {
+    for (auto& [name, v] : bindings) {
+      const auto unknown_if_moved = [&](TermId& t, const std::string& what) {
+        std::vector<int> vars;
+        term_variables(*ctx_, t, vars);
+        if (!vars.empty()) t = unknown_value(tag + ".parked." + name + what);
+      };
+      if (SymScalar* s = std::get_if<SymScalar>(&v)) unknown_if_moved(s->t, "");
+      if (SymPoint* pt = std::get_if<SymPoint>(&v))
+        for (std::size_t c = 0; c < 3; ++c) unknown_if_moved(pt->c[c], std::string(".") + "xyz"[c]);
+      if (SymVector* vec = std::get_if<SymVector>(&v))
+        for (std::size_t c = 0; c < 3; ++c) unknown_if_moved(vec->c[c], std::string(".") + "xyz"[c]);
+    }
+  }
+
   // Argument values of a motion statement written with literals (a parked process's last motion: the
   // combination does not carry its arguments). Non-literal arguments stay unknown.
-  static void literal_args(const Expr& e, std::vector<std::optional<double>>& out) {
+  static void literal_args(const Expr& e, ArgValues& out) {
+    checker::ArgFrame f;
     if (e.kind == frontend::ExprKind::Number) {
-      out.push_back(e.number);
+      out.values.push_back(e.number);
     } else if (e.kind == frontend::ExprKind::Unary && e.unary_op == frontend::UnaryOp::Neg &&
                e.args[0]->kind == frontend::ExprKind::Number) {
-      out.push_back(-e.args[0]->number);
-    } else if (e.kind == frontend::ExprKind::Call && (e.text == "Pnt" || e.text == "Vec")) {
-      for (const auto& a : e.args) literal_args(*a, out);
+      out.values.push_back(-e.args[0]->number);
+    } else if (e.kind == frontend::ExprKind::Call && (e.text == "Pnt" || e.text == "Vec") && e.args.size() == 3) {
+      for (const auto& a : e.args) {
+        ArgValues c;
+        literal_args(*a, c);
+        out.values.push_back(c.frames.size() == 1 && c.frames[0].width == 1 ? c.values[0] : std::nullopt);
+      }
+      f.width = 3;
     } else {
-      out.push_back(std::nullopt);
+      out.values.push_back(std::nullopt);
     }
+    out.frames.push_back(f);
   }
 
   const Expr* motion_fp(const ResolvedProcess& p, const MotionDecl& m, FootprintRole role) const {
@@ -421,7 +503,8 @@ class Generator {
       if (!part.motion) return shape(own_fp(*part.process), part.name);
       return shape(motion_fp(*part.process, *part.motion, FootprintRole::Post), part.name, part.bindings);
     }
-    return shape(motion_fp(*part.process, *part.motion, role), part.name, part.bindings);
+    return shape(motion_fp(*part.process, *part.motion, role), part.name,
+                 role == FootprintRole::Pre ? part.bindings : part.start_bindings);
   }
 
   void collision_vcs(std::size_t k, const std::string& ctext, const std::vector<Part>& parts, FormulaId hyp,
@@ -508,6 +591,7 @@ class Generator {
     const checker::Combination& combo = out_.combinations[k];
     const std::string ctext = describe(combo);
     const std::string tag = combo_tag(k);
+    const std::map<int, TermId> start = to_start();
     std::vector<Part> parts;
     for (const checker::ComboEntry& e : combo) {
       const ResolvedProcess* p = info_.process(e.process);
@@ -517,14 +601,14 @@ class Generator {
       part.name = e.process;
       part.label = e.label;
       part.moving = e.motion.has_value();
-      std::vector<std::optional<double>> args = e.args;
+      ArgValues args{e.args, e.arg_frames};
       std::string motion;
       if (part.moving) {
         motion = *e.motion;
       } else if (e.loc.line != 0 && p->program) {
         if (const auto st = checker::motion_statement(*p->program, e.loc)) {
           motion = st->motion;
-          args.clear();
+          args = {};
           for (const Expr* a : st->args) literal_args(*a, args);
         }
       }
@@ -536,7 +620,13 @@ class Generator {
         }
         part.motion = it->second;
         part.bindings = bind(*p, *part.motion, args, tag);
-        if (part.moving) part.modifies = modifies_of(*p, *part.motion);
+        if (part.moving) {
+          part.modifies = modifies_of(*p, *part.motion);
+          part.start_bindings = at_start(part.bindings, start);
+        } else {
+          forget_moved_arguments(part.bindings, tag);
+          part.start_bindings = part.bindings;
+        }
       }
       parts.push_back(std::move(part));
     }
@@ -573,7 +663,6 @@ class Generator {
 
     // The round: the start state is the pre state moved to the @start variables; what no motion
     // modifies keeps its start value (the frame rule).
-    const std::map<int, TermId> start = to_start();
     std::vector<FormulaId> round{substitute(*ctx_, ctx_->conj(hyp_pre, ctx_->conj(pres)), start)};
     for (const Part& part : parts) {
       round.push_back(invariant(part.name, Instant::Current));
@@ -586,8 +675,8 @@ class Generator {
     std::vector<FormulaId> invs{frame}, posts{frame};
     for (const Part& part : parts) {
       if (!part.moving) continue;
-      if (const auto f = formula(part.motion->inv.get(), part.name, part.bindings)) invs.push_back(*f);
-      if (const auto f = formula(part.motion->post.get(), part.name, part.bindings)) posts.push_back(*f);
+      if (const auto f = formula(part.motion->inv.get(), part.name, part.start_bindings)) invs.push_back(*f);
+      if (const auto f = formula(part.motion->post.get(), part.name, part.start_bindings)) posts.push_back(*f);
     }
     const FormulaId hyp_inv = ctx_->conj(invs);
     const FormulaId hyp_post = ctx_->conj(posts);

@@ -1,6 +1,7 @@
 # Tests of the communication checker (checker/) and of the pgcd-mc command line (checker/cli/).
 add_executable(checker_tests
   value_test.cpp
+  payload_frames_test.cpp
   state_test.cpp
   data_analysis_test.cpp
   paper_models_test.cpp

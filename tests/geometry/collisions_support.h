@@ -10,6 +10,7 @@
 
 #include "model_test_support.h"
 #include "pgcd/checker/check.h"
+#include "pgcd/checker/system.h"
 #include "pgcd/geometry/collisions.h"
 
 namespace pgcd::geometry::testing {
@@ -28,10 +29,7 @@ inline std::shared_ptr<CollisionRun> run_collisions(const std::string& path, boo
     ADD_FAILURE() << path << ":\n" << frontend::testing::all_diagnostics(run->checked->diags);
     return run;
   }
-  checker::SystemSpec system;
-  for (const frontend::ProcessDecl& p : run->checked->model->files.back()->processes) {
-    system.push_back({p.name.text, run->checked->info->process(p.name.text)->program});
-  }
+  const checker::SystemSpec system = checker::system_of_model(*run->checked->model, *run->checked->info);
   frontend::Diagnostics diags;
   run->communication = checker::check_communication(system, checker::CheckOptions{}, diags);
   if (expect_ok) {

@@ -233,27 +233,37 @@ INSTANTIATE_TEST_SUITE_P(Experiments, AsPublished, ::testing::ValuesIn(kExperime
 
 // ---------------------------------------------------------------- mutants of the as-intended models
 
-// Copies an experiment to a temporary folder (models/robots too, for the imports), applies `edit` to one
-// of its files, and runs the collisions check on the copied as-intended model.
-std::shared_ptr<Run> run_mutant(const std::string& experiment, const std::string& file,
-                                const std::function<std::string(std::string)>& edit, bool expect_ok = true,
+// Copies an experiment to a temporary folder (models/robots too, for the imports), applies each edit to its
+// file, and runs the collisions check on the copied model (the as-intended one unless `version` says).
+using Edit = std::pair<std::string, std::function<std::string(std::string)>>;
+std::shared_ptr<Run> run_mutant(const std::string& experiment, const std::vector<Edit>& edits, bool expect_ok = true,
                                 const std::string& version = "as-intended") {
   namespace fs = std::filesystem;
+  std::string key;
+  for (const auto& [file, edit] : edits) key += file + edit(file);
   const fs::path dir = fs::temp_directory_path() / ("pgcd-mutant-" + std::to_string(::getpid()) + "-" + experiment + "-" +
-                                                     std::to_string(std::hash<std::string>{}(file + edit(file))));
+                                                     std::to_string(std::hash<std::string>{}(key)));
   fs::remove_all(dir);
   fs::create_directories(dir / "models");
   fs::copy(source_root() / "models" / "robots", dir / "models" / "robots", fs::copy_options::recursive);
   fs::copy(source_root() / "models" / experiment, dir / "models" / experiment, fs::copy_options::recursive);
-  const fs::path target = dir / "models" / experiment / file;
-  std::ifstream in(target);
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string original = text.str();
-  const std::string changed = edit(original);
-  EXPECT_NE(changed, original) << "the mutation did not apply to " << file;
-  std::ofstream(target) << changed;
+  for (const auto& [file, edit] : edits) {
+    const fs::path target = dir / "models" / experiment / file;
+    std::ifstream in(target);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string original = text.str();
+    const std::string changed = edit(original);
+    EXPECT_NE(changed, original) << "the mutation did not apply to " << file;
+    std::ofstream(target) << changed;
+  }
   return run_collisions((dir / "models" / experiment / (version + ".pgcdm")).string(), expect_ok);
+}
+
+std::shared_ptr<Run> run_mutant(const std::string& experiment, const std::string& file,
+                                const std::function<std::string(std::string)>& edit, bool expect_ok = true,
+                                const std::string& version = "as-intended") {
+  return run_mutant(experiment, std::vector<Edit>{{file, edit}}, expect_ok, version);
 }
 
 std::string replace_once(std::string text, const std::string& from, const std::string& to) {
@@ -301,6 +311,66 @@ TEST(Mutants, ARemovedWaitIsCaught) {
   EXPECT_TRUE(stopped || refuted) << (run->report ? not_proved(*run->report) : std::string("no report"));
 }
 
+
+// ---------------------------------------------------------------- payloads as terms (SEMANTICS §3)
+
+// The first entry of `process` whose motion is `motion`, in the report's combinations.
+const checker::ComboEntry* entry_with(const CollisionReport& r, const std::string& process, const std::string& motion) {
+  for (const checker::Combination& c : r.set.combinations)
+    for (const checker::ComboEntry& e : c)
+      if (e.process == process && e.motion == motion) return &e;
+  return nullptr;
+}
+
+// The arm, riding on the cart, sends the park point in its own frame; the cart drives to it; the cart
+// sends the grab point in its frame. Both reach the motions as terms over the sender's frame.
+TEST(Payloads, PointsSentFromAnotherFrameAreProvedThroughTheShift) {
+  const auto run = bundled("fetch-payloads", "model");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(r.summary.proved, r.summary.vcs) << not_proved(r);
+  const checker::ComboEntry* move = entry_with(r, "C", "MoveFromTo");
+  ASSERT_NE(move, nullptr);
+  ASSERT_EQ(move->arg_frames.size(), 2u);
+  EXPECT_EQ(move->arg_frames[1].process, "A");  // (2, 0, -0.09) in the arm's frame: (2, 0, 0) in the world
+  const checker::ComboEntry* grab = entry_with(r, "A", "Grab");
+  ASSERT_NE(grab, nullptr);
+  ASSERT_EQ(grab->arg_frames.size(), 1u);
+  EXPECT_EQ(grab->arg_frames[0].process, "C");
+}
+
+// Read unshifted, (2, 0, -0.09) would be 9 cm under the floor; with the shift it is on it. Dropping the
+// mount height from the payload puts the park point 9 cm above the floor, which MoveFromTo's pre refuses.
+TEST(Payloads, AShiftedPointOffTheFloorIsRefuted) {
+  const auto run = run_mutant("fetch-payloads", "arm.pgcd", [](std::string t) {
+    return replace_once(t, "send(C, park, Pnt(2, 0, -0.09));", "send(C, park, Pnt(2, 0, 0));");
+  }, true, "model");
+  ASSERT_TRUE(run->report);
+  EXPECT_EQ(refuted_matching(*run->report, "c[0-9]+/precondition/C"), 1) << not_proved(*run->report);
+}
+
+// A round between the receive and the use: the arm's frame may have moved, so the point is not known.
+// No VC may be refuted on a value the checker made up, and the ones that need it stay unknown.
+TEST(Payloads, APointUsedAfterARoundIsUnknownNotRefuted) {
+  const std::vector<Edit> edits{
+      {"cart.pgcd",
+       [](std::string t) {
+         return replace_once(t, "C1: m_MoveFromTo(Pnt(0, 0, 0), dst);", "C5: m_Idle;\nC1: m_MoveFromTo(Pnt(0, 0, 0), dst);");
+       }},
+      {"model.pgcdm", [](std::string t) { return replace_once(t, "  C1: A.a ==", "  C1, C5: A.a =="); }}};
+  const auto run = run_mutant("fetch-payloads", edits, true, "model");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(r.summary.refuted, 0u) << not_proved(r);
+  bool pre_unknown = false;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].kind != VcKind::Precondition || r.set.vcs[i].first != "C") continue;
+    if (r.results[i].verdict != VcVerdict::Unknown) continue;
+    pre_unknown = true;
+    EXPECT_NE(r.results[i].how.find("motion arguments the checker does not know"), std::string::npos) << r.results[i].how;
+  }
+  EXPECT_TRUE(pre_unknown) << not_proved(r);
+}
 
 // ---------------------------------------------------------------- the command line
 

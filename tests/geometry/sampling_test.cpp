@@ -570,7 +570,7 @@ INSTANTIATE_TEST_SUITE_P(Sampling, SamplingModels,
                          ::testing::Values("fetch/as-published", "fetch/as-intended", "handover/as-published",
                                            "handover/as-intended", "twist-and-turn/as-published",
                                            "twist-and-turn/as-intended", "underpass/as-published",
-                                           "underpass/as-intended"),
+                                           "underpass/as-intended", "fetch-payloads/model"),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string name = info.param;
                            for (char& c : name) {

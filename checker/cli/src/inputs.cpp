@@ -54,9 +54,7 @@ LoadStatus load_model_system(const std::string& path, LoadedModel& out, frontend
   out.model = std::make_unique<frontend::Model>(std::move(*model));
   out.info = frontend::check_model(*out.model, diags);
   if (!out.info) return LoadStatus::ParseError;
-  for (const frontend::ProcessDecl& p : out.model->files.back()->processes) {
-    out.system.push_back({p.name.text, out.model->program(p)});
-  }
+  out.system = checker::system_of_model(*out.model, *out.info);
   return LoadStatus::Ok;
 }
 

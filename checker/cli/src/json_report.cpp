@@ -9,7 +9,9 @@
 //   combinations list of combinations; each a list with one entry per process, in command-line order:
 //                {process, motion (null when parked), label (or null), file, line, col (line 0: never
 //                 moved), waiting (bool: the waiting motion of a receive), args (numbers, null where
-//                 unknown; points flattened), arg_texts (the arguments as written)}
+//                 unknown; points flattened), arg_texts (the arguments as written), arg_frames (one per
+//                 argument: {width (its entries in args), frame (null: the motion parameter's frame;
+//                 else the process in whose root frame the coordinates are, at the round's start)}}
 //   discovery_order  indices into combinations, in the order the search first met them
 //   trace        list of steps {step (1-based), kind ("local", "branch", "send", "exit", "end", "round"),
 //                 process (null for rounds), file, line, col (null for rounds), text, and for a send
@@ -44,6 +46,11 @@ json entry_json(const checker::ComboEntry& e) {
   for (const auto& a : e.args) args.push_back(a ? json(*a) : json(nullptr));
   j["args"] = std::move(args);
   j["arg_texts"] = e.arg_texts;
+  json frames = json::array();
+  for (const auto& f : e.arg_frames) {
+    frames.push_back({{"width", f.width}, {"frame", f.process.empty() ? json(nullptr) : json(f.process)}});
+  }
+  j["arg_frames"] = std::move(frames);
   return j;
 }
 

@@ -51,12 +51,9 @@ std::string entry_text(const checker::ComboEntry& e) {
   }
   s = (e.label ? *e.label : e.process) + ": " + *e.motion;
   if (!e.args.empty()) {
-    s += "(";
-    for (std::size_t i = 0; i < e.args.size(); ++i) {
-      if (i) s += ", ";
-      s += e.args[i] ? frontend::format_number(*e.args[i]) : "?";
-    }
-    s += ")";
+    s += '(';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "(" + std::string
+    s += describe_args(e);
+    s += ')';
   }
   if (e.waiting) s += " (waiting)";
   return s + " [" + where(e.loc) + "]";

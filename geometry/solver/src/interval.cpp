@@ -126,6 +126,9 @@ int mod4(double k) {
 
 Interval sin_cos(const Interval& x, Trig kind) {
   if (x.is_empty()) return Interval::empty();
+  // Exact at zero (sin 0 = 0, cos 0 = 1): headings pinned to 0 then give exact rotations, so that a
+  // pose reached through a frame shift can satisfy an exact equality.
+  if (x.lo == 0.0 && x.hi == 0.0) return kind == Trig::Sin ? Interval{0.0, 0.0} : Interval{1.0, 1.0};
   const Interval full{-1.0, 1.0};
   if (!std::isfinite(x.lo) || !std::isfinite(x.hi) || x.hi - x.lo >= 6.3) return full;
   double kmin = 0;

@@ -20,6 +20,17 @@ struct StmtLocation {
   friend auto operator<=>(const StmtLocation&, const StmtLocation&) = default;
 };
 
+// Where a motion argument's coordinates are written (SEMANTICS §3; docs/model-language.md §5).
+struct ArgFrame {
+  std::uint32_t width = 1;  // its entries in ComboEntry::args: 3 for a known point, else 1
+  // Empty: a scalar, or a `Pnt`/`Vec` written in the call, which is read in the motion parameter's frame.
+  // Otherwise the process in whose root frame the coordinates are, at the start of the round: the
+  // entry's own process for a point it holds, or the sender of a point received since the last round
+  // from a process attached at another place (the shift between the two frames is the VCs' business).
+  std::string process;
+  friend auto operator<=>(const ArgFrame&, const ArgFrame&) = default;
+};
+
 // One process's part in a time round.
 struct ComboEntry {
   std::string process;
@@ -31,8 +42,12 @@ struct ComboEntry {
   std::vector<std::optional<double>> args;  // argument values; nullopt where not known statically
                                             // (points are flattened to their coordinates)
   std::vector<std::string> arg_texts;       // the argument expressions as written (canonical form)
+  std::vector<ArgFrame> arg_frames;         // one per argument, in order
   friend auto operator<=>(const ComboEntry&, const ComboEntry&) = default;
 };
+
+// The argument values of an entry as text: "2, 0, Pnt(2.2, 0, 0) from C", "?" where not known.
+std::string describe_args(const ComboEntry& e);
 
 // One entry per process, in SystemSpec order.
 using Combination = std::vector<ComboEntry>;

@@ -5,15 +5,25 @@
 #include <vector>
 
 #include "pgcd/frontend/ast.h"
+#include "pgcd/frontend/model_ast.h"
+#include "pgcd/frontend/model_check.h"
 
 namespace pgcd::checker {
 
 struct ProcessSpec {
   std::string name;                   // the process name that `send(NAME, ...)` refers to
   const frontend::Program* program;   // not owned; outlives the check
+  // Where the process's root frame is attached ("world", "world.M", "P.m"); empty when there is no
+  // model and so no frames. A point or vector payload between processes attached at different places
+  // is shifted between their frames (SEMANTICS §3), which the checker does not compute: the receiver
+  // holds it as a point "in the sender's frame" (value.h), unknown to its conditions.
+  std::string place = {};
 };
 
 // Processes in the user's order; that order is the order of entries in every combination.
 using SystemSpec = std::vector<ProcessSpec>;
+
+// The processes of a checked model, in the order the model declares them, with their places.
+SystemSpec system_of_model(const frontend::Model& model, const frontend::ModelInfo& info);
 
 }  // namespace pgcd::checker

@@ -72,6 +72,10 @@ struct VcSet {
   std::vector<std::pair<std::string, SymShape>> obstacles;  // by name, in the model's order
   std::vector<std::pair<std::string, SymShape>> own_footprints;  // per process, in the model's order
   std::vector<std::string> errors;  // expressions without a symbolic form ("file:line:col: ...")
+  // Variables (indices into ctx->variables()) that stand for motion arguments the checker does not know.
+  // They over-approximate: a VC true for all their values is proved, but a witness that picks their
+  // values (a collision, or a satisfying state of a satisfiability VC) may not exist for the real ones.
+  std::vector<int> unknown_values;
 };
 
 // Generates every VC of SEMANTICS §5, each once, in a stable order: abstraction VCs, the initial-state
