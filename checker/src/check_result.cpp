@@ -49,6 +49,7 @@ std::string describe_args(const ComboEntry& e) {
       shifted += values(f.width);
       shifted += ") from ";
       shifted += f.process;
+      if (f.after_round) shifted += " before a round";
       append(shifted);
     } else {
       append(values(f.width));

@@ -57,8 +57,10 @@ Combination make_combination(const Model& m, const State& s) {
         const frontend::Expr* written = i < l.motion_args.size() ? l.motion_args[i] : nullptr;
         const bool literal = written && written->kind == frontend::ExprKind::Call &&
                              (written->text == "Pnt" || written->text == "Vec");
-        if (v.kind == Value::Kind::Point && !literal)
+        if (v.kind == Value::Kind::Point && !literal) {
           f.process = v.in_sender_frame() ? m.procs[v.sender_frame - 1u].name : pm.name;
+          f.after_round = v.after_round;
+        }
         e.arg_frames.push_back(std::move(f));
       }
       e.arg_texts = l.arg_texts;

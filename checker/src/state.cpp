@@ -12,8 +12,9 @@ namespace {
 
 // Tags: the low 3 bits are the kind; for points bits 3-5 are the known-coordinate mask.
 enum : std::uint8_t { kTagUnknown = 0, kTagNumber = 1, kTagFalse = 2, kTagTrue = 3, kTagPoint = 4 };
-// Bit 6 of a point's tag: two bytes follow with its sender_frame (value.h).
+// Bit 6 of a point's tag: two bytes follow with its sender_frame (value.h); bit 7: after_round.
 constexpr std::uint8_t kTagSenderFrame = 1u << 6;
+constexpr std::uint8_t kTagAfterRound = 1u << 7;
 
 void put_double(std::string& out, double d) {
   char buf[sizeof(double)];
@@ -83,7 +84,8 @@ void encode_value(const Value& v, std::string& out) {
       break;
     case Value::Kind::Bool: out.push_back(static_cast<char>(v.boolean ? kTagTrue : kTagFalse)); break;
     case Value::Kind::Point:
-      out.push_back(static_cast<char>(kTagPoint | (v.known << 3) | (v.in_sender_frame() ? kTagSenderFrame : 0)));
+      out.push_back(static_cast<char>(kTagPoint | (v.known << 3) | (v.in_sender_frame() ? kTagSenderFrame : 0) |
+                                      (v.after_round ? kTagAfterRound : 0)));
       if (v.in_sender_frame()) {
         out.push_back(static_cast<char>(v.sender_frame & 0xFF));
         out.push_back(static_cast<char>(v.sender_frame >> 8));
@@ -116,6 +118,7 @@ std::size_t decode_value(std::string_view b, std::size_t pos, Value& out) {
         out.sender_frame = static_cast<std::uint16_t>(static_cast<std::uint8_t>(b[pos]) |
                                                       (static_cast<std::uint8_t>(b[pos + 1]) << 8));
         pos += 2;
+        out.after_round = (tag & kTagAfterRound) != 0;
       }
       for (int i = 0; i < 3; ++i) {
         if (out.known & (1u << i)) {

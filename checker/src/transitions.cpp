@@ -112,9 +112,9 @@ State round_successor(const Model& m, const State& s) {
     t.last[p] = at;
     if (l.kind == LocKind::Motion) t.loc[p] = loc16(l.next);
   }
-  // The sender's frame moves in the round: the shifted coordinates are no longer known (value.h).
+  // The frames may move in the round: the shift of a point received before it is no longer known (value.h).
   for (Value& v : t.slots)
-    if (v.in_sender_frame()) v = Value::unknown();
+    if (v.in_sender_frame()) v.after_round = true;
   return t;
 }
 

@@ -70,7 +70,7 @@ std::string to_text(const Value& v) {
     case Value::Kind::Number: return frontend::format_number(v.v[0]);
     case Value::Kind::Bool: return v.boolean ? "true" : "false";
     case Value::Kind::Point: {
-      std::string s = v.in_sender_frame() ? "shifted Pnt(" : "Pnt(";
+      std::string s = v.in_sender_frame() ? (v.after_round ? "earlier shifted Pnt(" : "shifted Pnt(") : "Pnt(";
       for (int i = 0; i < 3; ++i) {
         if (i) s += ", ";
         s += (v.known & (1u << i)) ? frontend::format_number(v.v[i]) : "?";

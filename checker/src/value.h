@@ -11,7 +11,8 @@
 // sender's coordinates and the sender (`sender_frame`), so that the VCs can build the shifted term. Such a
 // value is Unknown to every operation but passing it on (a payload, a motion argument). The shift is
 // taken at the state of the send, which is the state at the start of the next round (zero-time steps do
-// not move anything); a round therefore turns every such value into Unknown.
+// not move anything). A round marks every such value `after_round`: the frames may have moved since, and
+// the VCs can only use the point if neither frame depends on the physical state.
 #pragma once
 
 #include <array>
@@ -32,6 +33,7 @@ struct Value {
   std::array<double, 3> v{0, 0, 0};  // Number: v[0]; Point: the coordinates
   std::uint8_t known = 0;            // Point: bit i set when v[i] is known
   std::uint16_t sender_frame = 0;    // Point: 0, or 1 + the process in whose root frame v is written
+  bool after_round = false;          // Point in a sender's frame: a round has passed since the send
 
   static Value unknown() { return {}; }
   static Value number(double d);

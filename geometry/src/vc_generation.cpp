@@ -250,7 +250,8 @@ class Generator {
   // (`in world`, default the process's root); a point the process holds in its root frame; a point
   // received this round from a process attached elsewhere in the sender's root frame, which is that
   // point shifted into the receiver's frame and back out to the world (SEMANTICS §3) without the
-  // round trip. Unknown values become unconstrained variables.
+  // round trip (after a round, only if neither frame moves). Unknown values become unconstrained
+  // variables.
   std::map<std::string, SymValue> bind(const ResolvedProcess& p, const MotionDecl& m, const ArgValues& args,
                                        const std::string& tag) {
     std::map<std::string, SymValue> b;
@@ -261,8 +262,11 @@ class Generator {
       const checker::ArgFrame f = i < args.frames.size() ? args.frames[i] : checker::ArgFrame{1, {}};
       const std::string name = tag + "." + process + ".arg" + std::to_string(i);
       const std::size_t width = param.sort == frontend::Sort::Scalar ? 1 : 3;
+      // A point received before an earlier round is where the sender's frame was at the send, moved with
+      // the receiver's frame since: known only when neither frame depends on the state.
+      const bool usable = f.width == width && (!f.after_round || (fixed_root(f.process) && fixed_root(process)));
       auto entry = [&](std::size_t c) {
-        if (f.width == width && k + c < args.values.size() && args.values[k + c]) return ctx_->constant(*args.values[k + c]);
+        if (usable && k + c < args.values.size() && args.values[k + c]) return ctx_->constant(*args.values[k + c]);
         return unknown_value(width == 1 ? name : name + "." + "xyz"[c]);
       };
       if (param.sort == frontend::Sort::Scalar) {
@@ -273,7 +277,7 @@ class Generator {
       const std::array<TermId, 3> local{entry(0), entry(1), entry(2)};
       std::string err;
       std::optional<SymFrame> frame;
-      if (f.width != 3) {
+      if (!usable) {
         frame = world_frame();  // three free coordinates: any point, in any frame
       } else if (!f.process.empty()) {
         frame = model_->frame(f.process, std::string(frontend::kRootFrame), &err);
@@ -291,6 +295,17 @@ class Generator {
       else b[param.name.text] = rotate(*frame, local);
     }
     return b;
+  }
+
+  // Whether `process`'s root frame is the same at every state (it reads no state variable).
+  bool fixed_root(const std::string& process) {
+    std::string err;
+    const auto f = model_->frame(process, std::string(frontend::kRootFrame), &err);
+    if (!f) return false;
+    std::vector<int> vars;
+    for (const TermId t : f->r) term_variables(*ctx_, t, vars);
+    for (const TermId t : f->t) term_variables(*ctx_, t, vars);
+    return vars.empty();
   }
 
   // The bindings with every state variable read at the round's start: an argument is fixed when its

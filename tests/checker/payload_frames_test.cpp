@@ -82,15 +82,17 @@ TEST(PayloadFrames, APointWrittenInTheCallIsReadInTheParametersFrame) {
   EXPECT_TRUE(a0[0].arg_frames[0].process.empty());
 }
 
-TEST(PayloadFrames, ARoundForgetsTheShiftedCoordinates) {
+TEST(PayloadFrames, ARoundMarksAShiftedPoint) {
   // The sender's frame may move in the round between the receive and the use.
   const auto s = parse({{"A", "world", "send(B, go, Pnt(1, 2, 3));\nA0: m_Wait;\nA1: m_Wait;\n"},
                         {"B", "A.bed", "B0: receive(m_Wait) { case go(p) => skip; }\nB1: m_Wait;\nB2: m_Grab(p);\n"}});
   const auto b2 = entries_at(check(s), "B", "B2");
   ASSERT_EQ(b2.size(), 1u);
-  EXPECT_EQ(b2[0].args, (std::vector<std::optional<double>>{std::nullopt}));
+  EXPECT_EQ(b2[0].args, (std::vector<std::optional<double>>{1.0, 2.0, 3.0}));
   ASSERT_EQ(b2[0].arg_frames.size(), 1u);
-  EXPECT_EQ(b2[0].arg_frames[0].width, 1u);
+  EXPECT_EQ(b2[0].arg_frames[0].process, "A");
+  EXPECT_TRUE(b2[0].arg_frames[0].after_round);
+  EXPECT_EQ(describe_args(b2[0]), "Pnt(1, 2, 3) from A before a round");
 }
 
 TEST(PayloadFrames, ShiftedCoordinatesAreUnknownToConditions) {

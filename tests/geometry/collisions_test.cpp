@@ -372,6 +372,48 @@ TEST(Payloads, APointUsedAfterARoundIsUnknownNotRefuted) {
   EXPECT_TRUE(pre_unknown) << not_proved(r);
 }
 
+// Two carts on fixed world mounts: the point D sends in its frame is where it was at the send even after a
+// round, so C's MoveFromTo two rounds later still has a known target, (1.5, 0, 0) in the world.
+TEST(Payloads, APointBetweenFixedFramesIsKnownAfterARound) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-payloads-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "models" / "inline");
+  fs::copy(source_root() / "models" / "robots", dir / "models" / "robots", fs::copy_options::recursive);
+  std::ofstream(dir / "models" / "inline" / "model.pgcdm") << R"(import "../robots/repaired.pgcdm";
+world {
+  mount m0 = translate(0, 0, 0);
+  mount m1 = translate(3, 0, 0);
+}
+process C : RepairedCart on world.m0 program {
+  C0: receive(m_Idle) { case meet(dst) => skip; }
+  C1: m_Idle;
+  C2: m_MoveFromTo(Pnt(0, 0, 0), dst);
+  C3: m_Idle;
+}
+process D : RepairedCarrier on world.m1 program {
+  send(C, meet, Pnt(-1.5, 0, 0));
+}
+initial C { x = 0; y = 0; theta = 0; }
+initial D { x = 0; y = 0; theta = 0; }
+annotate C {
+  C0, C1, C2: x == 0 && y == 0 && theta == 0;
+  C3: x == 1.5 && y == 0;  # the target in the world: D's (-1.5, 0, 0) from its mount at (3, 0, 0)
+}
+)";
+  const auto run = run_collisions((dir / "models" / "inline" / "model.pgcdm").string());
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  const checker::ComboEntry* move = entry_with(r, "C", "MoveFromTo");
+  ASSERT_NE(move, nullptr);
+  ASSERT_EQ(move->arg_frames.size(), 2u);
+  EXPECT_EQ(move->arg_frames[1].process, "D");
+  EXPECT_TRUE(move->arg_frames[1].after_round);
+  EXPECT_EQ(r.summary.proved, r.summary.vcs) << not_proved(r);
+  EXPECT_TRUE(r.set.unknown_values.empty());
+  EXPECT_EQ(std::count_if(r.set.vcs.begin(), r.set.vcs.end(), [](const Vc& vc) { return vc.id.find("post-implies-next/C/C3") != std::string::npos; }), 1);
+}
+
 // ---------------------------------------------------------------- the command line
 
 namespace cli_tests {

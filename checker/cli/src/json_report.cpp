@@ -11,7 +11,8 @@
 //                 moved), waiting (bool: the waiting motion of a receive), args (numbers, null where
 //                 unknown; points flattened), arg_texts (the arguments as written), arg_frames (one per
 //                 argument: {width (its entries in args), frame (null: the motion parameter's frame;
-//                 else the process in whose root frame the coordinates are, at the round's start)}}
+//                 else the process in whose root frame the coordinates are, at the round's start),
+//                 after_round (bool: a point from another process received before an earlier round)}}
 //   discovery_order  indices into combinations, in the order the search first met them
 //   trace        list of steps {step (1-based), kind ("local", "branch", "send", "exit", "end", "round"),
 //                 process (null for rounds), file, line, col (null for rounds), text, and for a send
@@ -48,7 +49,9 @@ json entry_json(const checker::ComboEntry& e) {
   j["arg_texts"] = e.arg_texts;
   json frames = json::array();
   for (const auto& f : e.arg_frames) {
-    frames.push_back({{"width", f.width}, {"frame", f.process.empty() ? json(nullptr) : json(f.process)}});
+    frames.push_back({{"width", f.width},
+                      {"frame", f.process.empty() ? json(nullptr) : json(f.process)},
+                      {"after_round", f.after_round}});
   }
   j["arg_frames"] = std::move(frames);
   return j;

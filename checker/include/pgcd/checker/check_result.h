@@ -28,6 +28,9 @@ struct ArgFrame {
   // entry's own process for a point it holds, or the sender of a point received since the last round
   // from a process attached at another place (the shift between the two frames is the VCs' business).
   std::string process;
+  // A point from another process received before an earlier round: both frames may have moved since the
+  // send, so the VCs know it only when neither frame depends on the physical state.
+  bool after_round = false;
   friend auto operator<=>(const ArgFrame&, const ArgFrame&) = default;
 };
 
