@@ -73,6 +73,16 @@ void print_shape(std::string& out, const PlacedShape& s, const std::string& inde
   for (const PlacedShape& part : s.parts) print_shape(out, part, indent + "  ");
 }
 
+}  // namespace
+
+std::string shape_text(const PlacedShape& s, const std::string& indent) {
+  std::string out;
+  print_shape(out, s, indent);
+  return out;
+}
+
+namespace {
+
 void print_footprint(std::string& out, ModelEvaluator& evaluator, const std::string& process, const char* role,
                      const frontend::FootprintDecl* fp, const std::string& indent) {
   if (!fp) return;

@@ -422,6 +422,8 @@ class Generator {
       vc.title = name + "'s footprint inside its abstract footprint (in its own frame)";
       vc.hypothesis = invariant(name, Instant::Current);
       vc.first = vc.second = name;
+      vc.a_role = "own footprint (in its root frame)";
+      vc.b_role = "abstract footprint (in its root frame)";
       add_footprint_vc(std::move(vc), *own, *abs);
     }
   }
@@ -513,6 +515,16 @@ class Generator {
     return ctx_->conj(fs);
   }
 
+  // Which footprint footprint_of() gives, in words.
+  static std::string footprint_role(const Part& part, FootprintRole role) {
+    if (!part.moving) {
+      if (!part.motion) return "own footprint (parked, never moved)";
+      return "post footprint of " + part.motion->name.text + " (parked)";
+    }
+    const char* phase = role == FootprintRole::Pre ? "pre" : role == FootprintRole::Inv ? "inv" : "post";
+    return std::string(phase) + " footprint of " + part.motion->name.text;
+  }
+
   std::optional<SymShape> footprint_of(const Part& part, FootprintRole role) {
     if (!part.moving) {
       if (!part.motion) return shape(own_fp(*part.process), part.name);
@@ -538,6 +550,8 @@ class Generator {
         vc.first = parts[i].name;
         vc.second = parts[j].name;
         vc.touching = info_.touching.count({parts[i].name, parts[j].name}) > 0;
+        vc.a_role = footprint_role(parts[i], role);
+        vc.b_role = footprint_role(parts[j], role);
         add_footprint_vc(std::move(vc), *fps[i], *fps[j]);
       }
       for (std::size_t o = 0; o < obstacles_.size(); ++o) {
@@ -552,6 +566,8 @@ class Generator {
         vc.first = parts[i].name;
         vc.second = oname;
         vc.touching = info_.touching.count({parts[i].name, oname}) > 0;
+        vc.a_role = footprint_role(parts[i], role);
+        vc.b_role = "obstacle";
         add_footprint_vc(std::move(vc), *fps[i], *obstacles_[o]);
       }
     }
@@ -571,6 +587,8 @@ class Generator {
       vc.title = part.name + "'s footprint inside its " + phase + " footprint of " + part.motion->name.text + " at " + ctext;
       vc.hypothesis = hyp;
       vc.first = vc.second = part.name;
+      vc.a_role = "own footprint";
+      vc.b_role = footprint_role(part, role);
       add_footprint_vc(std::move(vc), *own, *fp);
     }
   }

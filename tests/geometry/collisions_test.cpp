@@ -445,6 +445,8 @@ TEST(CollisionsCli, ARefutedModelExitsOneWithWitnessesAndPictures) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.out.find("REFUTED"), std::string::npos);
   EXPECT_NE(r.out.find("witness: "), std::string::npos);
+  EXPECT_NE(r.out.find("footprints at the witness:\n           Cart (inv footprint of MoveCart):\n             box_corners"),
+            std::string::npos);
   EXPECT_NE(r.out.find("summary: 168 VCs"), std::string::npos) << r.out.substr(r.out.size() > 400 ? r.out.size() - 400 : 0);
   EXPECT_NE(r.out.find("eps = 1e-09"), std::string::npos);
   EXPECT_NE(r.out.find("verdict: refuted"), std::string::npos);
@@ -488,6 +490,20 @@ TEST(CollisionsCli, JsonIsOneObjectWithEveryVc) {
   }
   EXPECT_EQ(refuted, j["summary"]["refuted"].get<std::size_t>());
   EXPECT_GT(with_witness, 0u);
+  // The carts' swept boxes at the witness: the Carrier's in the frame of its mount at (1, 0) facing back.
+  bool carts = false;
+  for (const auto& vc : j["vcs"]) {
+    if (vc["id"] != "c1/inv-collision/Cart/Carrier") continue;
+    carts = true;
+    ASSERT_EQ(vc["verdict"], "refuted");
+    const auto& fps = vc["witness"]["footprints"];
+    ASSERT_EQ(fps.size(), 2u);
+    EXPECT_EQ(fps[0]["of"], "Cart");
+    EXPECT_EQ(fps[1]["role"], "inv footprint of MoveCart");
+    EXPECT_EQ(fps[1]["shape"].get<std::string>().rfind("box_corners", 0), 0u);
+    EXPECT_NE(fps[1]["shape"].get<std::string>().find("in origin (1, 0, 0)  x (-1, 0, 0)"), std::string::npos);
+  }
+  EXPECT_TRUE(carts);
 }
 
 TEST(CollisionsCli, AProvedModelExitsZero) {

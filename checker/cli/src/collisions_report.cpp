@@ -52,7 +52,11 @@ void print_collisions_text(const checker::CheckResult& communication, const geom
     out << tag << "  " << seconds(r.seconds) << "  " << vcs[i].id << "  " << vcs[i].title << "\n";
     if (r.verdict == VcVerdict::Proved) continue;
     out << "         " << r.how << "\n";
-    if (r.witness && (r.verdict == VcVerdict::Refuted)) out << "         witness: " << witness_text(*r.witness) << "\n";
+    if (r.witness && (r.verdict == VcVerdict::Refuted)) {
+      out << "         witness: " << witness_text(*r.witness) << "\n";
+      const std::string fps = geometry::witness_footprints(report, i, "           ");
+      if (!fps.empty()) out << "         footprints at the witness:\n" << fps;
+    }
     if (!vcs[i].note.empty()) out << "         " << vcs[i].note << "\n";
   }
   const geometry::CollisionSummary& s = report.summary;
@@ -102,6 +106,10 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
       for (const auto& [name, value] : r.witness->state) state[name] = value;
       v["witness"] = {{"state", state}};
       if (r.witness->point) v["witness"]["point"] = {(*r.witness->point)[0], (*r.witness->point)[1], (*r.witness->point)[2]};
+      if (r.verdict == VcVerdict::Refuted && vc.a && vc.b) {
+        v["witness"]["footprints"] = json::array({{{"of", vc.first}, {"role", vc.a_role}, {"shape", geometry::witness_footprint(report, i, false, "")}},
+                                                  {{"of", vc.second}, {"role", vc.b_role}, {"shape", geometry::witness_footprint(report, i, true, "")}}});
+      }
     }
     if (!vc.note.empty()) v["note"] = vc.note;
     list.push_back(std::move(v));

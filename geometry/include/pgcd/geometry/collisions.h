@@ -28,6 +28,12 @@ struct CollisionReport {
 CollisionReport check_collisions(const frontend::ModelInfo& info, const checker::CheckResult& communication,
                                  const DischargeOptions& options);
 
+// The two footprints of footprint VC `vc` placed at its witness state, as `--show` prints shapes:
+// "<component> (<role>):" and the shape, each line starting with `indent`. Empty without a witness.
+std::string witness_footprints(const CollisionReport& report, std::size_t vc, const std::string& indent);
+// One of them (`second`: b, else a), the shape only, lines starting with `indent`.
+std::string witness_footprint(const CollisionReport& report, std::size_t vc, bool second, const std::string& indent);
+
 // Writes every VC's query as SMT-LIB2 to DIR/<id with '/' as '_'>.smt2 (unsat means proved for
 // implications and footprint VCs; sat means proved for the satisfiability VCs, which the file's header
 // comment says). Returns false and sets `error` when the directory cannot be written.

@@ -54,6 +54,7 @@ struct Vc {
   // Disjoint: a and b must not share a point (touching allowed when `touching`); Contained: a inside b.
   std::optional<SymShape> a, b;
   std::string first, second;    // the components whose footprints a and b are
+  std::string a_role, b_role;   // which footprints: "inv footprint of MoveCart", "own footprint", "obstacle"
   bool touching = false;
   // The footprint point (three free variables) and the membership formulas of a and b in it (-1 for
   // a hull): the witness search and the sampling check of collisions and containments use them.
