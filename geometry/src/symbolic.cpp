@@ -1,6 +1,9 @@
 // Symbolic evaluation of model expressions (issue 7): the twin of evaluator.cpp over solver terms. The
 // name resolution, the frame products and the shape arguments follow evaluator.cpp line by line, so that
 // at a degenerate box the terms enclose the numeric values; membership follows shape_membership.cpp.
+// The two are kept as separate implementations on purpose: the tests re-check every witness and sample
+// every proved VC with the numeric evaluator (Eigen), and that check is only independent of the VCs if it
+// does not run the same code. A slip in one of them shows up as a disagreement in those tests.
 #include "pgcd/geometry/symbolic.h"
 
 #include <algorithm>
