@@ -535,6 +535,18 @@ class Decider {
   SymFrame identity_;  // the world frame as constant terms
 };
 
+// Whether a and b are the same shape term for term (terms are interned, so the same expression at the
+// same state gives the same ids): then a lies inside b at every state.
+bool same_shape(const SymShape& a, const SymShape& b) {
+  if (a.kind != b.kind || a.frame.r != b.frame.r || a.frame.t != b.frame.t || a.scalars != b.scalars) return false;
+  if (a.points.size() != b.points.size() || a.parts.size() != b.parts.size()) return false;
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    if (a.points[i].c != b.points[i].c) return false;
+  for (std::size_t i = 0; i < a.parts.size(); ++i)
+    if (!same_shape(a.parts[i], b.parts[i])) return false;
+  return true;
+}
+
 // A witness that reads a variable standing for an unknown motion argument (VcSet::unknown_values) shows
 // the VC false for some argument value, perhaps not the real one: the verdict it supports is unknown.
 void demote_unknown_argument_witness(const VcSet& set, const Vc& vc, const Query& q, VcResult& r) {
@@ -569,8 +581,14 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   std::size_t done = 0;
   const auto run = [&] {
     tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
-      results[i] = decider.decide(set.vcs[i], queries[i]);
-      demote_unknown_argument_witness(set, set.vcs[i], queries[i], results[i]);
+      const Vc& vc = set.vcs[i];
+      if (vc_shape(vc.kind) == VcShape::Contained && vc.a && vc.b && same_shape(*vc.a, *vc.b)) {
+        results[i].verdict = VcVerdict::Proved;
+        results[i].how = "the two footprints are the same shape";
+      } else {
+        results[i] = decider.decide(vc, queries[i]);
+        demote_unknown_argument_witness(set, vc, queries[i], results[i]);
+      }
       if (options.on_done) {
         const std::lock_guard<std::mutex> lock(progress);
         options.on_done(set.vcs[i], results[i], ++done, set.vcs.size());

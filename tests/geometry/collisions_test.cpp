@@ -414,6 +414,52 @@ annotate C {
   EXPECT_EQ(std::count_if(r.set.vcs.begin(), r.set.vcs.end(), [](const Vc& vc) { return vc.id.find("post-implies-next/C/C3") != std::string::npos; }), 1);
 }
 
+// A motion argument is fixed when its motion starts: A aims at Pnt(1, 0, 0) of its own frame, which rides on
+// the cart; the cart drives from x = 0 to x = 2 in the same round. The target is x = 1 in the world (where
+// A's frame was at the start), not x = 3 (where it is at the end).
+TEST(Payloads, AnArgumentInAMovingFrameStaysWhereItWasAtTheStart) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-start-args-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "models" / "inline");
+  fs::copy(source_root() / "models" / "robots", dir / "models" / "robots", fs::copy_options::recursive);
+  std::ofstream(dir / "models" / "inline" / "model.pgcdm") << R"(import "../robots/repaired.pgcdm";
+type Pointer {
+  state aim between -10 and 10;
+  footprint own = sphere(root * translate(0, 0, 0.5), 0.01);
+  motion Wait() { modifies; }
+  motion Aim(target: point) {
+    modifies aim;
+    post aim == xcoord(target, world);
+  }
+}
+process A : Pointer on C.bed program {
+  A0: m_Aim(Pnt(1, 0, 0));
+  A1: m_Wait;
+}
+process C : RepairedCart on world program {
+  C0: m_MoveFromTo(Pnt(0, 0, 0), Pnt(2, 0, 0));
+  C1: m_Idle;
+}
+touching A, C;
+initial C { x = 0; y = 0; theta = 0; }
+initial A { aim = 0; }
+annotate A { A1: aim == 1; }
+annotate C { C0: x == 0 && y == 0 && theta == 0; C1: x == 2 && y == 0; }
+)";
+  const auto run = run_collisions((dir / "models" / "inline" / "model.pgcdm").string());
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  int checked = 0;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].id.find("post-implies-next/A/A1") == std::string::npos) continue;
+    ++checked;
+    EXPECT_EQ(r.results[i].verdict, VcVerdict::Proved) << r.results[i].how;
+  }
+  EXPECT_EQ(checked, 1) << not_proved(r);
+  fs::remove_all(dir);
+}
+
 // ---------------------------------------------------------------- the command line
 
 namespace cli_tests {
