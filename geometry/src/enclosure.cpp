@@ -21,6 +21,7 @@
 #include <cmath>
 #include <limits>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "pgcd/geometry/separation.h"
@@ -74,7 +75,7 @@ class Values {
 
  private:
   Interval value(TermId t) {
-    if (const auto it = memo_.find(t); it != memo_.end()) return it->second;
+    if (const Interval* known = memo_.find(t)) return *known;
     const solver::TermNode& n = ctx_.term(t);
     Interval v;
     if (n.op == solver::Op::Var) {
@@ -85,13 +86,50 @@ class Values {
       const Interval b = n.b >= 0 ? value(n.b) : none;
       v = solver::apply(n, a, b);
     }
-    memo_.emplace(t, v);
+    memo_.insert(t, v);
     return v;
   }
 
+  // Open addressing with linear probing (term ids are >= 0; -1 marks a free slot): a shape reads a few
+  // hundred terms, and a node-based map spent more time in malloc than in the arithmetic.
+  class Memo {
+   public:
+    const Interval* find(TermId t) const {
+      if (slots_.empty()) return nullptr;
+      for (std::size_t i = hash(t);; i = (i + 1) & mask()) {
+        if (slots_[i].first == t) return &slots_[i].second;
+        if (slots_[i].first < 0) return nullptr;
+      }
+    }
+    void insert(TermId t, const Interval& v) {
+      if (2 * (count_ + 1) > slots_.size()) grow();
+      std::size_t i = hash(t);
+      while (slots_[i].first >= 0 && slots_[i].first != t) i = (i + 1) & mask();
+      if (slots_[i].first < 0) ++count_;
+      slots_[i] = {t, v};
+    }
+
+   private:
+    [[nodiscard]] std::size_t mask() const { return slots_.size() - 1; }
+    [[nodiscard]] std::size_t hash(TermId t) const {
+      return (static_cast<std::size_t>(t) * 0x9E3779B97F4A7C15ull >> 20) & mask();
+    }
+    void grow() {
+      std::vector<std::pair<TermId, Interval>> old;
+      old.swap(slots_);
+      slots_.assign(old.empty() ? 256 : 2 * old.size(), {TermId{-1}, Interval()});
+      count_ = 0;
+      for (const auto& [t, v] : old) {
+        if (t >= 0) insert(t, v);
+      }
+    }
+    std::vector<std::pair<TermId, Interval>> slots_;
+    std::size_t count_ = 0;
+  };
+
   const solver::Context& ctx_;
   const solver::Box& box_;
-  std::unordered_map<TermId, Interval> memo_;
+  Memo memo_;
   bool ok_ = true;
 };
 
@@ -102,11 +140,32 @@ int segments(const EnclosureOptions& o) { return std::max(3, o.circle_segments);
 
 // The regular n-gon circumscribed about the circle of radius `radius` (>= 0) at height z, vertices at
 // angles 2 pi k / n.
-void circumscribed_polygon(double radius, Interval z, int n, LocalPiece& out) {
-  const Interval rho = P(radius) / solver::cos(solver::pi_interval() / P(n));
+// The enclosures cos(pi / n) and cos / sin of turn(k, n), k < n, that circumscribed_polygon reads: the
+// same intervals every time, computed once per thread and n (every enclosure of a circle needs them).
+struct UnitPolygon {
+  Interval cos_half_step;
+  std::vector<std::pair<Interval, Interval>> cos_sin;
+};
+
+const UnitPolygon& unit_polygon(int n) {
+  thread_local std::unordered_map<int, UnitPolygon> cache;
+  const auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  UnitPolygon u;
+  u.cos_half_step = solver::cos(solver::pi_interval() / P(n));
   for (int k = 0; k < n; ++k) {
     const Interval a = turn(k, n);
-    out.push_back({rho * solver::cos(a), rho * solver::sin(a), z});
+    u.cos_sin.emplace_back(solver::cos(a), solver::sin(a));
+  }
+  return cache.emplace(n, std::move(u)).first->second;
+}
+
+void circumscribed_polygon(double radius, Interval z, int n, LocalPiece& out) {
+  const UnitPolygon& u = unit_polygon(n);
+  const Interval rho = P(radius) / u.cos_half_step;
+  for (int k = 0; k < n; ++k) {
+    const auto& [c, s] = u.cos_sin[static_cast<std::size_t>(k)];
+    out.push_back({rho * c, rho * s, z});
   }
 }
 
@@ -140,16 +199,22 @@ int half_bands(const EnclosureOptions& o) { return std::max(1, (o.sphere_bands +
 void annular_pieces(double r_in, double r_out, double h, const std::vector<Interval>& th, const Interval& step,
                     std::vector<LocalPiece>& out) {
   const Interval tangent = P(r_out) / solver::cos(step / P(2));
+  // cos and sin of each angle once (each is an end of two pieces, at two heights).
+  std::vector<Interval> c(th.size()), s(th.size());
+  for (std::size_t j = 0; j < th.size(); ++j) {
+    c[j] = solver::cos(th[j]);
+    s[j] = solver::sin(th[j]);
+  }
   for (std::size_t j = 0; j + 1 < th.size(); ++j) {
     LocalPiece piece;
     const Interval mid = th[j] + step / P(2);
+    const Interval cm = solver::cos(mid), sm = solver::sin(mid);
     for (const double z : {0.0, h}) {
-      for (const Interval& a : {th[j], th[j + 1]}) {
-        const Interval c = solver::cos(a), s = solver::sin(a);
-        piece.push_back({P(r_in) * c, P(r_in) * s, P(z)});
-        piece.push_back({P(r_out) * c, P(r_out) * s, P(z)});
+      for (const std::size_t e : {j, j + 1}) {
+        piece.push_back({P(r_in) * c[e], P(r_in) * s[e], P(z)});
+        piece.push_back({P(r_out) * c[e], P(r_out) * s[e], P(z)});
       }
-      piece.push_back({tangent * solver::cos(mid), tangent * solver::sin(mid), P(z)});
+      piece.push_back({tangent * cm, tangent * sm, P(z)});
     }
     out.push_back(std::move(piece));
   }
@@ -187,6 +252,12 @@ class Outer {
   Outer(const solver::Context& ctx, const solver::Box& box, const EnclosureOptions& o, std::string* error)
       : val_(ctx, box), o_(o), error_(error) {}
 
+  // With `boxes`, every piece also gets the list of interval boxes whose corners are its points (an
+  // empty list for a hull piece, whose points come from elsewhere), in the order of the pieces.
+  void capture(std::vector<std::vector<IV>>* boxes) { boxes_ = boxes; }
+  // Without sorting, the points keep their duplicates (same hull, same bounds; no extreme_points either).
+  void set_sorted(bool sorted) { sorted_ = sorted; }
+
   bool world(const SymShape& s, std::vector<ConvexPiece>& out) {
     if (s.kind == ShapeKind::Union) {
       for (const SymShape& part : s.parts) {
@@ -196,13 +267,20 @@ class Outer {
     }
     if (s.kind == ShapeKind::Hull) {
       std::vector<ConvexPiece> parts;
+      std::vector<std::vector<IV>>* const boxes = boxes_;
+      boxes_ = nullptr;  // the parts' boxes are not this piece's
       for (const SymShape& part : s.parts) {
-        if (!world(part, parts)) return false;
+        if (!world(part, parts)) {
+          boxes_ = boxes;
+          return false;
+        }
       }
+      boxes_ = boxes;
       ConvexPiece piece;
       for (ConvexPiece& p : parts) piece.points.insert(piece.points.end(), p.points.begin(), p.points.end());
       for (const SymPoint& p : s.points) corners(val_.point(p), piece.points);
       if (!val_.ok()) return fail("a term of the shape is undefined on the box");
+      if (boxes_ != nullptr) boxes_->emplace_back();
       return finish(piece, out);
     }
     std::vector<LocalPiece> local;
@@ -214,11 +292,14 @@ class Outer {
     if (!val_.ok()) return fail("a term of the shape's frame is undefined on the box");
     for (const LocalPiece& lp : local) {
       ConvexPiece piece;
+      std::vector<IV> ws;
       for (const IV& v : lp) {
         IV w;
         for (std::size_t i = 0; i < 3; ++i) w[i] = r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2] + t[i];
         corners(w, piece.points);
+        if (boxes_ != nullptr) ws.push_back(w);
       }
+      if (boxes_ != nullptr) boxes_->push_back(std::move(ws));
       if (!finish(piece, out)) return false;
     }
     return true;
@@ -248,11 +329,13 @@ class Outer {
         return fail("the shape is unbounded on the box");
       }
     }
-    std::sort(piece.points.begin(), piece.points.end());
-    piece.points.erase(std::unique(piece.points.begin(), piece.points.end()), piece.points.end());
-    // Most box corners are interior: keeping only the hull's vertices (exact predicates, same hull) makes
-    // every later separate() on the piece cheaper.
-    if (piece.points.size() > o_.reduce_above) piece.points = extreme_points(piece.points);
+    if (sorted_) {
+      std::sort(piece.points.begin(), piece.points.end());
+      piece.points.erase(std::unique(piece.points.begin(), piece.points.end()), piece.points.end());
+      // Most box corners are interior: keeping only the hull's vertices (exact predicates, same hull)
+      // makes every later separate() on the piece cheaper.
+      if (piece.points.size() > o_.reduce_above) piece.points = extreme_points(piece.points);
+    }
     out.push_back(std::move(piece));
     return true;
   }
@@ -391,6 +474,8 @@ class Outer {
   Values val_;
   const EnclosureOptions& o_;
   std::string* error_;
+  std::vector<std::vector<IV>>* boxes_ = nullptr;
+  bool sorted_ = true;
 };
 
 // ---------------------------------------------------------------------------------------------------
@@ -401,6 +486,16 @@ class Inner {
   Inner(const solver::Context& ctx, const solver::Box& box, const EnclosureOptions& o) : val_(ctx, box), o_(o) {}
 
   bool inside(const std::vector<Point3>& points, const SymShape& s) {
+    std::vector<IV> boxes;
+    boxes.reserve(points.size());
+    for (const Point3& p : points) boxes.push_back({P(p[0]), P(p[1]), P(p[2])});
+    return inside(boxes, s);
+  }
+
+  // Every point of every box (world coordinates) inside s at every state: the same test with the box's
+  // intervals in place of a point's coordinates (local coordinates and membership conditions are
+  // evaluated with interval arithmetic, so they enclose those of every point in the box).
+  bool inside(const std::vector<IV>& points, const SymShape& s) {
     if (s.kind == ShapeKind::Union) {
       return std::any_of(s.parts.begin(), s.parts.end(), [&](const SymShape& p) { return inside(points, p); });
     }
@@ -412,8 +507,9 @@ class Inner {
     for (std::size_t i = 0; i < 3; ++i) t[i] = val_(s.frame.t[i]);
     if (!val_.ok()) return false;
     std::vector<IV> local;
-    for (const Point3& p : points) {
-      const IV d{P(p[0]) - t[0], P(p[1]) - t[1], P(p[2]) - t[2]};
+    local.reserve(points.size());
+    for (const IV& p : points) {
+      const IV d{p[0] - t[0], p[1] - t[1], p[2] - t[2]};
       IV l;
       for (std::size_t j = 0; j < 3; ++j) l[j] = r[j] * d[0] + r[3 + j] * d[1] + r[6 + j] * d[2];
       local.push_back(l);
@@ -629,6 +725,55 @@ bool certainly_inside(const solver::Context& ctx, const std::vector<Point3>& poi
   if (points.empty()) return true;
   Inner inner(ctx, box, options);
   return inner.inside(points, shape);
+}
+
+std::optional<bool> enclosure_inside(const solver::Context& ctx, const SymShape& inner_shape, const SymShape& outer_shape,
+                                     const solver::Box& box, const EnclosureOptions& options, std::string* error) {
+  std::vector<std::vector<IV>> boxes;
+  Outer outer(ctx, box, options, error);
+  outer.capture(&boxes);
+  outer.set_sorted(false);
+  std::vector<ConvexPiece> pieces;
+  if (!outer.world(inner_shape, pieces)) return std::nullopt;
+  Inner inner(ctx, box, options);
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (pieces[i].points.empty()) continue;
+    // The vertex boxes whole first (their corners are the piece's points: inside when the boxes are);
+    // where that is too coarse (a rotated frame), the corners one by one, as certainly_inside does.
+    if (i < boxes.size() && !boxes[i].empty() && inner.inside(boxes[i], outer_shape)) continue;
+    if (!inner.inside(pieces[i].points, outer_shape)) return false;
+  }
+  return true;
+}
+
+std::optional<std::vector<ConvexPiece>> outer_points(const solver::Context& ctx, const SymShape& shape,
+                                                     const solver::Box& box, const EnclosureOptions& options,
+                                                     std::string* error) {
+  Outer outer(ctx, box, options, error);
+  outer.set_sorted(false);
+  std::vector<ConvexPiece> pieces;
+  if (!outer.world(shape, pieces)) return std::nullopt;
+  return pieces;
+}
+
+std::optional<std::array<Point3, 2>> outer_bounds(const solver::Context& ctx, const SymShape& shape,
+                                                 const solver::Box& box, const EnclosureOptions& options,
+                                                 std::string* error) {
+  Outer outer(ctx, box, options, error);
+  outer.set_sorted(false);
+  std::vector<ConvexPiece> pieces;
+  if (!outer.world(shape, pieces)) return std::nullopt;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::array<Point3, 2> b{Point3{inf, inf, inf}, Point3{-inf, -inf, -inf}};
+  for (const ConvexPiece& piece : pieces) {
+    for (const Point3& p : piece.points) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        b[0][i] = std::min(b[0][i], p[i]);
+        b[1][i] = std::max(b[1][i], p[i]);
+      }
+    }
+  }
+  return b;
 }
 
 std::vector<int> shape_variables(const solver::Context& ctx, const SymShape& shape) {

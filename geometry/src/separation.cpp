@@ -6,6 +6,10 @@
 // that fails does it compute the exact distance with CGAL::Polytope_distance_d over Gmpzf (the input
 // doubles are exact in it); at distance zero it searches a plane within the slack among the axes, the
 // centroid difference and the facet normals of both hulls (CGAL::convex_hull_3, exact predicates).
+// separated() (the enclosures' question: separated or not) skips the exact distance where its answer is
+// already certain: a plane within the slack along the cheap directions, or four points of the Minkowski
+// difference whose tetrahedron certainly contains the origin (filtered orientation signs), which makes
+// the distance 0.
 #include "pgcd/geometry/separation.h"
 
 #include <algorithm>
@@ -14,6 +18,7 @@
 #include <cstddef>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -148,9 +153,109 @@ void facet_normals(const std::vector<CPoint>& s, std::vector<Point3>& out) {
   }
 }
 
+// A point of the Minkowski difference hull(a) - hull(b): a[i] - b[j], or the origin (both null).
+struct MinkowskiPoint {
+  const Point3* a = nullptr;
+  const Point3* b = nullptr;
+};
+
+// The sign of det[q - p, r - p, s - p] (orientation of the four points) when it is certain in spite of
+// the rounding of the differences and of the determinant (0: not certain). Each entry is
+// (q_a - q_b) - (p_a - p_b), within 3.01 u m of the real one, m the sum of the four magnitudes; the
+// determinant's error is then below ~18 u times the permanent of the m matrix: 1e-13 times that
+// (about 450 u) is far beyond it.
+int certain_orientation(const MinkowskiPoint& p, const MinkowskiPoint& q, const MinkowskiPoint& r,
+                        const MinkowskiPoint& s) {
+  double e[3][3];
+  double m[3][3];
+  const MinkowskiPoint* rows[3] = {&q, &r, &s};
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double xa = rows[i]->a ? (*rows[i]->a)[k] : 0.0, xb = rows[i]->b ? (*rows[i]->b)[k] : 0.0;
+      const double pa = p.a ? (*p.a)[k] : 0.0, pb = p.b ? (*p.b)[k] : 0.0;
+      e[i][k] = (xa - xb) - (pa - pb);
+      m[i][k] = std::fabs(xa) + std::fabs(xb) + std::fabs(pa) + std::fabs(pb);
+    }
+  }
+  const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                     e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                     e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+  const double perm = m[0][0] * (m[1][1] * m[2][2] + m[1][2] * m[2][1]) +
+                      m[0][1] * (m[1][0] * m[2][2] + m[1][2] * m[2][0]) +
+                      m[0][2] * (m[1][0] * m[2][1] + m[1][1] * m[2][0]);
+  if (!std::isfinite(det) || !std::isfinite(perm) || perm < 1e-250) return 0;
+  const double bound = 1e-13 * perm;
+  if (det > bound) return 1;
+  if (det < -bound) return -1;
+  return 0;
+}
+
+// Whether the origin lies strictly inside the tetrahedron of four Minkowski points (certain signs):
+// then hull(a) and hull(b) share a point, and their exact distance is 0.
+bool origin_inside(const MinkowskiPoint& p0, const MinkowskiPoint& p1, const MinkowskiPoint& p2,
+                   const MinkowskiPoint& p3) {
+  const MinkowskiPoint o;
+  const int s = certain_orientation(p0, p1, p2, p3);
+  if (s == 0) return false;
+  return certain_orientation(o, p1, p2, p3) == s && certain_orientation(p0, o, p2, p3) == s &&
+         certain_orientation(p0, p1, o, p3) == s && certain_orientation(p0, p1, p2, o) == s;
+}
+
+// The point of the Minkowski difference farthest along n: a's farthest point minus b's nearest.
+MinkowskiPoint minkowski_support(const std::vector<Point3>& a, const std::vector<Point3>& b, const Point3& n) {
+  auto extreme = [&](const std::vector<Point3>& s, double sign) {
+    std::size_t best = 0;
+    double value = -kInf;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double d = sign * (n[0] * s[i][0] + n[1] * s[i][1] + n[2] * s[i][2]);
+      if (d > value) value = d, best = i;
+    }
+    return &s[best];
+  };
+  return {extreme(a, 1.0), extreme(b, -1.0)};
+}
+
+// Whether the Minkowski points farthest along the four directions of a regular tetrahedron (in a few
+// orientations), or some four of the Frank-Wolfe vertices (the last few distinct ones), surround the
+// origin.
+bool certainly_intersect(const std::vector<Point3>& a, const std::vector<Point3>& b,
+                         const std::vector<MinkowskiPoint>& visited) {
+  const double c = std::sqrt(0.5);
+  const std::array<std::array<Point3, 4>, 4> sets{{
+      {{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}},
+      {{{-1, -1, -1}, {-1, 1, 1}, {1, -1, 1}, {1, 1, -1}}},
+      {{{0, 2 * c, 1}, {2 * c, 0, -1}, {0, -2 * c, 1}, {-2 * c, 0, -1}}},
+      {{{0, 2 * c, -1}, {2 * c, 0, 1}, {0, -2 * c, -1}, {-2 * c, 0, 1}}},
+  }};
+  for (const auto& set : sets) {
+    const MinkowskiPoint p0 = minkowski_support(a, b, set[0]), p1 = minkowski_support(a, b, set[1]);
+    const MinkowskiPoint p2 = minkowski_support(a, b, set[2]), p3 = minkowski_support(a, b, set[3]);
+    if (origin_inside(p0, p1, p2, p3)) return true;
+  }
+  std::vector<MinkowskiPoint> last;
+  for (std::size_t i = visited.size(); i-- > 0 && last.size() < 8;) {
+    const bool seen = std::any_of(last.begin(), last.end(), [&](const MinkowskiPoint& q) {
+      return q.a == visited[i].a && q.b == visited[i].b;
+    });
+    if (!seen) last.push_back(visited[i]);
+  }
+  const std::size_t n = last.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k)
+        for (std::size_t l = k + 1; l < n; ++l)
+          if (origin_inside(last[i], last[j], last[k], last[l])) return true;
+  return false;
+}
+
 }  // namespace
 
-SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack) {
+namespace {
+
+// separate(); with `any_plane`, a plane within the slack along the cheap directions (the centroid
+// difference, the axes, the Frank-Wolfe direction) is accepted before the exact phase: the verdict is then
+// Touching even where the exact distance is positive (separated() does not tell the two apart).
+SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack, bool any_plane) {
   SeparationResult result;
   if (a.empty() || b.empty()) {
     result.verdict = Separation::Disjoint;
@@ -170,6 +275,7 @@ SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3
   // Frank-Wolfe on the Minkowski difference a - b: v approaches its point closest to the origin, and
   // -v is then the best separating direction.
   Point3 v{ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
+  std::vector<MinkowskiPoint> visited;  // the Frank-Wolfe vertices
   for (int it = 0; it < 24; ++it) {
     const Point3 n{-v[0], -v[1], -v[2]};
     if (n[0] == 0 && n[1] == 0 && n[2] == 0) break;
@@ -179,6 +285,7 @@ SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3
     if (gap > 0) return {Separation::Disjoint, gap};
     const Point3& pa = a[sa.argmax];  // minimises v . x over a
     const Point3& pb = b[sb.argmin];  // maximises v . y over b
+    if (any_plane) visited.push_back({&pa, &pb});
     const Point3 s{pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
     const Point3 d{v[0] - s[0], v[1] - s[1], v[2] - s[2]};
     const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -189,13 +296,27 @@ SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3
     for (int i = 0; i < 3; ++i) v[i] -= lambda * d[i];
   }
 
-  // Exact phase.
+  if (any_plane && slack > 0) {
+    directions.push_back({-v[0], -v[1], -v[2]});
+    for (const Point3& n : directions) {
+      if (within_slack(support(a, n), support(b, n), n, slack)) {
+        result.verdict = Separation::Touching;
+        return result;
+      }
+    }
+    directions.pop_back();
+  }
+
+  // Exact phase. Where four Frank-Wolfe vertices certainly surround the origin, the hulls share a
+  // point: the exact distance is 0 without computing it.
   const std::vector<CPoint> pa = to_cgal(a);
   const std::vector<CPoint> pb = to_cgal(b);
-  const Distance distance(pa.begin(), pa.end(), pb.begin(), pb.end());
-  const CGAL::Gmpzf num = distance.squared_distance_numerator();
+  const bool meet = any_plane && certainly_intersect(a, b, visited);
+  std::optional<Distance> distance;
+  if (!meet) distance.emplace(pa.begin(), pa.end(), pb.begin(), pb.end());
+  const CGAL::Gmpzf num = meet ? CGAL::Gmpzf(0) : distance->squared_distance_numerator();
   if (!CGAL::is_zero(num)) {
-    const CGAL::Gmpzf den = distance.squared_distance_denominator();
+    const CGAL::Gmpzf den = distance->squared_distance_denominator();
     const std::pair<double, double> n = CGAL::to_interval(num);
     const std::pair<double, double> m = CGAL::to_interval(den);
     double sq = m.second > 0 ? down(n.first / m.second) : 0.0;
@@ -217,6 +338,16 @@ SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3
   }
   result.verdict = Separation::Overlapping;
   return result;
+}
+
+}  // namespace
+
+SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack) {
+  return separate_impl(a, b, slack, false);
+}
+
+bool separated(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack) {
+  return separate_impl(a, b, slack, true).verdict != Separation::Overlapping;
 }
 
 std::vector<Point3> extreme_points(const std::vector<Point3>& points) {

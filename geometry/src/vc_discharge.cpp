@@ -214,16 +214,28 @@ class Decider {
 
   // Whether the footprints are decided on `box`: separated (Disjoint) or a inside b (Contained).
   // nullopt: an enclosure could not be computed (a term undefined on the box).
-  std::optional<bool> decided_on(const Vc& vc, const Box& box, std::string* error) const {
+  // The enclosures of both footprints over a box, kept by decided_on for split_variable.
+  struct Enclosures {
+    std::optional<std::vector<ConvexPiece>> a, b;
+  };
+
+  // `keep` (collisions): where the enclosures were computed but not separated, they are moved there.
+  std::optional<bool> decided_on(const Vc& vc, const Box& box, std::string* error, Enclosures* keep = nullptr) const {
     if (vc_shape(vc.kind) == VcShape::Contained) return contained_on(*vc.a, *vc.b, box, error);
-    const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, error);
+    auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, error);
     if (!a) return std::nullopt;
-    const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, error);
+    auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, error);
     if (!b) return std::nullopt;
     const double slack = vc.touching ? options_.eps : 0.0;
     for (const ConvexPiece& pa : *a) {
       for (const ConvexPiece& pb : *b) {
-        if (separate(pa.points, pb.points, slack).verdict == Separation::Overlapping) return false;
+        if (!separated(pa.points, pb.points, slack)) {
+          if (keep != nullptr) {
+            keep->a = std::move(a);
+            keep->b = std::move(b);
+          }
+          return false;
+        }
       }
     }
     return true;
@@ -254,20 +266,16 @@ class Decider {
           SymShape al = *ap, bl = *bp;
           al.frame = identity_;
           bl.frame = identity_;
-          const auto pieces = outer_enclosure(ctx_, al, box, options_.enclosure, error);
-          if (!pieces) return std::nullopt;
-          inside = std::all_of(pieces->begin(), pieces->end(), [&](const ConvexPiece& piece) {
-            return certainly_inside(ctx_, piece.points, bl, box, options_.enclosure);
-          });
+          const auto in = enclosure_inside(ctx_, al, bl, box, options_.enclosure, error);
+          if (!in) return std::nullopt;
+          inside = *in;
           if (inside) break;
         }
       }
       if (!inside) {
-        const auto pieces = outer_enclosure(ctx_, *ap, box, options_.enclosure, error);
-        if (!pieces) return std::nullopt;
-        inside = std::all_of(pieces->begin(), pieces->end(), [&](const ConvexPiece& piece) {
-          return certainly_inside(ctx_, piece.points, b, box, options_.enclosure);
-        });
+        const auto in = enclosure_inside(ctx_, *ap, b, box, options_.enclosure, error);
+        if (!in) return std::nullopt;
+        inside = *in;
       }
       if (!inside) return false;
     }
@@ -312,18 +320,36 @@ class Decider {
   // the enclosures along the direction that almost separates them (found once per box), for
   // containment the extent of the inner shape's enclosure. +inf when an enclosure fails.
   double undecidedness(const Vc& vc, const Box& box, const std::optional<Point3>& direction) const {
+    return undecidedness(vc, box, direction, nullptr, nullptr);
+  }
+
+  // As above; `same_a` / `same_b` (when not null) are the enclosures of a / b on `box` already: the
+  // caller knows that `box` differs from the box they were computed on only in variables the shape does
+  // not read (the enclosure, a function of the shape's terms, is then the same).
+  double undecidedness(const Vc& vc, const Box& box, const std::optional<Point3>& direction,
+                       const std::vector<ConvexPiece>* same_a, const std::vector<ConvexPiece>* same_b) const {
     std::string ignored;
-    const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, &ignored);
-    if (!a) return std::numeric_limits<double>::infinity();
     if (vc_shape(vc.kind) == VcShape::Contained || !direction) {
-      const Bounds bb = bounds_of(*a);
-      return (bb.hi[0] - bb.lo[0]) + (bb.hi[1] - bb.lo[1]) + (bb.hi[2] - bb.lo[2]);
+      const auto bb = outer_bounds(ctx_, *vc.a, box, options_.enclosure, &ignored);
+      if (!bb) return std::numeric_limits<double>::infinity();
+      return ((*bb)[1][0] - (*bb)[0][0]) + ((*bb)[1][1] - (*bb)[0][1]) + ((*bb)[1][2] - (*bb)[0][2]);
     }
-    const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, &ignored);
-    if (!b) return std::numeric_limits<double>::infinity();
+    std::optional<std::vector<ConvexPiece>> own_a, own_b;
+    if (same_a == nullptr) {
+      own_a = outer_points(ctx_, *vc.a, box, options_.enclosure, &ignored);
+      if (!own_a) return std::numeric_limits<double>::infinity();
+      same_a = &*own_a;
+    }
+    if (same_b == nullptr) {
+      own_b = outer_points(ctx_, *vc.b, box, options_.enclosure, &ignored);
+      if (!own_b) return std::numeric_limits<double>::infinity();
+      same_b = &*own_b;
+    }
+    const std::vector<ConvexPiece>& a = *same_a;
+    const std::vector<ConvexPiece>& b = *same_b;
     // The direction that separates best after the split counts, not the one chosen before it.
-    double best = overlap_along(*a, *b, *direction);
-    for (const Point3& n : separating_candidates(*a, *b)) best = std::min(best, overlap_along(*a, *b, n));
+    double best = overlap_along(a, b, *direction);
+    for (const Point3& n : separating_candidates(a, b)) best = std::min(best, overlap_along(a, b, n));
     return best;
   }
 
@@ -347,21 +373,41 @@ class Decider {
   // The variable whose split helps most: each candidate is fixed at its midpoint in turn, and the one
   // that leaves the box least undecided wins (so a turntable angle that cannot separate two footprints
   // stacked in z is not split just because its range is the widest). nullopt: nothing to split.
-  std::optional<int> split_variable(const Vc& vc, const Box& box, const std::vector<int>& vars) const {
+  // The variables each footprint reads (sorted), to know which enclosures a split leaves unchanged.
+  struct ShapeReads {
+    std::vector<int> a, b;
+    static bool reads(const std::vector<int>& vars, int v) { return std::binary_search(vars.begin(), vars.end(), v); }
+  };
+
+  // `known`: the enclosures of a and b on `box` when decided_on computed them (else they are computed).
+  std::optional<int> split_variable(const Vc& vc, const Box& box, const std::vector<int>& vars,
+                                    const Enclosures* known = nullptr, const ShapeReads* reads = nullptr) const {
     std::vector<int> candidates;
     for (const int v : vars) {
       if (splittable(box[static_cast<std::size_t>(v)])) candidates.push_back(v);
     }
     if (candidates.size() <= 1) return candidates.empty() ? std::nullopt : std::optional<int>(candidates[0]);
     std::optional<Point3> direction;
+    std::optional<std::vector<ConvexPiece>> own_a, own_b;
+    const std::vector<ConvexPiece>* box_a = nullptr;
+    const std::vector<ConvexPiece>* box_b = nullptr;
     if (vc_shape(vc.kind) == VcShape::Disjoint) {
-      std::string ignored;
-      const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, &ignored);
-      const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, &ignored);
-      if (a && b) {
+      if (known != nullptr && known->a && known->b) {
+        box_a = &*known->a;
+        box_b = &*known->b;
+      } else {
+        std::string ignored;
+        own_a = outer_points(ctx_, *vc.a, box, options_.enclosure, &ignored);
+        own_b = outer_points(ctx_, *vc.b, box, options_.enclosure, &ignored);
+        if (own_a && own_b) {
+          box_a = &*own_a;
+          box_b = &*own_b;
+        }
+      }
+      if (box_a != nullptr && box_b != nullptr) {
         double best = std::numeric_limits<double>::infinity();
-        for (const Point3& n : separating_candidates(*a, *b)) {
-          const double o = overlap_along(*a, *b, n);
+        for (const Point3& n : separating_candidates(*box_a, *box_b)) {
+          const double o = overlap_along(*box_a, *box_b, n);
           if (o < best) {
             best = o;
             direction = n;
@@ -369,12 +415,24 @@ class Decider {
         }
       }
     }
+    // Containment measures a's enclosure only: a candidate a does not read leaves it as on the box.
+    std::optional<double> unchanged_a;
     std::optional<int> best;
     double best_measure = std::numeric_limits<double>::infinity();
     for (const int v : candidates) {
       Box fixed = box;
       fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
-      const double m = undecidedness(vc, fixed, direction);
+      double m = 0;
+      const bool a_same = reads != nullptr && !ShapeReads::reads(reads->a, v);
+      const bool b_same = reads != nullptr && !ShapeReads::reads(reads->b, v);
+      if (direction && box_a != nullptr && box_b != nullptr) {
+        m = undecidedness(vc, fixed, direction, a_same ? box_a : nullptr, b_same ? box_b : nullptr);
+      } else if (a_same && (vc_shape(vc.kind) == VcShape::Contained || !direction)) {
+        if (!unchanged_a) unchanged_a = undecidedness(vc, box, direction);
+        m = *unchanged_a;
+      } else {
+        m = undecidedness(vc, fixed, direction);
+      }
       if (m < best_measure || (m == best_measure && best &&
                                box[static_cast<std::size_t>(v)].width() > box[static_cast<std::size_t>(*best)].width())) {
         best_measure = m;
@@ -434,6 +492,62 @@ class Decider {
     return witness_of(ctx_, q, point.witness.point);
   }
 
+  // A box of the footprint search and, once examined, what happens to it there.
+  struct Pending {
+    enum Outcome { Gone, Decided, Split, Stuck };
+    Box box;         // as split off its parent (what the budget's cut leaves as stuck)
+    Box contracted;  // examined and not Gone: the box contracted with the hypothesis
+    bool examined = false;
+    Outcome outcome = Gone;
+    int split = -1;     // Split: the variable
+    std::string error;  // an enclosure's failure on the box (the search reports the last one)
+    std::unique_ptr<Pending> lo, hi;  // Split: the two halves, when examined ahead as well
+  };
+
+  // The two halves of a box that splits.
+  static void halves(Pending& p) {
+    p.lo = std::make_unique<Pending>();
+    p.hi = std::make_unique<Pending>();
+    p.lo->box = p.contracted;
+    p.hi->box = std::move(p.contracted);
+    const std::size_t v = static_cast<std::size_t>(p.split);
+    const double m = p.hi->box[v].mid();
+    p.lo->box[v].hi = m;
+    p.hi->box[v].lo = m;
+  }
+
+  // One step of the footprint search on one box; reads only the context (safe in parallel).
+  // `depth` > 0: the halves of a box that splits are examined too (down to that many levels), so that a
+  // task is large enough to be worth running in parallel; every half is taken by the search later, unless
+  // a budget stops it first.
+  void examine(const Vc& vc, const Query& q, const ShapeReads& reads, Pending& p, int depth) const {
+    p.examined = true;
+    p.contracted = p.box;
+    if (!solver::contract(ctx_, vc.hypothesis, p.contracted, solver_options())) {
+      p.outcome = Pending::Gone;
+      p.contracted = Box();
+      return;
+    }
+    Enclosures kept;
+    const auto ok = decided_on(vc, p.contracted, &p.error, &kept);
+    if (ok && *ok) {
+      p.outcome = Pending::Decided;
+      p.contracted = Box();
+      return;
+    }
+    const auto v = split_variable(vc, p.contracted, q.shape_vars, &kept, &reads);
+    p.outcome = v ? Pending::Split : Pending::Stuck;
+    if (!v) return;
+    p.split = *v;
+    if (depth <= 0) return;
+    halves(p);
+    examine(vc, q, reads, *p.lo, depth - 1);
+    examine(vc, q, reads, *p.hi, depth - 1);
+  }
+
+  static constexpr int kAhead = 3;  // levels examined ahead per parallel task (up to 15 boxes)
+  static constexpr std::size_t kSequentialFirst = 64;  // boxes examined one by one before that
+
   VcResult footprint(const Vc& vc, const Query& q) const {
     VcResult r;
     Box root = restricted_domain(ctx_, q.variables);
@@ -444,35 +558,52 @@ class Decider {
       return r;
     }
     std::string error;
-    std::vector<Box> work{root};
+    // A depth-first search over state boxes. What happens to a box (contracted away, decided, split on a
+    // variable, stuck) depends on the box alone, so the boxes near the top of the stack are examined in
+    // parallel ahead of their turn; they are then taken in exactly the sequential order, so the boxes
+    // counted, the budget's cut and the stuck boxes are those of a sequential search.
+    ShapeReads reads;
+    reads.a = shape_variables(ctx_, *vc.a);
+    reads.b = shape_variables(ctx_, *vc.b);
+    std::vector<Pending> work(1);
+    work[0].box = root;  // root is read again by the last resort
     std::vector<Box> stuck;  // undecided boxes that cannot be split further (or left by the budget)
     std::size_t enclosure_boxes = 0;
+    const std::size_t lookahead = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+    std::vector<Pending*> batch;
     while (!work.empty()) {
       if (enclosure_boxes >= options_.enclosure_boxes) {
-        for (Box& b : work) stuck.push_back(std::move(b));
+        for (Pending& b : work) stuck.push_back(std::move(b.box));
         break;
       }
-      Box box = std::move(work.back());
+      // Ahead of time only in a long search that has met no stuck box: a search that stops at its
+      // eighth stuck box (a refuted VC, often after a few dozen boxes) would waste what it examined ahead.
+      if (!work.back().examined && (enclosure_boxes < kSequentialFirst || !stuck.empty())) {
+        examine(vc, q, reads, work.back(), 0);
+      } else if (!work.back().examined) {
+        batch.clear();
+        const std::size_t left = options_.enclosure_boxes - enclosure_boxes;
+        for (std::size_t k = work.size(); k-- > 0 && batch.size() < std::min(lookahead, left);) {
+          if (!work[k].examined) batch.push_back(&work[k]);
+        }
+        tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t k) { examine(vc, q, reads, *batch[k], kAhead); });
+      }
+      Pending item = std::move(work.back());
       work.pop_back();
       ++enclosure_boxes;
-      if (!solver::contract(ctx_, vc.hypothesis, box, so)) continue;
-      const auto ok = decided_on(vc, box, &error);
-      if (ok && *ok) continue;
-      const auto v = split_variable(vc, box, q.shape_vars);
-      if (!v) {
-        stuck.push_back(std::move(box));
+      if (!item.error.empty()) error = item.error;
+      if (item.outcome == Pending::Gone || item.outcome == Pending::Decided) continue;
+      if (item.outcome == Pending::Stuck) {
+        stuck.push_back(std::move(item.contracted));
         if (stuck.size() >= 8) {
-          for (Box& b : work) stuck.push_back(std::move(b));
+          for (Pending& b : work) stuck.push_back(std::move(b.box));
           break;
         }
         continue;
       }
-      Box lo = box, hi = box;
-      const double m = box[static_cast<std::size_t>(*v)].mid();
-      lo[static_cast<std::size_t>(*v)].hi = m;
-      hi[static_cast<std::size_t>(*v)].lo = m;
-      work.push_back(std::move(hi));
-      work.push_back(std::move(lo));
+      if (!item.lo) halves(item);
+      work.push_back(std::move(*item.hi));
+      work.push_back(std::move(*item.lo));
     }
     r.boxes = enclosure_boxes;
     if (stuck.empty()) {

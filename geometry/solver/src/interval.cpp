@@ -3,7 +3,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+
+// The error-free products need fma; without -mfma GCC calls libm's fma() for every one. Functions using
+// it get a clone for CPUs with FMA (chosen once at load time); the results are the same on both (fma is
+// exact either way).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(__FMA__)
+#define PGCD_FMA_CLONES __attribute__((target_clones("fma", "default")))
+#else
+#define PGCD_FMA_CLONES
+#endif
 
 namespace pgcd::solver {
 namespace {
@@ -16,8 +27,18 @@ constexpr double kTiny = 0x1p-960;
 constexpr int kTrigUlps = 2;
 constexpr int kTanUlps = 4;
 
-double next_up(double x) { return std::nextafter(x, kInf); }
-double next_down(double x) { return std::nextafter(x, -kInf); }
+// std::nextafter(x, +-inf) without the libm call (it dominated the profiles of the enclosures): the
+// same values for every input, NaN included, by stepping the IEEE 754 bit pattern.
+inline double next_up(double x) {
+  if (!(x < kInf)) return x;  // NaN, +inf
+  if (x == 0) return std::numeric_limits<double>::denorm_min();
+  std::uint64_t u = 0;
+  std::memcpy(&u, &x, sizeof u);
+  u = x > 0 ? u + 1 : u - 1;
+  std::memcpy(&x, &u, sizeof u);
+  return x;
+}
+inline double next_down(double x) { return -next_up(-x); }
 
 double widen_down(double x, int ulps) {
   for (int i = 0; i < ulps; ++i) x = next_down(x);
@@ -29,32 +50,32 @@ double widen_up(double x, int ulps) {
 }
 
 // Result of a rounded operation whose error could not be determined: move both ways.
-double fallback_down(double r, bool operands_finite) {
+[[gnu::always_inline]] inline double fallback_down(double r, bool operands_finite) {
   if (std::isnan(r)) return -kInf;
   if (std::isinf(r) && !operands_finite) return r;
   return next_down(r);
 }
-double fallback_up(double r, bool operands_finite) {
+[[gnu::always_inline]] inline double fallback_up(double r, bool operands_finite) {
   if (std::isnan(r)) return kInf;
   if (std::isinf(r) && !operands_finite) return r;
   return next_up(r);
 }
 
 // Sign of (exact a + b) - fl(a + b): -1, 0, +1, or 2 when unknown.
-int add_error_sign(double a, double b, double s) {
+[[gnu::always_inline]] inline int add_error_sign(double a, double b, double s) {
   if (!std::isfinite(s) || !std::isfinite(a) || !std::isfinite(b)) return 2;
   const double bb = s - a;
   const double err = (a - (s - bb)) + (b - bb);  // TwoSum (Knuth): exact in round-to-nearest
   return err > 0 ? 1 : (err < 0 ? -1 : 0);
 }
 
-int mul_error_sign(double a, double b, double p) {
+[[gnu::always_inline]] inline int mul_error_sign(double a, double b, double p) {
   if (!std::isfinite(p) || std::fabs(p) < kTiny) return 2;
   const double e = std::fma(a, b, -p);  // exact when the product does not underflow
   return e > 0 ? 1 : (e < 0 ? -1 : 0);
 }
 
-int div_error_sign(double a, double b, double q) {
+[[gnu::always_inline]] inline int div_error_sign(double a, double b, double q) {
   if (!std::isfinite(q) || !std::isfinite(a) || !std::isfinite(b)) return 2;
   if (std::fabs(q) < kTiny || std::fabs(a) < kTiny || std::fabs(b) < kTiny) return 2;
   const double r = std::fma(-q, b, a);  // a - q b, exact for q = RN(a / b) without underflow
@@ -62,7 +83,7 @@ int div_error_sign(double a, double b, double q) {
   return ((r > 0) == (b > 0)) ? 1 : -1;  // a / b - q = r / b
 }
 
-double directed(double r, int sign, bool down, bool operands_finite) {
+[[gnu::always_inline]] inline double directed(double r, int sign, bool down, bool operands_finite) {
   if (sign == 2) return down ? fallback_down(r, operands_finite) : fallback_up(r, operands_finite);
   if (down) return sign < 0 ? next_down(r) : r;
   return sign > 0 ? next_up(r) : r;
@@ -186,22 +207,22 @@ double add_up(double a, double b) {
   const double s = a + b;
   return directed(s, add_error_sign(a, b, s), false, std::isfinite(a) && std::isfinite(b));
 }
-double mul_down(double a, double b) {
+PGCD_FMA_CLONES double mul_down(double a, double b) {
   if (a == 0 || b == 0) return 0.0;  // 0 times any real (an infinite bound is a limit) is 0
   const double p = a * b;
   return directed(p, mul_error_sign(a, b, p), true, std::isfinite(a) && std::isfinite(b));
 }
-double mul_up(double a, double b) {
+PGCD_FMA_CLONES double mul_up(double a, double b) {
   if (a == 0 || b == 0) return 0.0;
   const double p = a * b;
   return directed(p, mul_error_sign(a, b, p), false, std::isfinite(a) && std::isfinite(b));
 }
-double div_down(double a, double b) {
+PGCD_FMA_CLONES double div_down(double a, double b) {
   if (a == 0) return 0.0;
   const double q = a / b;
   return directed(q, div_error_sign(a, b, q), true, std::isfinite(a) && std::isfinite(b));
 }
-double div_up(double a, double b) {
+PGCD_FMA_CLONES double div_up(double a, double b) {
   if (a == 0) return 0.0;
   const double q = a / b;
   return directed(q, div_error_sign(a, b, q), false, std::isfinite(a) && std::isfinite(b));
@@ -212,23 +233,59 @@ Interval operator-(const Interval& a) {
   return {-a.hi, -a.lo};
 }
 
-Interval operator+(const Interval& a, const Interval& b) {
+namespace {
+[[gnu::always_inline]] inline Interval add_intervals(const Interval& a, const Interval& b) {
   if (a.is_empty() || b.is_empty()) return Interval::empty();
+  // x + 0 is x exactly (also for an infinite x): the value add_down / add_up give.
+  if (b.lo == 0 && b.hi == 0) return a;
+  if (a.lo == 0 && a.hi == 0) return b;
   return {add_down(a.lo, b.lo), add_up(a.hi, b.hi)};
 }
+}  // namespace
 
-Interval operator-(const Interval& a, const Interval& b) { return a + (-b); }
+Interval operator+(const Interval& a, const Interval& b) { return add_intervals(a, b); }
 
-Interval operator*(const Interval& a, const Interval& b) {
+Interval operator-(const Interval& a, const Interval& b) { return add_intervals(a, -b); }
+
+// mul_down(a, b) and mul_up(a, b) at once (one product, one error term): the same two values.
+[[gnu::always_inline]] static inline void mul_both(double a, double b, double& down, double& up) {
+  if (a == 0 || b == 0) {
+    down = up = 0.0;
+    return;
+  }
+  const double p = a * b;
+  const int sign = mul_error_sign(a, b, p);
+  const bool finite = std::isfinite(a) && std::isfinite(b);
+  down = directed(p, sign, true, finite);
+  up = directed(p, sign, false, finite);
+}
+
+// The minimum of the down-rounded and the maximum of the up-rounded products of the bounds, as before;
+// a point operand (a constant, a fixed variable) has one bound, so its two products are computed once.
+PGCD_FMA_CLONES Interval operator*(const Interval& a, const Interval& b) {
   if (a.is_empty() || b.is_empty()) return Interval::empty();
-  const double lo = std::min({mul_down(a.lo, b.lo), mul_down(a.lo, b.hi), mul_down(a.hi, b.lo),
-                              mul_down(a.hi, b.hi)});
-  const double hi =
-      std::max({mul_up(a.lo, b.lo), mul_up(a.lo, b.hi), mul_up(a.hi, b.lo), mul_up(a.hi, b.hi)});
+  double lo = 0, hi = 0, l = 0, h = 0;
+  mul_both(a.lo, b.lo, lo, hi);
+  const bool ap = a.lo == a.hi, bp = b.lo == b.hi;
+  if (!bp) {
+    mul_both(a.lo, b.hi, l, h);
+    lo = std::min(lo, l);
+    hi = std::max(hi, h);
+  }
+  if (!ap) {
+    mul_both(a.hi, b.lo, l, h);
+    lo = std::min(lo, l);
+    hi = std::max(hi, h);
+    if (!bp) {
+      mul_both(a.hi, b.hi, l, h);
+      lo = std::min(lo, l);
+      hi = std::max(hi, h);
+    }
+  }
   return {lo, hi};
 }
 
-Interval operator/(const Interval& a, const Interval& b) {
+PGCD_FMA_CLONES Interval operator/(const Interval& a, const Interval& b) {
   if (a.is_empty() || b.is_empty()) return Interval::empty();
   if (b.lo == 0 && b.hi == 0) return Interval::empty();
   if (b.contains(0.0)) return Interval::entire();
@@ -270,7 +327,7 @@ Interval pow_inverse(const Interval& z, const Interval& x, int n) {
   return hull(intersect(x, {r, R}), intersect(x, {-R, -r}));
 }
 
-Interval sqrt(const Interval& a) {
+PGCD_FMA_CLONES Interval sqrt(const Interval& a) {
   const Interval d = intersect(a, {0.0, kInf});
   if (d.is_empty()) return d;
   auto bound = [](double v, bool down) {

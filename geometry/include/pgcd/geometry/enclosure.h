@@ -44,6 +44,24 @@ std::optional<std::vector<ConvexPiece>> outer_enclosure(const solver::Context& c
 bool certainly_inside(const solver::Context& ctx, const std::vector<Point3>& points, const SymShape& shape,
                       const solver::Box& box, const EnclosureOptions& options);
 
+// Whether `inner` lies inside `outer` at every state of `box`: its outer enclosure's pieces, each by
+// certainly_inside (the same answer, or true where the vertex boxes of a piece are inside as whole
+// boxes, which is cheaper and as sound). nullopt and `error` when the enclosure of `inner` fails.
+std::optional<bool> enclosure_inside(const solver::Context& ctx, const SymShape& inner, const SymShape& outer,
+                                     const solver::Box& box, const EnclosureOptions& options, std::string* error);
+
+// outer_enclosure(...) with each piece's points unsorted and with their duplicates (the same hulls and
+// the same bounds along every direction, for measures that only read those).
+std::optional<std::vector<ConvexPiece>> outer_points(const solver::Context& ctx, const SymShape& shape,
+                                                     const solver::Box& box, const EnclosureOptions& options,
+                                                     std::string* error);
+
+// The bounding box {lo, hi} of outer_enclosure(...)'s points (the same values, without building the
+// sorted point sets); nullopt as outer_enclosure.
+std::optional<std::array<Point3, 2>> outer_bounds(const solver::Context& ctx, const SymShape& shape,
+                                                 const solver::Box& box, const EnclosureOptions& options,
+                                                 std::string* error);
+
 // The terms `shape` depends on, as variable indices of ctx (to choose where to split a box).
 std::vector<int> shape_variables(const solver::Context& ctx, const SymShape& shape);
 

@@ -26,6 +26,10 @@ struct SeparationResult {
 // the centroid difference, with rounding accounted for. Empty sets are Disjoint from everything.
 SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack);
 
+// Whether separate(a, b, slack) is Disjoint or Touching (the same answer), without the exact distance
+// where a plane within the slack is found along the cheap directions first (a piece standing on another).
+bool separated(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack);
+
 // The vertices of hull(points), decided with exact predicates: the hull is unchanged, so an enclosure
 // may shrink its point sets with it before they are separated many times. Degenerate input is returned
 // as given.
