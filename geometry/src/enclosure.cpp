@@ -759,13 +759,11 @@ std::optional<std::vector<ConvexPiece>> outer_points(const solver::Context& ctx,
 std::optional<std::array<Point3, 2>> outer_bounds(const solver::Context& ctx, const SymShape& shape,
                                                  const solver::Box& box, const EnclosureOptions& options,
                                                  std::string* error) {
-  Outer outer(ctx, box, options, error);
-  outer.set_sorted(false);
-  std::vector<ConvexPiece> pieces;
-  if (!outer.world(shape, pieces)) return std::nullopt;
+  const auto pieces = outer_points(ctx, shape, box, options, error);
+  if (!pieces) return std::nullopt;
   constexpr double inf = std::numeric_limits<double>::infinity();
   std::array<Point3, 2> b{Point3{inf, inf, inf}, Point3{-inf, -inf, -inf}};
-  for (const ConvexPiece& piece : pieces) {
+  for (const ConvexPiece& piece : *pieces) {
     for (const Point3& p : piece.points) {
       for (std::size_t i = 0; i < 3; ++i) {
         b[0][i] = std::min(b[0][i], p[i]);
