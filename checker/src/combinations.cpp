@@ -54,9 +54,7 @@ Combination make_combination(const Model& m, const State& s) {
         flatten_args(v, e.args);
         ArgFrame f;
         f.width = static_cast<std::uint32_t>(e.args.size() - before);
-        const frontend::Expr* written = i < l.motion_args.size() ? l.motion_args[i] : nullptr;
-        const bool literal = written && written->kind == frontend::ExprKind::Call &&
-                             (written->text == "Pnt" || written->text == "Vec");
+        const bool literal = i < l.motion_args.size() && frontend::is_point_literal(*l.motion_args[i]);
         if (v.kind == Value::Kind::Point && !literal) {
           f.process = v.in_sender_frame() ? m.procs[v.sender_frame - 1u].name : pm.name;
           f.after_round = v.after_round;

@@ -50,6 +50,8 @@ bool ast_equal(const Stmt& a, const Stmt& b) {
 
 bool ast_equal(const Program& a, const Program& b) { return equal_list(a.body, b.body); }
 
+bool is_point_literal(const Expr& e) { return e.kind == ExprKind::Call && (e.text == "Pnt" || e.text == "Vec"); }
+
 const char* spelling(UnaryOp op) {
   switch (op) {
     case UnaryOp::Neg: return "-";

@@ -108,12 +108,7 @@ struct SymbolicModel::Impl {
   }
   TermId norm2(const std::array<TermId, 3>& a) { return add(add(sq(a[0]), sq(a[1])), sq(a[2])); }
 
-  SymFrame identity() {
-    SymFrame f;
-    for (int i = 0; i < 9; ++i) f.r[static_cast<std::size_t>(i)] = c(i % 4 == 0 ? 1 : 0);
-    for (auto& t : f.t) t = c(0);
-    return f;
-  }
+  SymFrame identity() { return world_frame(ctx); }
   // a * b: b's coordinates to a's, then to the world.
   SymFrame compose(const SymFrame& a, const SymFrame& b) {
     SymFrame f;
@@ -748,6 +743,13 @@ SymbolicModel::SymbolicModel(const frontend::ModelInfo& info, solver::Context& c
 solver::TermId SymbolicModel::variable(const std::string& process, const std::string& var, Instant instant) {
   Impl impl(*this);
   return impl.variable(process, var, instant);
+}
+
+SymFrame world_frame(solver::Context& ctx) {
+  SymFrame f;
+  for (std::size_t i = 0; i < 9; ++i) f.r[i] = ctx.constant(i % 4 == 0 ? 1.0 : 0.0);
+  for (auto& t : f.t) t = ctx.constant(0.0);
+  return f;
 }
 
 solver::TermId SymbolicModel::free_variable(const std::string& name, solver::Interval domain) {

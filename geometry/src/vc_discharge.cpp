@@ -704,10 +704,7 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   queries.reserve(set.vcs.size());
   for (const Vc& vc : set.vcs) queries.push_back(prepare(set, vc, options.eps));
   std::vector<VcResult> results(set.vcs.size());
-  SymFrame identity;
-  for (std::size_t i = 0; i < 9; ++i) identity.r[i] = set.ctx->constant(i % 4 == 0 ? 1.0 : 0.0);
-  for (solver::TermId& t : identity.t) t = set.ctx->constant(0.0);
-  const Decider decider(set, options, identity);
+  const Decider decider(set, options, world_frame(*set.ctx));
   std::mutex progress;
   std::size_t done = 0;
   const auto run = [&] {

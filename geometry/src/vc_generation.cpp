@@ -237,13 +237,6 @@ class Generator {
     return t;
   }
 
-  SymFrame world_frame() {
-    SymFrame id;
-    for (int i = 0; i < 9; ++i) id.r[static_cast<std::size_t>(i)] = ctx_->constant(i % 4 == 0 ? 1.0 : 0.0);
-    for (auto& t : id.t) t = ctx_->constant(0.0);
-    return id;
-  }
-
   // Binds a motion's parameters to the argument values of a combination entry, as world terms at the
   // round's start state (the "current" state of the pre phase). A scalar is its value. A point or
   // vector is read in the frame its ArgFrame names: a `Pnt` written in the call in the parameter's frame
@@ -278,11 +271,11 @@ class Generator {
       std::string err;
       std::optional<SymFrame> frame;
       if (!usable) {
-        frame = world_frame();  // three free coordinates: any point, in any frame
+        frame = geometry::world_frame(*ctx_);  // three free coordinates: any point, in any frame
       } else if (!f.process.empty()) {
         frame = model_->frame(f.process, std::string(frontend::kRootFrame), &err);
       } else if (param.frame && param.frame->text == frontend::kWorldFrame) {
-        frame = world_frame();
+        frame = geometry::world_frame(*ctx_);
       } else {
         frame = model_->frame(process, param.frame ? param.frame->text : std::string(frontend::kRootFrame), &err);
       }
@@ -308,45 +301,36 @@ class Generator {
     return vars.empty();
   }
 
-  // The bindings with every state variable read at the round's start: an argument is fixed when its
-  // motion starts, so a point given in a frame that moves during the round stays where it was.
-  std::map<std::string, SymValue> at_start(const std::map<std::string, SymValue>& bindings,
-                                           const std::map<int, TermId>& start) {
-    std::map<std::string, SymValue> out;
-    const auto moved = [&](TermId t) { return substitute_term(*ctx_, t, start); };
-    for (const auto& [name, v] : bindings) {
-      if (const SymScalar* s = std::get_if<SymScalar>(&v)) {
-        out[name] = SymScalar{moved(s->t)};
-      } else if (const SymPoint* pt = std::get_if<SymPoint>(&v)) {
-        SymPoint q;
-        for (std::size_t c = 0; c < 3; ++c) q.c[c] = moved(pt->c[c]);
-        out[name] = q;
-      } else if (const SymVector* vec = std::get_if<SymVector>(&v)) {
-        SymVector q;
-        for (std::size_t c = 0; c < 3; ++c) q.c[c] = moved(vec->c[c]);
-        out[name] = q;
-      } else {
-        out[name] = v;
+  // Calls f(term, suffix) on each term of every binding (bind() gives scalars, points and vectors): suffix
+  // is "" for a scalar, ".x", ".y", ".z" for a coordinate.
+  template <class F>
+  static void each_term(std::map<std::string, SymValue>& bindings, F f) {
+    for (auto& [name, v] : bindings) {
+      if (SymScalar* s = std::get_if<SymScalar>(&v)) f(name, s->t, "");
+      std::array<TermId, 3>* c = nullptr;
+      if (SymPoint* pt = std::get_if<SymPoint>(&v)) c = &pt->c;
+      if (SymVector* vec = std::get_if<SymVector>(&v)) c = &vec->c;
+      if (c) {
+        for (std::size_t i = 0; i < 3; ++i) f(name, (*c)[i], i == 0 ? ".x" : i == 1 ? ".y" : ".z");
       }
     }
-    return out;
+  }
+
+  // The bindings with every state variable read at the round's start: an argument is fixed when its
+  // motion starts, so a point given in a frame that moves during the round stays where it was.
+  std::map<std::string, SymValue> at_start(std::map<std::string, SymValue> bindings, const std::map<int, TermId>& start) {
+    each_term(bindings, [&](const std::string&, TermId& t, const char*) { t = substitute_term(*ctx_, t, start); });
+    return bindings;
   }
 
   // A parked process's last motion was bound at a state that is gone: an argument whose world term
   // reads the state (a point given in a frame that may have moved since) is not known any more.
   void forget_moved_arguments(std::map<std::string, SymValue>& bindings, const std::string& tag) {
-    for (auto& [name, v] : bindings) {
-      const auto unknown_if_moved = [&](TermId& t, const std::string& what) {
-        std::vector<int> vars;
-        term_variables(*ctx_, t, vars);
-        if (!vars.empty()) t = unknown_value(tag + ".parked." + name + what);
-      };
-      if (SymScalar* s = std::get_if<SymScalar>(&v)) unknown_if_moved(s->t, "");
-      if (SymPoint* pt = std::get_if<SymPoint>(&v))
-        for (std::size_t c = 0; c < 3; ++c) unknown_if_moved(pt->c[c], std::string(".") + "xyz"[c]);
-      if (SymVector* vec = std::get_if<SymVector>(&v))
-        for (std::size_t c = 0; c < 3; ++c) unknown_if_moved(vec->c[c], std::string(".") + "xyz"[c]);
-    }
+    each_term(bindings, [&](const std::string& name, TermId& t, const char* suffix) {
+      std::vector<int> vars;
+      term_variables(*ctx_, t, vars);
+      if (!vars.empty()) t = unknown_value(tag + ".parked." + name + suffix);
+    });
   }
 
   // Argument values of a motion statement written with literals (a parked process's last motion: the
@@ -358,7 +342,7 @@ class Generator {
     } else if (e.kind == frontend::ExprKind::Unary && e.unary_op == frontend::UnaryOp::Neg &&
                e.args[0]->kind == frontend::ExprKind::Number) {
       out.values.push_back(-e.args[0]->number);
-    } else if (e.kind == frontend::ExprKind::Call && (e.text == "Pnt" || e.text == "Vec") && e.args.size() == 3) {
+    } else if (frontend::is_point_literal(e) && e.args.size() == 3) {
       for (const auto& a : e.args) {
         ArgValues c;
         literal_args(*a, c);

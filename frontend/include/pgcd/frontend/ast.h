@@ -107,6 +107,10 @@ bool ast_equal(const Expr& a, const Expr& b);
 bool ast_equal(const Stmt& a, const Stmt& b);
 bool ast_equal(const Program& a, const Program& b);
 
+// Whether `e` is a point or vector written out, `Pnt(...)` or `Vec(...)` (a motion argument read in its
+// parameter's frame, docs/model-language.md §5).
+bool is_point_literal(const Expr& e);
+
 // Spelling helpers shared by the printer, the checker's traces and the Promela emitter.
 const char* spelling(UnaryOp op);   // "-", "!"
 const char* spelling(BinaryOp op);  // "+", "&&", ...

@@ -45,6 +45,9 @@ struct SymShape {
 
 using SymValue = std::variant<SymBool, SymScalar, SymPoint, SymVector, SymFrame, SymShape>;
 
+// The world frame (identity rotation, zero translation) as constant terms of `ctx`.
+SymFrame world_frame(solver::Context& ctx);
+
 // Which copy of the state variables a name reads.
 enum class Instant {
   Current,  // the state the formula speaks of ("P.v")
