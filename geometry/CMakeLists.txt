@@ -28,7 +28,6 @@ add_library(pgcd_geometry
   src/collisions.cpp
   src/svg.cpp
   src/world_pictures.cpp
-  src/witness_footprints.cpp
 )
 target_include_directories(pgcd_geometry PUBLIC include PRIVATE src)
 target_link_libraries(pgcd_geometry PUBLIC pgcd_frontend pgcd_checker pgcd_solver pgcd_separation Eigen3::Eigen

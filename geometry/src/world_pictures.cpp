@@ -1,4 +1,4 @@
-// The scenes behind `pgcd-mc --svg`: footprints placed at a witness state.
+// The scenes behind `pgcd-mc --svg`, and the footprints of a report: footprints placed at a witness state.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +25,25 @@ solver::Box state_box(const solver::Context& ctx, const std::vector<double>& val
   solver::Box box = ctx.domain();
   for (std::size_t i = 0; i < box.size() && i < values.size(); ++i) box[i] = solver::Interval::point(values[i]);
   return box;
+}
+
+double at(const std::vector<solver::Interval>& values, solver::TermId t) { return values[static_cast<std::size_t>(t)].mid(); }
+
+// `s` with every term evaluated (`values`: ctx.evaluate at a point box).
+PlacedShape placed(const SymShape& s, const std::vector<solver::Interval>& values) {
+  PlacedShape p;
+  p.kind = s.kind;
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r(i, j) = at(values, s.frame.r[static_cast<std::size_t>(3 * i + j)]);
+  }
+  p.frame.linear() = r;
+  p.frame.translation() = Eigen::Vector3d(at(values, s.frame.t[0]), at(values, s.frame.t[1]), at(values, s.frame.t[2]));
+  if (s.kind == frontend::ShapeKind::Hull || s.kind == frontend::ShapeKind::Union) p.frame = Eigen::Isometry3d::Identity();
+  for (const solver::TermId t : s.scalars) p.scalars.push_back(at(values, t));
+  for (const SymPoint& q : s.points) p.points.emplace_back(at(values, q.c[0]), at(values, q.c[1]), at(values, q.c[2]));
+  for (const SymShape& part : s.parts) p.parts.push_back(placed(part, values));
+  return p;
 }
 
 void add_item(SvgScene& scene, const solver::Context& ctx, const solver::Box& box, const SymShape& shape,
@@ -62,6 +81,15 @@ bool write(const std::string& dir, const std::string& name, const SvgScene& scen
 }
 
 }  // namespace
+
+std::optional<std::array<PlacedShape, 2>> witness_footprints(const CollisionReport& report, std::size_t i) {
+  const Vc& vc = report.set.vcs[i];
+  const VcResult& r = report.results[i];
+  if (!r.witness || !vc.a || !vc.b) return std::nullopt;
+  std::vector<solver::Interval> values;
+  report.set.ctx->evaluate(state_box(*report.set.ctx, r.witness->values), values);
+  return std::array<PlacedShape, 2>{placed(*vc.a, values), placed(*vc.b, values)};
+}
 
 int write_svgs(const CollisionReport& report, const std::string& dir, bool all, std::string* error) {
   std::error_code ec;

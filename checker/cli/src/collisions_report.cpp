@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pgcd/frontend/printer.h"
+#include "pgcd/geometry/show.h"
 
 namespace pgcd::cli {
 
@@ -54,8 +55,11 @@ void print_collisions_text(const checker::CheckResult& communication, const geom
     out << "         " << r.how << "\n";
     if (r.witness && (r.verdict == VcVerdict::Refuted)) {
       out << "         witness: " << witness_text(*r.witness) << "\n";
-      const std::string fps = geometry::witness_footprints(report, i, "           ");
-      if (!fps.empty()) out << "         footprints at the witness:\n" << fps;
+      if (const auto fps = geometry::witness_footprints(report, i)) {
+        out << "         footprints at the witness:\n";
+        out << "           " << vcs[i].first << " (" << vcs[i].a_role << "):\n" << geometry::shape_text((*fps)[0], "             ");
+        out << "           " << vcs[i].second << " (" << vcs[i].b_role << "):\n" << geometry::shape_text((*fps)[1], "             ");
+      }
     }
     if (!vcs[i].note.empty()) out << "         " << vcs[i].note << "\n";
   }
@@ -106,9 +110,10 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
       for (const auto& [name, value] : r.witness->state) state[name] = value;
       v["witness"] = {{"state", state}};
       if (r.witness->point) v["witness"]["point"] = {(*r.witness->point)[0], (*r.witness->point)[1], (*r.witness->point)[2]};
-      if (r.verdict == VcVerdict::Refuted && vc.a && vc.b) {
-        v["witness"]["footprints"] = json::array({{{"of", vc.first}, {"role", vc.a_role}, {"shape", geometry::witness_footprint(report, i, false, "")}},
-                                                  {{"of", vc.second}, {"role", vc.b_role}, {"shape", geometry::witness_footprint(report, i, true, "")}}});
+      const auto fps = r.verdict == VcVerdict::Refuted ? geometry::witness_footprints(report, i) : std::nullopt;
+      if (fps) {
+        v["witness"]["footprints"] = json::array({{{"of", vc.first}, {"role", vc.a_role}, {"shape", geometry::shape_text((*fps)[0], "")}},
+                                                  {{"of", vc.second}, {"role", vc.b_role}, {"shape", geometry::shape_text((*fps)[1], "")}}});
       }
     }
     if (!vc.note.empty()) v["note"] = vc.note;

@@ -2,12 +2,15 @@
 // its communication check, decided, and summed up. The CLI only formats the report.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "pgcd/checker/check_result.h"
 #include "pgcd/frontend/model_check.h"
+#include "pgcd/geometry/evaluator.h"
 #include "pgcd/geometry/vc.h"
 #include "pgcd/geometry/vc_discharge.h"
 
@@ -28,11 +31,9 @@ struct CollisionReport {
 CollisionReport check_collisions(const frontend::ModelInfo& info, const checker::CheckResult& communication,
                                  const DischargeOptions& options);
 
-// The two footprints of footprint VC `vc` placed at its witness state, as `--show` prints shapes:
-// "<component> (<role>):" and the shape, each line starting with `indent`. Empty without a witness.
-std::string witness_footprints(const CollisionReport& report, std::size_t vc, const std::string& indent);
-// One of them (`second`: b, else a), the shape only, lines starting with `indent`.
-std::string witness_footprint(const CollisionReport& report, std::size_t vc, bool second, const std::string& indent);
+// The two footprints of footprint VC `vc` (its a, then its b) placed at its witness state; nullopt without
+// a witness or without the shapes. show.h's shape_text prints them.
+std::optional<std::array<PlacedShape, 2>> witness_footprints(const CollisionReport& report, std::size_t vc);
 
 // Writes every VC's query as SMT-LIB2 to DIR/<id with '/' as '_'>.smt2 (unsat means proved for
 // implications and footprint VCs; sat means proved for the satisfiability VCs, which the file's header
