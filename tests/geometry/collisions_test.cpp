@@ -372,15 +372,24 @@ TEST(Payloads, APointUsedAfterARoundIsUnknownNotRefuted) {
   EXPECT_TRUE(pre_unknown) << not_proved(r);
 }
 
-// Two carts on fixed world mounts: the point D sends in its frame is where it was at the send even after a
-// round, so C's MoveFromTo two rounds later still has a known target, (1.5, 0, 0) in the world.
-TEST(Payloads, APointBetweenFixedFramesIsKnownAfterARound) {
+// Runs the collisions check on a model written here, in a temporary folder beside a copy of models/robots
+// (for its imports).
+std::shared_ptr<Run> run_inline_model(const std::string& name, const std::string& text) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("pgcd-payloads-" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "models" / "inline");
   fs::copy(source_root() / "models" / "robots", dir / "models" / "robots", fs::copy_options::recursive);
-  std::ofstream(dir / "models" / "inline" / "model.pgcdm") << R"(import "../robots/repaired.pgcdm";
+  std::ofstream(dir / "models" / "inline" / "model.pgcdm") << text;
+  auto run = run_collisions((dir / "models" / "inline" / "model.pgcdm").string());
+  fs::remove_all(dir);
+  return run;
+}
+
+// Two carts on fixed world mounts: the point D sends in its frame is where it was at the send even after a
+// round, so C's MoveFromTo two rounds later still has a known target, (1.5, 0, 0) in the world.
+TEST(Payloads, APointBetweenFixedFramesIsKnownAfterARound) {
+  const auto run = run_inline_model("fixed-frames", R"(import "../robots/repaired.pgcdm";
 world {
   mount m0 = translate(0, 0, 0);
   mount m1 = translate(3, 0, 0);
@@ -400,8 +409,7 @@ annotate C {
   C0, C1, C2: x == 0 && y == 0 && theta == 0;
   C3: x == 1.5 && y == 0;  # the target in the world: D's (-1.5, 0, 0) from its mount at (3, 0, 0)
 }
-)";
-  const auto run = run_collisions((dir / "models" / "inline" / "model.pgcdm").string());
+)");
   ASSERT_TRUE(run->report);
   const CollisionReport& r = *run->report;
   const checker::ComboEntry* move = entry_with(r, "C", "MoveFromTo");
@@ -418,12 +426,7 @@ annotate C {
 // the cart; the cart drives from x = 0 to x = 2 in the same round. The target is x = 1 in the world (where
 // A's frame was at the start), not x = 3 (where it is at the end).
 TEST(Payloads, AnArgumentInAMovingFrameStaysWhereItWasAtTheStart) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("pgcd-start-args-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir / "models" / "inline");
-  fs::copy(source_root() / "models" / "robots", dir / "models" / "robots", fs::copy_options::recursive);
-  std::ofstream(dir / "models" / "inline" / "model.pgcdm") << R"(import "../robots/repaired.pgcdm";
+  const auto run = run_inline_model("start-args", R"(import "../robots/repaired.pgcdm";
 type Pointer {
   state aim between -10 and 10;
   footprint own = sphere(root * translate(0, 0, 0.5), 0.01);
@@ -446,8 +449,7 @@ initial C { x = 0; y = 0; theta = 0; }
 initial A { aim = 0; }
 annotate A { A1: aim == 1; }
 annotate C { C0: x == 0 && y == 0 && theta == 0; C1: x == 2 && y == 0; }
-)";
-  const auto run = run_collisions((dir / "models" / "inline" / "model.pgcdm").string());
+)");
   ASSERT_TRUE(run->report);
   const CollisionReport& r = *run->report;
   int checked = 0;
@@ -457,7 +459,6 @@ annotate C { C0: x == 0 && y == 0 && theta == 0; C1: x == 2 && y == 0; }
     EXPECT_EQ(r.results[i].verdict, VcVerdict::Proved) << r.results[i].how;
   }
   EXPECT_EQ(checked, 1) << not_proved(r);
-  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------- the command line
