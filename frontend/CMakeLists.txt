@@ -13,5 +13,8 @@ add_library(pgcd_frontend
   src/model_loader.cpp
   src/model_printer.cpp
   src/model_check.cpp
+  src/model_constants.cpp
+  src/model_value_check.cpp
+  src/program_binding_check.cpp
 )
 target_include_directories(pgcd_frontend PUBLIC include PRIVATE src)

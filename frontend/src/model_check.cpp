@@ -6,7 +6,9 @@
 #include <functional>
 #include <utility>
 
+#include "model_value_check.h"
 #include "pgcd/frontend/model_builtins.h"
+#include "program_binding_check.h"
 
 namespace pgcd::frontend {
 
@@ -936,7 +938,13 @@ std::optional<ModelInfo> check_model(const Model& model, Diagnostics& diags) {
     diags.error(nullptr, {}, "empty model");
     return std::nullopt;
   }
-  return Checker(model, diags).run();
+  std::optional<ModelInfo> info = Checker(model, diags).run();
+  if (!info) return std::nullopt;
+  // The values and the programs' writes are checked on a model whose names all resolve.
+  const bool values_ok = check_model_values(model, *info, diags);
+  const bool bindings_ok = check_program_bindings(*info, diags);
+  if (!values_ok || !bindings_ok) return std::nullopt;
+  return info;
 }
 
 }  // namespace pgcd::frontend

@@ -479,6 +479,7 @@ class ModelParser : public TokenParser {
         motion.footprints.push_back(std::move(footprint));
       }
     } else if (word == "duration") {
+      motion.duration_range.begin = begin;
       if (accept_word("between")) {
         motion.duration_min = expression();
         expect_word("and", "between the durations");
@@ -486,6 +487,7 @@ class ModelParser : public TokenParser {
       } else {
         motion.duration_min = expression();
       }
+      motion.duration_range.end = last_end_;
       end_member();
     } else {
       error(begin, "expected a motion item (modifies, pre, inv, post, footprint, duration), found identifier '" +

@@ -4,6 +4,8 @@ add_executable(model_tests
   model_files_test.cpp
   model_parser_test.cpp
   model_check_test.cpp
+  model_values_test.cpp
+  program_binding_test.cpp
   model_printer_test.cpp
   frames_test.cpp
   show_test.cpp

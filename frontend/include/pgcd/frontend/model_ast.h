@@ -81,6 +81,7 @@ struct MotionDecl {
   std::vector<FootprintDecl> footprints;
   bool footprint_all_roles = false;           // footprints[0] is the shared one
   ExprPtr duration_min, duration_max;         // `duration d`: max null; null/null: one round
+  SourceRange duration_range;                 // of the `duration` item, when written
 };
 
 struct TypeDecl {
