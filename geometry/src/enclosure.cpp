@@ -61,7 +61,11 @@ class Values {
       return P(0);
     }
     const Interval v = value(t);
-    if (v.is_empty()) {
+    // Empty: undefined somewhere on the box. A bound at the wrong infinity ([inf, inf], [-inf, -inf]):
+    // the term is no real number at any state (an overflow, a division by zero folded to infinity), so
+    // nothing about the shape can be shown (an unbounded but real range, [lo, inf], is fine).
+    if (v.is_empty() || v.lo == std::numeric_limits<double>::infinity() ||
+        v.hi == -std::numeric_limits<double>::infinity()) {
       ok_ = false;
       return P(0);
     }
@@ -496,6 +500,12 @@ class Inner {
   // intervals in place of a point's coordinates (local coordinates and membership conditions are
   // evaluated with interval arithmetic, so they enclose those of every point in the box).
   bool inside(const std::vector<IV>& points, const SymShape& s) {
+    // A point at infinity (or NaN) is inside nothing: the comparisons below would pass vacuously.
+    for (const IV& p : points) {
+      for (const Interval& x : p) {
+        if (!std::isfinite(x.lo) || !std::isfinite(x.hi) || x.is_empty()) return false;
+      }
+    }
     if (s.kind == ShapeKind::Union) {
       return std::any_of(s.parts.begin(), s.parts.end(), [&](const SymShape& p) { return inside(points, p); });
     }
@@ -621,7 +631,11 @@ class Inner {
     }
     const double r_in = std::max(0.0, r1.hi);
     auto outside_hole = [&](double nx, double ny) {
+      // n . v >= r1 |n| shows |v| >= r1 only for n != 0: a shape centred on the axis has centroid
+      // direction (0, 0), where every dot product is 0 >= 0 (issue 12, item 12).
+      if (!std::isfinite(nx) || !std::isfinite(ny) || (nx == 0 && ny == 0)) return false;
       const Interval norm = solver::sqrt(solver::sqr(P(nx)) + solver::sqr(P(ny)));
+      if (!(norm.lo > 0) || !std::isfinite(norm.hi)) return false;
       const double need = (P(r_in) * norm).hi;
       for (const IV& v : local) {
         const double dot = (P(nx) * v[0] + P(ny) * v[1]).lo;

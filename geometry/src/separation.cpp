@@ -19,6 +19,7 @@
 #include <iterator>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -35,6 +36,34 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CPoint = K::Point_3;
 using Traits = CGAL::Polytope_distance_d_traits_3<K, CGAL::Gmpzf, double>;
 using Distance = CGAL::Polytope_distance_d<Traits>;
+// The same with the pricing in exact arithmetic too: Traits prices in doubles, which overflow (or lose
+// everything to underflow) when the coordinates are far from 1 (a radius of 1e150 gave a positive
+// distance between a box and the prism around it). Slower; used only for such coordinates.
+using ExactTraits = CGAL::Polytope_distance_d_traits_3<K, CGAL::Gmpzf, CGAL::Gmpzf>;
+using ExactDistance = CGAL::Polytope_distance_d<ExactTraits>;
+
+// Whether every nonzero coordinate lies within [2^-80, 2^80] in magnitude, where the doubles of the
+// pricing (products of a few coordinates) neither overflow nor underflow.
+bool moderate(const std::vector<Point3>& s) {
+  constexpr double kBig = 0x1p80, kSmall = 0x1p-80;
+  return std::all_of(s.begin(), s.end(), [&](const Point3& p) {
+    return std::all_of(p.begin(), p.end(), [&](double x) {
+      const double m = std::fabs(x);
+      return m == 0 || (m >= kSmall && m <= kBig);
+    });
+  });
+}
+
+// The exact squared distance of hull(a) and hull(b) as numerator / denominator.
+std::pair<CGAL::Gmpzf, CGAL::Gmpzf> exact_squared_distance(const std::vector<Point3>& a, const std::vector<Point3>& b,
+                                                           const std::vector<CPoint>& pa, const std::vector<CPoint>& pb) {
+  if (moderate(a) && moderate(b)) {
+    const Distance d(pa.begin(), pa.end(), pb.begin(), pb.end());
+    return {d.squared_distance_numerator(), d.squared_distance_denominator()};
+  }
+  const ExactDistance d(pa.begin(), pa.end(), pb.begin(), pb.end());
+  return {d.squared_distance_numerator(), d.squared_distance_denominator()};
+}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Error of a rounded 3-term dot product: |fl(d) - d| <= gamma_3 * sum |n_i x_i| (gamma_3 ~ 3.3e-16), plus
@@ -53,6 +82,23 @@ struct Support {
   std::size_t argmax = 0;
 };
 
+// n scaled by a power of two (exact) so that its largest component lies in [0.5, 1): |n|^2 then neither
+// overflows nor underflows, and every product n_i x_i stays finite for finite x. nullopt for a zero or
+// non-finite direction (nothing sound can be said along it).
+std::optional<Point3> normalized(const Point3& n) {
+  const double big = std::max({std::fabs(n[0]), std::fabs(n[1]), std::fabs(n[2])});
+  if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2]) || !(big > 0)) return std::nullopt;
+  int e = 0;
+  std::frexp(big, &e);  // big = f 2^e, f in [0.5, 1)
+  Point3 r;
+  for (std::size_t i = 0; i < 3; ++i) r[i] = std::ldexp(n[i], -e);  // exact unless a component underflows
+  // A component that underflows loses bits: the direction is then another one, which is fine (the
+  // certificates below are computed along r itself), as long as it is not zero.
+  return r;
+}
+
+// The bounds of n . x over the set, with rounding margins. The sum of the three products may overflow
+// for huge coordinates (then the rounded value says nothing): the support is then the whole line.
 Support support(const std::vector<Point3>& s, const Point3& n) {
   Support r;
   double best_min = kInf;
@@ -61,6 +107,11 @@ Support support(const std::vector<Point3>& s, const Point3& n) {
     const Point3& x = s[i];
     const double d = n[0] * x[0] + n[1] * x[1] + n[2] * x[2];
     const double m = std::fabs(n[0] * x[0]) + std::fabs(n[1] * x[1]) + std::fabs(n[2] * x[2]);
+    if (!std::isfinite(d) || !std::isfinite(m)) {
+      r.min_lo = -kInf;
+      r.max_hi = kInf;
+      return r;
+    }
     const double err = m * kRel + kAbs;
     r.min_lo = std::min(r.min_lo, d - err);
     r.max_hi = std::max(r.max_hi, d + err);
@@ -76,7 +127,8 @@ double norm_down(const Point3& n) {
   return std::max(0.0, down(down(std::sqrt(down(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) * (1 - 1e-15)))));
 }
 
-// A certified positive gap along n (either orientation): a lower bound of the distance, else 0.
+// A certified positive gap along n (either orientation): a lower bound of the distance, else 0. n must
+// be normalized() (|n|^2 in [0.25, 3]: no overflow, no underflow in norm_up).
 double certified_gap(const Support& sa, const Support& sb, const Point3& n) {
   double gap = std::max(sb.min_lo - sa.max_hi, sa.min_lo - sb.max_hi);
   if (!(gap > 0)) return 0.0;
@@ -86,13 +138,28 @@ double certified_gap(const Support& sa, const Support& sb, const Point3& n) {
   return std::max(0.0, down(gap / nu));
 }
 
-// Whether the sets overlap by at most `slack` across a plane normal to n (either orientation).
+// Whether the sets overlap by at most `slack` across a plane normal to n (either orientation); n as for
+// certified_gap (a norm that overflowed would allow any overlap).
 bool within_slack(const Support& sa, const Support& sb, const Point3& n, double slack) {
-  const double allowed = down(slack * norm_down(n));
-  if (!(allowed > 0)) return false;
+  const double nd = norm_down(n);
+  if (!std::isfinite(nd)) return false;
+  const double allowed = down(slack * nd);
+  if (!(allowed > 0) || !std::isfinite(allowed)) return false;
   const double over1 = up(sa.max_hi - sb.min_lo);
   const double over2 = up(sb.max_hi - sa.min_lo);
   return over1 <= allowed || over2 <= allowed;
+}
+
+// The two tests along any direction: normalized first, nothing along a zero or non-finite one.
+double gap_along(const std::vector<Point3>& a, const std::vector<Point3>& b, const Point3& dir) {
+  const auto n = normalized(dir);
+  if (!n) return 0.0;
+  return certified_gap(support(a, *n), support(b, *n), *n);
+}
+bool slack_along(const std::vector<Point3>& a, const std::vector<Point3>& b, const Point3& dir, double slack) {
+  const auto n = normalized(dir);
+  if (!n) return false;
+  return within_slack(support(a, *n), support(b, *n), *n, slack);
 }
 
 Point3 centroid(const std::vector<Point3>& s) {
@@ -269,7 +336,7 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
   const Point3 cb = centroid(b);
   std::vector<Point3> directions{{cb[0] - ca[0], cb[1] - ca[1], cb[2] - ca[2]}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (const Point3& n : directions) {
-    const double gap = certified_gap(support(a, n), support(b, n), n);
+    const double gap = gap_along(a, b, n);
     if (gap > 0) return {Separation::Disjoint, gap};
   }
   // Frank-Wolfe on the Minkowski difference a - b: v approaches its point closest to the origin, and
@@ -277,8 +344,9 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
   Point3 v{ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
   std::vector<MinkowskiPoint> visited;  // the Frank-Wolfe vertices
   for (int it = 0; it < 24; ++it) {
-    const Point3 n{-v[0], -v[1], -v[2]};
-    if (n[0] == 0 && n[1] == 0 && n[2] == 0) break;
+    const auto normal = normalized({-v[0], -v[1], -v[2]});
+    if (!normal) break;  // zero, or overflowed: no better direction from here
+    const Point3& n = *normal;
     const Support sa = support(a, n);
     const Support sb = support(b, n);
     const double gap = certified_gap(sa, sb, n);
@@ -291,7 +359,7 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
     const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     const double vd = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
     const double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    if (!(dd > 0) || vd <= 1e-12 * vv) break;  // converged: the floating-point gap is no better
+    if (!(dd > 0) || !std::isfinite(dd) || vd <= 1e-12 * vv) break;  // converged: the floating-point gap is no better
     const double lambda = std::min(1.0, vd / dd);
     for (int i = 0; i < 3; ++i) v[i] -= lambda * d[i];
   }
@@ -299,7 +367,7 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
   if (any_plane && slack > 0) {
     directions.push_back({-v[0], -v[1], -v[2]});
     for (const Point3& n : directions) {
-      if (within_slack(support(a, n), support(b, n), n, slack)) {
+      if (slack_along(a, b, n, slack)) {
         result.verdict = Separation::Touching;
         return result;
       }
@@ -312,11 +380,11 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
   const std::vector<CPoint> pa = to_cgal(a);
   const std::vector<CPoint> pb = to_cgal(b);
   const bool meet = any_plane && certainly_intersect(a, b, visited);
-  std::optional<Distance> distance;
-  if (!meet) distance.emplace(pa.begin(), pa.end(), pb.begin(), pb.end());
-  const CGAL::Gmpzf num = meet ? CGAL::Gmpzf(0) : distance->squared_distance_numerator();
+  std::pair<CGAL::Gmpzf, CGAL::Gmpzf> exact{CGAL::Gmpzf(0), CGAL::Gmpzf(1)};
+  if (!meet) exact = exact_squared_distance(a, b, pa, pb);
+  const CGAL::Gmpzf& num = exact.first;
   if (!CGAL::is_zero(num)) {
-    const CGAL::Gmpzf den = distance->squared_distance_denominator();
+    const CGAL::Gmpzf& den = exact.second;
     const std::pair<double, double> n = CGAL::to_interval(num);
     const std::pair<double, double> m = CGAL::to_interval(den);
     double sq = m.second > 0 ? down(n.first / m.second) : 0.0;
@@ -330,7 +398,7 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
     facet_normals(pa, directions);
     facet_normals(pb, directions);
     for (const Point3& n : directions) {
-      if (within_slack(support(a, n), support(b, n), n, slack)) {
+      if (slack_along(a, b, n, slack)) {
         result.verdict = Separation::Touching;
         return result;
       }

@@ -31,7 +31,8 @@ using solver::TermId;
 namespace {
 
 constexpr int kMaxDepth = 400;
-constexpr double kUnbounded = 1e6;  // the domain of inputs and of states without a range
+// The domain of inputs and of states without a range: unbounded (SEMANTICS §5, "No invented bounds").
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 // Thrown inside the symbolic evaluator only; the public functions catch it.
 struct SymbolicError {

@@ -442,11 +442,15 @@ class Decider {
     return best ? best : widest(box, candidates);
   }
 
-  // The point's domain: where both footprints (Disjoint) or the first (Contained) can be over `box`.
-  void restrict_point(const Vc& vc, const Query& q, const Box& box, Box& domain) const {
+  // The point's domain: where both footprints (Disjoint) or the first (Contained) can be over `box`,
+  // from their enclosures (SEMANTICS §5: the point has no invented bounds). False when that set is
+  // empty: no point of the formula lies over `box` (decided). An enclosure that fails (a term undefined
+  // or unbounded on the box) leaves the domain as it is.
+  bool restrict_point(const Vc& vc, const Query& q, const Box& box, Box& domain) const {
     std::string ignored;
+    if (q.point_vars.size() != 3) return true;
     const auto a = outer_enclosure(ctx_, *vc.a, box, options_.enclosure, &ignored);
-    if (!a || q.point_vars.size() != 3) return;
+    if (!a) return true;
     Bounds bb = bounds_of(*a);
     if (vc_shape(vc.kind) == VcShape::Disjoint) {
       if (const auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, &ignored)) {
@@ -457,12 +461,16 @@ class Decider {
         }
       }
     }
-    const double margin = 2 * options_.eps + 1e-12;
+    // The membership formulas read points up to 2 eps (touching: the cube's corners) beyond the point,
+    // and round differently from the enclosures: a margin for both.
     for (std::size_t i = 0; i < 3; ++i) {
+      if (!(bb.lo[i] <= bb.hi[i])) return false;  // the enclosures share no point: nothing to find
+      const double margin = 2 * options_.eps + 1e-12 + 1e-12 * std::max(std::fabs(bb.lo[i]), std::fabs(bb.hi[i]));
       Interval& x = domain[static_cast<std::size_t>(q.point_vars[i])];
-      x = solver::intersect(x, Interval(bb.lo[i] - margin, bb.hi[i] + margin));
-      if (x.is_empty()) x = Interval::point(bb.lo[i]);  // nothing to find there
+      x = solver::intersect(x, Interval(solver::add_down(bb.lo[i], -margin), solver::add_up(bb.hi[i], margin)));
+      if (x.is_empty()) return false;
     }
+    return true;
   }
 
   std::string witness_how(const Vc& vc) const {
@@ -483,8 +491,8 @@ class Decider {
     if (state.verdict != solver::Verdict::Sat) return std::nullopt;
     Box fixed = box;
     for (std::size_t i = 0; i < fixed.size(); ++i) fixed[i] = Interval::point(state.witness.point[i]);
-    for (const int v : q.point_vars) fixed[static_cast<std::size_t>(v)] = restricted_domain(ctx_, q.variables)[static_cast<std::size_t>(v)];
-    restrict_point(vc, q, fixed, fixed);
+    for (const int v : q.point_vars) fixed[static_cast<std::size_t>(v)] = ctx_.domain()[static_cast<std::size_t>(v)];
+    if (!restrict_point(vc, q, fixed, fixed)) return std::nullopt;
     so.max_boxes = 20000;
     const solver::Result point = solver::solve(ctx_, q.formula, fixed, so);
     boxes += point.stats.boxes;
@@ -637,7 +645,11 @@ class Decider {
     // Last resort: the whole question to the solver (a proof or a witness anywhere), on a small budget:
     // where the enclosures failed, branch and prune over state and point rarely succeeds.
     Box domain = restricted_domain(ctx_, q.variables);
-    restrict_point(vc, q, root, domain);
+    if (!restrict_point(vc, q, root, domain)) {
+      r.verdict = VcVerdict::Proved;
+      r.how = "the footprints' enclosures over the states share no point";
+      return r;
+    }
     solver::Options last = so;
     last.max_boxes = std::min<std::size_t>(so.max_boxes, 10000);
     const solver::Result s = solver::solve(ctx_, q.formula, domain, last);

@@ -101,7 +101,8 @@ class Generator {
     out_.model = std::make_unique<SymbolicModel>(info, *out_.ctx);
     ctx_ = out_.ctx.get();
     model_ = out_.model.get();
-    const solver::Interval space(-1e3, 1e3);
+    // Unbounded: the discharge derives the point's domain from the footprints' enclosures.
+    const solver::Interval space = solver::Interval::entire();
     point_.c = {model_->free_variable("p.x", space), model_->free_variable("p.y", space),
                 model_->free_variable("p.z", space)};
   }
@@ -232,7 +233,7 @@ class Generator {
   // moved since it was received): an unconstrained variable, recorded so that a witness which picks its
   // value is not reported as a refutation (VcSet::unknown_values).
   TermId unknown_value(const std::string& name) {
-    const TermId t = model_->free_variable(name, solver::Interval(-1e6, 1e6));
+    const TermId t = model_->free_variable(name, solver::Interval::entire());
     out_.unknown_values.push_back(var_index(t));
     return t;
   }

@@ -575,7 +575,8 @@ TEST(Symbolic, CartBedIsConstantInZAndRotatesWithTheta) {
   EXPECT_NE(start, theta);
   EXPECT_EQ(ctx.variables().at(static_cast<std::size_t>(ctx.term(start).n)).name, "Cart.theta@start");
   const solver::TermId dummy = sym.variable("Arm", "dummy");
-  EXPECT_EQ(ctx.variables().at(static_cast<std::size_t>(ctx.term(dummy).n)).domain, Interval(-1e6, 1e6));
+  // A state without a range is unbounded (SEMANTICS §5: no invented bounds).
+  EXPECT_EQ(ctx.variables().at(static_cast<std::size_t>(ctx.term(dummy).n)).domain, Interval::entire());
 }
 
 TEST(Symbolic, InvariantIsTheStateRanges) {
