@@ -69,12 +69,15 @@ class Gen {
     for (int i = 0; i < n; ++i) {
       Proc& p = ps[i];
       p.name = names[i];
-      p.annot_style = chance(0.6) ? "exact" : chance(0.6) ? "interval" : "none";
-      if (i > 0 && chance(0.5)) {
-        // An arm on a mover that comes before it.
-        std::vector<int> movers;
-        for (int j = 0; j < i; ++j)
-          if (!ps[j].arm) movers.push_back(j);
+      p.annot_style = chance(0.65) ? "exact" : chance(0.75) ? "interval" : "none";
+      std::vector<int> movers;  // movers before this process that carry no arm yet
+      for (int j = 0; j < i; ++j) {
+        bool carries = false;
+        for (int k = 0; k < i; ++k) carries = carries || (ps[k].arm && ps[k].parent == j);
+        if (!ps[j].arm && !carries) movers.push_back(j);
+      }
+      if (i > 0 && !movers.empty() && chance(0.5)) {
+        // An arm on a mover that comes before it (one per mover: two bases on one mount overlap).
         p.arm = true;
         p.parent = movers[pick(static_cast<int>(movers.size()))];
         p.L = r3(uni(0.3, 0.9));
@@ -84,8 +87,8 @@ class Gen {
       }
       p.lane = lanes++;
       p.on_mount = chance(0.4);
-      p.has_theta = chance(0.35);
-      p.has_input = chance(0.25);
+      p.has_theta = chance(0.2);
+      p.has_input = chance(0.15);
       p.ranged = chance(0.9);
       p.h = r3(uni(0.15, 0.5));
       p.mount_h = p.h;
@@ -161,7 +164,9 @@ class Gen {
     auto annotate = [&](int i, const std::string& l) {
       Proc& p = ps[i];
       if (p.annot_style == "none") return;
-      const bool wrong = chance(0.04);
+      // At most one wrong annotation per model (one in ten models), so that most models can be proved.
+      const bool wrong = !wrong_done_ && chance(0.03);
+      wrong_done_ = wrong_done_ || wrong;
       auto atom = [&](const std::string& var, double v) {
         if (wrong) v += 0.5;
         const std::string lhs = p.start_annot ? "start(" + var + ")" : var;
@@ -435,7 +440,7 @@ class Gen {
     o << "  mount top = root * translate(x, y, " << num(p.mount_h) << ")" << rot << ";\n";
     o << "  footprint own = " << own_shape(p, p.has_input) << ";\n";
     if (chance(0.3)) {
-      const double R = chance(0.9) ? 0.9 + (p.has_input ? 0.2 : 0.0) : 0.12;
+      const double R = chance(0.9) ? 0.6 + (p.has_input ? 0.2 : 0.0) : 0.12;
       o << "  footprint abstract = cylinder(pose * translate(0, 0, -0.01), " << num(R) << ", " << num(p.h + 0.02) << ");\n";
     }
     o << "  motion Stay() {\n    modifies;\n";
@@ -444,7 +449,7 @@ class Gen {
     auto go = [&](const std::string& name, const std::string& tx, const std::string& ty) {
       o << "  motion " << name << " {\n    modifies x, y;\n";
       std::string pre;
-      if (chance(0.3)) pre = "abs(y - " + ty + ") <= 0.001";
+      if (chance(0.3)) pre = "abs(y - " + ty + ") <= 0.2";
       if (chance(0.2)) pre += (pre.empty() ? "" : " && ") + std::string("-3.5 <= ") + tx + " && " + tx + " <= 3.5";
       if (!pre.empty()) o << "    pre " << pre << ";\n";
       if (chance(0.85))
@@ -493,6 +498,7 @@ class Gen {
   }
 
   std::mt19937_64 rng_;
+  bool wrong_done_ = false;
 };
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include "oracle.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -706,11 +708,14 @@ struct Oracle::Impl {
     Eigen::VectorXd r = eval_at(x);
     double cost = r.squaredNorm();
     double lambda = 1e-3;
-    for (int it = 0; it < 60 && cost > 0; ++it) {
+    for (int it = 0; it < 100 && cost > 0; ++it) {
       Eigen::MatrixXd J(r.size(), n);
       for (int i = 0; i < n; ++i) {
         Eigen::VectorXd xh = x;
-        const double h = 1e-7 * std::max(1.0, std::fabs(x[i]));
+        // A step well below the distance to the solution: residuals like dist(p, q) are cones, whose
+        // finite differences across the apex point the wrong way.
+        const double scale = 1.0 + std::fabs(x[i]);
+        const double h = std::clamp(1e-3 * std::sqrt(cost), 1e-13 * scale, 1e-7 * scale);
         xh[i] += h;
         J.col(i) = (eval_at(xh) - r) / h;
       }
@@ -819,16 +824,33 @@ struct Oracle::Impl {
       s = levenberg_marquardt(goals, s, free, start, m);
       if (goals_hold(goals, s, start, kAccept)) return snap(goals, s, base, free, start);
       // Dust below the search's resolution: the rounded values may hold where the raw ones do not.
-      StateValues rounded = s;
-      for (const std::string& f : free) {
-        const double v = rounded.at(f);
-        if (v != 0 && std::isfinite(v)) {
-          const double scale = std::pow(10.0, 11 - std::floor(std::log10(std::fabs(v))));
-          rounded[f] = std::fabs(v) < 1e-12 ? 0.0 : std::round(v * scale) / scale;
+      // Posts such as dist(pos, dst) <= 0 hold only exactly: try the state rounded to 12, 10 and 8
+      // significant digits (absolute 1e-9 for values near 0), which hits targets written with few digits.
+      for (int digits : {12, 10, 8}) {
+        StateValues rounded = s;
+        for (const std::string& f : free) {
+          const double v = rounded.at(f);
+          if (!std::isfinite(v)) continue;
+          if (std::fabs(v) < 1e-9) {
+            rounded[f] = 0.0;
+            continue;
+          }
+          const double scale = std::pow(10.0, digits - 1 - std::floor(std::log10(std::fabs(v))));
+          rounded[f] = std::round(v * scale) / scale;
         }
+        apply_connections(rounded);
+        if (goals_hold(goals, rounded, start, kAccept)) return rounded;
       }
-      apply_connections(rounded);
-      if (goals_hold(goals, rounded, start, kAccept)) return rounded;
+      if (std::getenv("PGCD_ORACLE_DEBUG")) {
+        std::string failed;
+        goals_hold(goals, s, start, kAccept, &failed);
+        RMode dm;
+        const auto r = goal_residuals(goals, s, start, dm);
+        double worst = 0;
+        for (double x : r) worst = std::max(worst, std::fabs(x));
+        std::fprintf(stderr, "search restart %d: fails %s, worst residual %g at %s\n", k, failed.c_str(), worst,
+                     format_state(s).c_str());
+      }
     }
     return std::nullopt;
   }
@@ -1141,11 +1163,18 @@ struct Oracle::Impl {
     return std::nullopt;
   }
 
-  // Records a violation; returns true when it ends the execution (a robust one).
+  // Records a violation; returns true when it ends the execution: a robust one, except a containment
+  // (a contract between a process's own and motion footprints, reported once per kind of failure and
+  // not ending the run, so that an execution of a model whose abstract footprint is too small still
+  // goes on to its collisions).
   bool report(Violation v) {
-    const bool robust = v.robust;
+    const bool ends = v.robust && v.kind != "containment";
+    if (v.kind == "containment") {
+      for (const Violation& old : result->violations)
+        if (old.kind == v.kind && old.what == v.what && old.robust == v.robust) return false;
+    }
     result->violations.push_back(std::move(v));
-    return robust;
+    return ends;
   }
 
   struct Moving {

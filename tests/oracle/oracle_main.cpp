@@ -231,8 +231,10 @@ int main(int argc, char** argv) {
         case ExecutionResult::End::Unsupported: counts.add("unsupported"); break;
         default: break;
       }
-      if (verbose && e == 0)
+      if (verbose && e == 0) {
         for (const auto& t : r.trace) std::cout << "    " << t << "\n";
+        std::cout << "    end: " << to_string(r.end) << " " << r.end_reason << "\n";
+      }
       if (verbose && (r.end == ExecutionResult::End::Stuck || r.end == ExecutionResult::End::Unsupported))
         std::cout << "  " << path << ": " << to_string(r.end) << ": " << r.end_reason << "\n";
       for (const auto& v : r.violations) {
