@@ -28,7 +28,7 @@ status=0
 for p in "${pids[@]}"; do wait "$p" || status=1; done
 grep -h "^DISAGREEMENT" -A3 "$out"/worker*.log || true
 # Add up the SUMMARY lines of the workers.
-grep -h "^SUMMARY" "$out"/worker*.log | awk '
+{ grep -h "^SUMMARY" "$out"/worker*.log || true; } | awk '
   { for (i = 2; i <= NF; ++i) { split($i, kv, "="); sum[kv[1]] += kv[2]; if (!(kv[1] in seen)) { seen[kv[1]] = 1; order[++k] = kv[1] } } }
   END { line = "TOTAL"; for (i = 1; i <= k; ++i) line = line " " order[i] "=" sum[order[i]]; print line }'
 exit $status

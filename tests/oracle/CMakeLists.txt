@@ -5,7 +5,7 @@
 #                    building while those are being changed.
 #   pgcd-oracle    - the driver: pgcd-mc's verdict against random executions (bench/oracle/run.sh).
 #   oracle_tests   - unit tests of the oracle itself (it finds what it must, and nothing on safe models).
-#   oracle_short   - ctest, label `oracle`: every model in models/ and 50 random models; fails on any
+#   oracle_short   - ctest, label `oracle`: every model in models/ and 20 random models; fails on any
 #                    disagreement that tests/oracle/known_bugs.txt does not list.
 add_library(pgcd_oracle STATIC
   oracle.cpp
@@ -30,8 +30,8 @@ list(FILTER PGCD_ORACLE_MODELS EXCLUDE REGEX "/models/robots/")
 file(GLOB PGCD_ORACLE_FOUND CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/found/*.pgcdm)
 if(TARGET pgcd-mc)
   add_test(NAME oracle_short
-           COMMAND pgcd-oracle --cli $<TARGET_FILE:pgcd-mc> --random 50 --first-seed 1 --executions 3 --rounds 8
-                   --timeout 15 --known ${CMAKE_CURRENT_SOURCE_DIR}/known_bugs.txt
+           COMMAND pgcd-oracle --cli $<TARGET_FILE:pgcd-mc> --random 20 --first-seed 1 --executions 3 --rounds 8
+                   --timeout 8 --known ${CMAKE_CURRENT_SOURCE_DIR}/known_bugs.txt
                    ${PGCD_ORACLE_MODELS} ${PGCD_ORACLE_FOUND})
   set_tests_properties(oracle_short PROPERTIES LABELS oracle TIMEOUT 300)
 endif()

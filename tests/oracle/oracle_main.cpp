@@ -275,6 +275,8 @@ int main(int argc, char** argv) {
       std::cout << "MODEL " << path << ": pgcd-mc " << verdict_name << ", oracle " << (model_violates ? "violation" : "no violation")
                 << "\n";
     if (generated && !keep && !model_disagrees) fs::remove(path);
+    // Long runs: the counts so far, so that an interrupted run still says what it did.
+    if ((m + 1) % 50 == 0) std::cout << "PROGRESS " << counts.line().substr(8) << std::endl;
   }
   fs::remove_all(tmp);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
