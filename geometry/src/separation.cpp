@@ -418,6 +418,10 @@ bool separated(const std::vector<Point3>& a, const std::vector<Point3>& b, doubl
   return separate_impl(a, b, slack, true).verdict != Separation::Overlapping;
 }
 
+Separation classify(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack) {
+  return separate_impl(a, b, slack, true).verdict;
+}
+
 std::vector<Point3> extreme_points(const std::vector<Point3>& points) {
   if (points.size() <= 4 || !finite(points)) return points;
   const std::vector<CPoint> in = to_cgal(points);

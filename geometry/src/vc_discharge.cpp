@@ -33,6 +33,7 @@ namespace {
 // What each VC asks the solver, built before the parallel part (building formulas grows the context).
 struct Query {
   FormulaId formula = -1;          // Implication: hyp ∧ ¬goal; Satisfiable: hyp; footprints: a witness
+  FormulaId proof = -1;            // footprints: unsat proves the VC (touching: weaker than `formula`)
   std::vector<int> variables;      // the variables the query or the shapes read
   std::vector<int> shape_vars;     // footprint VCs: the state variables the two shapes read
   std::vector<int> point_vars;     // footprint VCs: p.x, p.y, p.z
@@ -48,6 +49,49 @@ void merge(std::vector<int>& into, const std::vector<int>& more) {
   into.insert(into.end(), more.begin(), more.end());
   std::sort(into.begin(), into.end());
   into.erase(std::unique(into.begin(), into.end()), into.end());
+}
+
+void flatten_union(const SymShape& s, std::vector<const SymShape*>& out) {
+  if (s.kind == frontend::ShapeKind::Union) {
+    for (const SymShape& part : s.parts) flatten_union(part, out);
+  } else {
+    out.push_back(&s);
+  }
+}
+
+// "The closed cube of half-side s > eps around p lies inside one convex piece of `shape`" (so p lies
+// deeper than eps in it): the eight corners inside one piece of the union, which holds their hull where
+// the piece is convex. A ring is convex but for its hole: the cube (circumradius s sqrt 3 < 1.75 s) also
+// keeps p at 1.75 s beyond the inner radius. Sectors and hulls give no formula. nullopt: no piece can.
+std::optional<FormulaId> deep_inside(VcSet& set, const SymPoint& p, const SymShape& shape, double eps) {
+  solver::Context& ctx = *set.ctx;
+  const double s = eps + std::max(eps * 0x1p-20, 1e-300);  // > eps as doubles
+  std::vector<const SymShape*> pieces;
+  flatten_union(shape, pieces);
+  std::vector<FormulaId> any;
+  for (const SymShape* piece : pieces) {
+    if (piece->kind == frontend::ShapeKind::Sector || piece->kind == frontend::ShapeKind::Hull) continue;
+    std::vector<FormulaId> all;
+    bool ok = true;
+    for (int m = 0; m < 8 && ok; ++m) {
+      SymPoint c = p;
+      for (int axis = 0; axis < 3; ++axis) c = shifted(ctx, c, axis, (m >> axis) & 1 ? s : -s);
+      const auto in = set.model->inside(c, *piece);
+      if (!in) ok = false;
+      else all.push_back(*in);
+    }
+    if (ok && piece->kind == frontend::ShapeKind::Ring) {
+      if (piece->scalars.empty()) continue;
+      SymShape away = *piece;
+      away.scalars[0] = ctx.add(piece->scalars[0], ctx.constant(1.75 * s));
+      const auto in = set.model->inside(p, away);
+      if (!in) ok = false;
+      else all.push_back(*in);
+    }
+    if (ok) any.push_back(ctx.conj(all));
+  }
+  if (any.empty()) return std::nullopt;
+  return ctx.disj(any);
 }
 
 Query prepare(VcSet& set, const Vc& vc, double eps) {
@@ -67,9 +111,12 @@ Query prepare(VcSet& set, const Vc& vc, double eps) {
       } else if (!vc.touching) {
         q.formula = ctx.conj({vc.hypothesis, vc.in_a, vc.in_b});
       } else {
-        // Touching footprints collide only where they overlap by more than eps: the witness point must
-        // lie in both with its six neighbours at distance eps along the axes (an octahedron of radius eps
-        // is then in the intersection, which a slab of width eps cannot hold).
+        // Touching footprints collide only where a point lies deeper than eps inside both (SEMANTICS
+        // §5). Proof side: no point whose six neighbours at distance eps along the axes lie in both
+        // (each in some piece); a point deeper than eps has its whole ball of radius eps, octahedron
+        // included, in both, so this is weaker and its unsat proves the VC. Witness side: a cube of
+        // half-side s > eps around the point inside one convex piece of each footprint (the cube holds
+        // the ball of radius s), which is stronger.
         std::vector<FormulaId> fs{vc.hypothesis, vc.in_a, vc.in_b};
         for (int axis = 0; axis < 3; ++axis) {
           for (const double d : {-eps, eps}) {
@@ -82,12 +129,21 @@ Query prepare(VcSet& set, const Vc& vc, double eps) {
             }
           }
         }
-        q.formula = ctx.conj(fs);
+        q.proof = ctx.conj(fs);
+        const auto deep_a = deep_inside(set, vc.point, *vc.a, eps);
+        const auto deep_b = deep_inside(set, vc.point, *vc.b, eps);
+        if (deep_a && deep_b) q.formula = ctx.conj({vc.hypothesis, vc.in_a, vc.in_b, *deep_a, *deep_b});
       }
+      if (q.proof < 0) q.proof = q.formula;
       break;
     }
   }
   if (q.formula >= 0) formula_variables(ctx, q.formula, q.variables);
+  if (q.proof >= 0 && q.proof != q.formula) {
+    std::vector<int> more;
+    formula_variables(ctx, q.proof, more);
+    merge(q.variables, more);
+  }
   std::vector<int> hyp;
   formula_variables(ctx, vc.hypothesis, hyp);
   merge(q.variables, hyp);
@@ -226,17 +282,48 @@ class Decider {
     if (!a) return std::nullopt;
     auto b = outer_enclosure(ctx_, *vc.b, box, options_.enclosure, error);
     if (!b) return std::nullopt;
-    const double slack = vc.touching ? options_.eps : 0.0;
-    for (const ConvexPiece& pa : *a) {
-      for (const ConvexPiece& pb : *b) {
-        if (!separated(pa.points, pb.points, slack)) {
-          if (keep != nullptr) {
-            keep->a = std::move(a);
-            keep->b = std::move(b);
-          }
-          return false;
+    auto undecided = [&] {
+      if (keep != nullptr) {
+        keep->a = std::move(a);
+        keep->b = std::move(b);
+      }
+      return false;
+    };
+    if (!vc.touching) {
+      for (const ConvexPiece& pa : *a) {
+        for (const ConvexPiece& pb : *b) {
+          if (!separated(pa.points, pb.points, 0.0)) return undecided();
         }
       }
+      return true;
+    }
+    // Touching (SEMANTICS §5): no point may lie deeper than eps inside both footprints, i.e. no ball of
+    // radius > eps fits in their intersection. Every pair of pieces that is not disjoint must lie on the
+    // two sides of a plane up to an overlap w_ij; the intersection is then covered by slabs of widths
+    // w_ij, and a ball covered by slabs has a diameter of at most their total width (Bang's plank
+    // theorem). So the overlaps may add up to 2 eps over all pairs, never eps per pair: a union's pieces
+    // are not eroded one by one. One touching pair may overlap by 2 eps; k pairs by 2 eps / k each.
+    const double budget = 2 * options_.eps;
+    std::vector<std::pair<const ConvexPiece*, const ConvexPiece*>> touching;
+    for (const ConvexPiece& pa : *a) {
+      for (const ConvexPiece& pb : *b) {
+        switch (classify(pa.points, pb.points, budget)) {
+          case Separation::Disjoint: break;
+          case Separation::Touching: touching.emplace_back(&pa, &pb); break;
+          case Separation::Overlapping: return undecided();
+        }
+      }
+    }
+    if (touching.size() <= 1) return true;
+    // Several: those at a positive exact distance need no share of the budget.
+    std::vector<std::pair<const ConvexPiece*, const ConvexPiece*>> close;
+    for (const auto& [pa, pb] : touching) {
+      if (separate(pa->points, pb->points, 0.0).verdict != Separation::Disjoint) close.emplace_back(pa, pb);
+    }
+    if (close.size() <= 1) return true;
+    const double share = budget / static_cast<double>(close.size()) * (1 - 1e-12);
+    for (const auto& [pa, pb] : close) {
+      if (!separated(pa->points, pb->points, share)) return undecided();
     }
     return true;
   }
@@ -477,7 +564,8 @@ class Decider {
     if (vc_shape(vc.kind) == VcShape::Contained) {
       return "a point of the first footprint outside the second, re-checked with interval arithmetic";
     }
-    return vc.touching ? "a point deeper than eps in both footprints, re-checked with interval arithmetic"
+    return vc.touching ? "a point deeper than eps in both footprints (a cube of half-side > eps around it inside a "
+                         "convex piece of each), re-checked with interval arithmetic"
                        : "a point in both footprints, re-checked with interval arithmetic";
   }
 
@@ -621,7 +709,7 @@ class Decider {
                   : "polytope enclosures separated exactly on " + std::to_string(enclosure_boxes) + " state boxes";
       return r;
     }
-    if (q.formula < 0) {
+    if (q.formula < 0 && q.proof < 0) {
       r.how = "undecided by the enclosures after " + std::to_string(enclosure_boxes) + " boxes; a hull has no membership formula";
       return r;
     }
@@ -634,7 +722,7 @@ class Decider {
       order.emplace_back(-undecidedness(vc, stuck[k], vc_shape(vc.kind) == VcShape::Disjoint ? up : std::nullopt), k);
     }
     std::sort(order.begin(), order.end());
-    for (std::size_t k = 0; k < order.size() && k < 12; ++k) {
+    for (std::size_t k = 0; k < order.size() && k < 12 && q.formula >= 0; ++k) {
       if (auto w = witness_in(vc, q, stuck[order[k].second], r.boxes)) {
         r.verdict = VcVerdict::Refuted;
         r.how = witness_how(vc);
@@ -652,14 +740,32 @@ class Decider {
     }
     solver::Options last = so;
     last.max_boxes = std::min<std::size_t>(so.max_boxes, 10000);
-    const solver::Result s = solver::solve(ctx_, q.formula, domain, last);
+    const solver::Result s = solver::solve(ctx_, q.proof, domain, last);
     r.boxes += s.stats.boxes;
     switch (s.verdict) {
-      case solver::Verdict::Sat:
+      case solver::Verdict::Sat: {
+        // A point of the proof formula; for touching footprints only the witness formula refutes.
+        std::vector<double> point = s.witness.point;
+        bool found = q.formula == q.proof;
+        if (!found && q.formula >= 0) {
+          found = solver::check_witness(ctx_, q.formula, point, options_.eps);
+          if (!found) {
+            const solver::Result w = solver::solve(ctx_, q.formula, domain, last);
+            r.boxes += w.stats.boxes;
+            found = w.verdict == solver::Verdict::Sat;
+            if (found) point = w.witness.point;
+          }
+        }
+        if (!found) {
+          r.how = "undecided: " + std::to_string(stuck.size()) + " state boxes left by the enclosures; points lie "
+                  "within eps of both footprints' boundaries, none found deeper than eps in both";
+          break;
+        }
         r.verdict = VcVerdict::Refuted;
         r.how = witness_how(vc);
-        r.witness = witness_of(ctx_, q, s.witness.point);
+        r.witness = witness_of(ctx_, q, point);
         break;
+      }
       case solver::Verdict::Unsat:
         r.verdict = VcVerdict::Proved;
         r.how = "enclosures undecided on some boxes; the solver proved the footprint formula unsatisfiable";

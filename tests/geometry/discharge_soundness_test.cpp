@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include "collisions_support.h"
+#include "pgcd/checker/check.h"
+#include "pgcd/checker/system.h"
 #include "pgcd/geometry/enclosure.h"
 #include "pgcd/geometry/separation.h"
 
@@ -235,6 +237,113 @@ annotate P { P0: x == 0 && y == 0; }
   const CollisionReport& r = *run->report;
   EXPECT_EQ(verdicts(r, "c1/post-collision/P/wall"), std::vector<VcVerdict>{VcVerdict::Refuted}) << listing(r);
   EXPECT_EQ(verdicts(r, "c1/pre-collision/P/wall"), std::vector<VcVerdict>{VcVerdict::Proved}) << listing(r);
+}
+
+// ---------------------------------------------------------------- touching (item 9)
+
+// As testing::run_collisions, with eps = 0.01.
+std::shared_ptr<testing::CollisionRun> run_model_eps(const std::string& name, const std::string& text, double eps) {
+  const auto dir = write_model(name, text);
+  auto run = std::make_shared<testing::CollisionRun>();
+  run->checked = frontend::testing::load_and_check((dir / "model.pgcdm").string());
+  std::filesystem::remove_all(dir);
+  if (!run->checked->info) {
+    ADD_FAILURE() << frontend::testing::all_diagnostics(run->checked->diags);
+    return run;
+  }
+  const checker::SystemSpec system = checker::system_of_model(*run->checked->model, *run->checked->info);
+  frontend::Diagnostics diags;
+  run->communication = checker::check_communication(system, checker::CheckOptions{}, diags);
+  EXPECT_EQ(run->communication.verdict, checker::Verdict::Ok);
+  if (run->communication.verdict != checker::Verdict::Ok) return run;
+  DischargeOptions options;
+  options.eps = eps;
+  run->report = check_collisions(*run->checked->info, run->communication, options);
+  return run;
+}
+
+// Two fixed bodies B and Q that may touch, with the footprints given.
+std::string touching_model(const std::string& block, const std::string& plate) {
+  return R"(
+type Block {
+  state s between 0 and 1;
+  footprint own = )" + block + R"(;
+  motion Stay() { modifies; }
+}
+type Plate {
+  state s between 0 and 1;
+  footprint own = )" + plate + R"(;
+  motion Stay() { modifies; }
+}
+process B : Block on world program { B0: m_Stay; }
+process Q : Plate on world program { Q0: m_Stay; }
+touching B, Q;
+initial B { s = 0; }
+initial Q { s = 0; }
+)";
+}
+
+// Three slices of width 0.009 (< eps = 0.01) on each side, aligned: every pair of pieces overlaps by at
+// most 0.009 across a plane, yet the two footprints share a slab 0.027 thick, whose middle lies 0.0135
+// (> eps) deep in both. Per-piece slack called that touching (proved); it is not.
+TEST(TouchingFootprints, SlicedFootprintsSharingAThickSlabAreNotProved) {
+  const std::string slices_a =
+      "union(box_corners(root, point(0.4865, 0, 0), point(0.4955, 1, 1)), box_corners(root, point(0.4955, 0, 0), "
+      "point(0.5045, 1, 1)), box_corners(root, point(0.5045, 0, 0), point(0.5135, 1, 1)))";
+  const std::string slices_b =
+      "union(box_corners(root, point(0.4865, 0.2, 0.2), point(0.4955, 0.8, 0.8)), box_corners(root, point(0.4955, 0.2, "
+      "0.2), point(0.5045, 0.8, 0.8)), box_corners(root, point(0.5045, 0.2, 0.2), point(0.5135, 0.8, 0.8)))";
+  const auto run = run_model_eps("sliced", touching_model(slices_a, slices_b), 0.01);
+  ASSERT_TRUE(run->report);
+  const auto v = verdicts(*run->report, "inv-collision/B/Q");
+  ASSERT_EQ(v.size(), 1u) << listing(*run->report);
+  EXPECT_NE(v[0], VcVerdict::Proved) << listing(*run->report);
+}
+
+// A block written as two halves or as one box: a plate 0.03 thick inside it collides (its middle lies
+// 0.015 > eps deep in both): refuted for the single box; for the halves, where the plate's middle is on
+// the halves' common face, no cube around a point lies in one piece of each, so it is at least not
+// proved. A plate standing on it, or sunk into it by less than 2 eps, touches: proved for both.
+TEST(TouchingFootprints, AUnionOfHalvesAgreesWithTheSingleBox) {
+  const std::string halves =
+      "union(box_corners(root, point(0, 0, 0), point(1, 1, 0.5)), box_corners(root, point(0, 0, 0.5), point(1, 1, 1)))";
+  const std::string single = "box_corners(root, point(0, 0, 0), point(1, 1, 1))";
+  const std::string inside = "box_corners(root, point(0.2, 0.2, 0.485), point(0.8, 0.8, 0.515))";
+  const std::string on_top = "box_corners(root, point(0.2, 0.2, 1), point(0.8, 0.8, 1.2))";
+  // Sunk into the top by 0.015 (< 2 eps): the overlap is a slab 0.015 thick, no point deeper than 0.0075.
+  const std::string sunk = "box_corners(root, point(0.2, 0.2, 0.985), point(0.8, 0.8, 1.2))";
+  for (const std::string* b : {&halves, &single}) {
+    const std::string& block = *b;
+    const auto in = run_model_eps("inside", touching_model(block, inside), 0.01);
+    ASSERT_TRUE(in->report);
+    const auto v = verdicts(*in->report, "inv-collision/B/Q");
+    ASSERT_EQ(v.size(), 1u);
+    if (b == &single) {
+      EXPECT_EQ(v[0], VcVerdict::Refuted) << listing(*in->report);
+    } else {
+      EXPECT_NE(v[0], VcVerdict::Proved) << listing(*in->report);
+    }
+    const auto top = run_model_eps("on-top", touching_model(block, on_top), 0.01);
+    ASSERT_TRUE(top->report);
+    EXPECT_EQ(verdicts(*top->report, "inv-collision/B/Q"), std::vector<VcVerdict>{VcVerdict::Proved}) << listing(*top->report);
+    const auto s = run_model_eps("sunk", touching_model(block, sunk), 0.01);
+    ASSERT_TRUE(s->report);
+    EXPECT_EQ(verdicts(*s->report, "inv-collision/B/Q"), std::vector<VcVerdict>{VcVerdict::Proved}) << listing(*s->report);
+  }
+}
+
+// The witness of a touching pair is a point deeper than eps in both: a plate exactly 2 eps thick (its
+// middle exactly eps deep) is not refuted, although the six axis neighbours at eps of its middle lie in
+// both footprints.
+TEST(TouchingFootprints, APlateExactlyTwoEpsThickIsNotRefuted) {
+  const double eps = 0x1p-7;  // 0.0078125, exact
+  const std::string block = "box_corners(root, point(0, 0, 0), point(1, 1, 1))";
+  const std::string plate = "box_corners(root, point(0.25, 0.25, 0.4921875), point(0.75, 0.75, 0.5078125))";
+  const auto run = run_model_eps("exact-plate", touching_model(block, plate), eps);
+  ASSERT_TRUE(run->report);
+  const auto v = verdicts(*run->report, "inv-collision/B/Q");
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_NE(v[0], VcVerdict::Refuted) << listing(*run->report);
 }
 
 }  // namespace

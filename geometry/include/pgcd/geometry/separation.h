@@ -30,6 +30,11 @@ SeparationResult separate(const std::vector<Point3>& a, const std::vector<Point3
 // where a plane within the slack is found along the cheap directions first (a piece standing on another).
 bool separated(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack);
 
+// separated()'s answer with its kind: Disjoint when a certified gap or a positive exact distance was
+// found, Touching when only a plane within the slack was (the distance may still be positive),
+// Overlapping otherwise.
+Separation classify(const std::vector<Point3>& a, const std::vector<Point3>& b, double slack);
+
 // The vertices of hull(points), decided with exact predicates: the hull is unchanged, so an enclosure
 // may shrink its point sets with it before they are separated many times. Degenerate input is returned
 // as given.
