@@ -25,6 +25,8 @@ add_library(pgcd_geometry
   src/program_condition.cpp
   src/vc_generation.cpp
   src/vc_discharge.cpp
+  src/verdict_audit.cpp
+  src/witness_recheck.cpp
   src/collisions.cpp
   src/svg.cpp
   src/world_pictures.cpp

@@ -79,6 +79,15 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   }
 
   idle_forever_warnings(m, x, r.warnings);
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    for (std::size_t l = 0; l < x.branch_outcomes[p].size(); ++l) {
+      const std::uint8_t taken = x.branch_outcomes[p][l];
+      const frontend::Expr* cond = m.procs[p].cfa.locs[l].cond;
+      if (!cond) continue;
+      if (taken & 1) r.branches_taken.emplace(m.procs[p].name, cond, true);
+      if (taken & 2) r.branches_taken.emplace(m.procs[p].name, cond, false);
+    }
+  }
 
   std::optional<Lasso> lasso;
   if (!x.first_deadlock && std::find(cyclic.begin(), cyclic.end(), true) != cyclic.end())

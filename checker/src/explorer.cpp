@@ -112,6 +112,8 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
 
   std::set<std::vector<std::uint16_t>> idle_seen;
   std::vector<Successor> succs;
+  x.branch_outcomes.resize(m.procs.size());
+  for (std::size_t p = 0; p < m.procs.size(); ++p) x.branch_outcomes[p].assign(m.procs[p].locs.size(), 0);
 
   auto stop = [&](std::string why) {
     x.complete = false;
@@ -263,7 +265,11 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
       };
 
       if (!e.round && e.count > 0) {
-        for (std::size_t k = 0; k < e.count; ++k) add(e.succ[k]);
+        for (std::size_t k = 0; k < e.count; ++k) {
+          const Step& step = e.succ[k].step;
+          if (step.kind == StepKind::Branch) x.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
+          add(e.succ[k]);
+        }
       } else if (e.round) {
         ++x.rounds;
         if (!x.combos.count(e.key)) {

@@ -89,6 +89,11 @@ struct Exploration {
   std::vector<IdleForever> idle_forever;      // one per distinct set of waiting receive locations
   std::map<std::string, Combination> combos;  // by combination_key
   std::vector<std::string> combo_order;       // the keys, in the order they were first met
+  // [process][location] of each branch: bit 0 its true branch was taken from a reachable state, bit 1
+  // its false branch. The VCs follow only the paths the search found (SEMANTICS §5). A branch step is
+  // local to its process, so a reduced search takes it from the same local state as a full one (it
+  // stays enabled until it fires: no round, deadlock or cycle passes it, the proviso guarding cycles).
+  std::vector<std::vector<std::uint8_t>> branch_outcomes;
   bool complete = true;                       // false: a limit stopped the search
   std::string stop_reason;                    // which limit, when !complete
   std::uint64_t peak_memory_bytes = 0;

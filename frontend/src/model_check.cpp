@@ -798,6 +798,11 @@ class Checker {
       if (from && to && from == to) {
         error(main.file, c.to_component.range.begin, "a connection joins two different processes");
       }
+      const std::pair<std::string, std::string> input{c.to_component.text, c.to_input.text};
+      if (!info_.connections.emplace(input, std::pair{c.from_component.text, c.from_var.text}).second) {
+        error(main.file, c.to_input.range.begin,
+              "input '" + c.to_component.text + "." + c.to_input.text + "' is already connected");
+      }
     }
   }
 

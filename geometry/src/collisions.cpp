@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "pgcd/solver/smt2.h"
+#include "verdict_audit.h"
+#include "pgcd/geometry/witness_recheck.h"
 
 namespace pgcd::geometry {
 
@@ -12,13 +14,19 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
                                  const DischargeOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   CollisionReport report;
-  report.set = generate_vcs(info, communication);
+  report.set = generate_vcs(info, communication, options.eps);
   report.results = discharge(report.set, options);
+  recheck_witnesses(info, report.set, report.results, options.eps);
   CollisionSummary& s = report.summary;
+  s.warnings = audit_verdicts(report.set, report.results, options).warnings;
+  for (const std::string& e : report.set.errors) s.warnings.push_back("no symbolic form: " + e);
   s.vcs = report.results.size();
   for (const VcResult& r : report.results) {
     switch (r.verdict) {
-      case VcVerdict::Proved: ++s.proved; break;
+      case VcVerdict::Proved:
+        ++s.proved;
+        if (r.vacuous) ++s.vacuous;
+        break;
       case VcVerdict::Refuted: ++s.refuted; break;
       case VcVerdict::Unknown: ++s.unknown; break;
     }
@@ -36,6 +44,7 @@ bool write_smt2(CollisionReport& report, const std::string& dir, double eps, std
   }
   solver::Context& ctx = *report.set.ctx;
   for (const Vc& vc : report.set.vcs) {
+    if (!vc.error.empty()) continue;  // not generated: no query to write
     solver::FormulaId q = -1;
     std::string expect;
     switch (vc_shape(vc.kind)) {
@@ -44,8 +53,8 @@ bool write_smt2(CollisionReport& report, const std::string& dir, double eps, std
         expect = "unsat means proved";
         break;
       case VcShape::Satisfiable:
-        q = vc.hypothesis;
-        expect = "sat means proved";
+        q = ctx.loosen(vc.hypothesis, eps);
+        expect = "sat means proved (every atom loosened by eps: satisfiable within eps)";
         break;
       case VcShape::Disjoint:
         if (vc.in_a >= 0 && vc.in_b >= 0) q = ctx.conj({vc.hypothesis, vc.in_a, vc.in_b});

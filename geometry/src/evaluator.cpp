@@ -193,7 +193,12 @@ Value ModelEvaluator::eval_name(const Expr& e, const Context& ctx) {
     const frontend::ResolvedType& type = *ctx.process->type;
     const std::string& process = ctx.process->decl->name.text;
     if (type.state(name) || type.has_input(name)) {
-      const auto it = state_.find(process + "." + name);
+      // A connected input is its source state at every moment (SEMANTICS §1).
+      std::string key = process + "." + name;
+      if (const auto c = info_.connections.find({process, name}); c != info_.connections.end()) {
+        key = c->second.first + "." + c->second.second;
+      }
+      const auto it = state_.find(key);
       return it == state_.end() ? 0.0 : it->second;
     }
     if (ctx.process->param_values.count(name)) return param(process, name);
@@ -309,7 +314,11 @@ Value ModelEvaluator::eval_call(const Expr& e, const Context& ctx) {
   if (const auto kind = frontend::shape_kind(f)) return eval_shape(*kind, e, ctx);
   if (f == "start") {
     if (!ctx.process || e.args.size() != 1) fail(e, "start() outside a component");
-    const std::string key = ctx.process->decl->name.text + "." + e.args[0]->text;
+    std::string key = ctx.process->decl->name.text + "." + e.args[0]->text;
+    if (const auto c = info_.connections.find({ctx.process->decl->name.text, e.args[0]->text});
+        c != info_.connections.end()) {
+      key = c->second.first + "." + c->second.second;
+    }
     const StateValues& from = start_state_ ? *start_state_ : state_;
     const auto it = from.find(key);
     return it == from.end() ? 0.0 : it->second;

@@ -75,6 +75,7 @@ struct SymbolicModel::Impl {
     std::optional<SymFrame> default_frame;     // of point(x, y, z); null: default_from's, else the root
     const Ctx* default_from = nullptr;         // a frame product's factors keep their caller's default
     Instant instant = Instant::Current;
+    StartReads start = StartReads::Itself;      // what start(v) reads (SEMANTICS §5)
   };
 
   SymbolicModel& m;
@@ -218,6 +219,10 @@ struct SymbolicModel::Impl {
 
   TermId variable(const std::string& process, const std::string& var, Instant instant) {
     ++m.reads_;
+    // A connected input is its source state at every moment (SEMANTICS §1): the same variable.
+    if (const auto c = m.info_.connections.find({process, var}); c != m.info_.connections.end()) {
+      return variable(c->second.first, c->second.second, instant);
+    }
     const std::string name = process + "." + var + (instant == Instant::Start ? "@start" : "");
     if (const auto it = m.variables_.find(name); it != m.variables_.end()) return it->second;
     return find_or_make(name, state_domain(process, var));
@@ -345,6 +350,7 @@ struct SymbolicModel::Impl {
         Ctx inner;
         inner.process = cx.process;
         inner.instant = cx.instant;
+        inner.start = cx.start;
         return eval(*it->second->body, inner);
       }
     }
@@ -363,6 +369,7 @@ struct SymbolicModel::Impl {
     Ctx inner;
     inner.process = p;
     inner.instant = cx.instant;
+    inner.start = cx.start;
     Expr name;
     name.kind = ExprKind::Ident;
     name.text = e.text;
@@ -458,6 +465,7 @@ struct SymbolicModel::Impl {
         Ctx inner;
         inner.process = cx.process;
         inner.instant = cx.instant;
+        inner.start = cx.start;
         for (std::size_t i = 0; i < e.args.size(); ++i) {
           inner.macro_args[macro.params[i].text] = as_scalar(eval(*e.args[i], cx), *e.args[i]);
         }
@@ -470,7 +478,8 @@ struct SymbolicModel::Impl {
       const frontend::ResolvedType& type = *cx.process->type;
       const std::string& var = e.args[0]->text;
       if (!type.state(var) && !type.has_input(var)) fail(*e.args[0], "start() of something that is no state variable");
-      return SymScalar{variable(cx.process->decl->name.text, var, Instant::Start)};
+      // In a motion's inv, post and footprints the value at the motion's start; elsewhere v itself.
+      return SymScalar{variable(cx.process->decl->name.text, var, cx.start == StartReads::MotionStart ? Instant::Start : cx.instant)};
     }
     auto arg = [&](std::size_t i) -> const Expr& {
       if (i >= e.args.size()) fail(e, "wrong number of arguments");
@@ -760,11 +769,12 @@ solver::TermId SymbolicModel::free_variable(const std::string& name, solver::Int
 
 std::optional<SymValue> SymbolicModel::evaluate(const Expr& expr, const std::string& process, std::string* error,
                                                 const std::map<std::string, SymValue>& bindings,
-                                                const std::optional<SymFrame>& root_pose) {
+                                                const std::optional<SymFrame>& root_pose, StartReads start) {
   return guarded(error, [&]() -> std::optional<SymValue> {
     Impl impl(*this);
     Impl::Ctx cx;
     cx.bindings = &bindings;
+    cx.start = start;
     if (!process.empty()) {
       cx.process = info_.process(process);
       if (!cx.process) throw SymbolicError{"unknown process '" + process + "'"};

@@ -97,9 +97,10 @@ std::optional<FormulaId> deep_inside(VcSet& set, const SymPoint& p, const SymSha
 Query prepare(VcSet& set, const Vc& vc, double eps) {
   solver::Context& ctx = *set.ctx;
   Query q;
+  if (!vc.error.empty()) return q;  // not built: unknown (discharge)
   switch (vc_shape(vc.kind)) {
     case VcShape::Implication: q.formula = ctx.vc(vc.hypothesis, vc.goal, eps); break;
-    case VcShape::Satisfiable: q.formula = vc.hypothesis; break;
+    case VcShape::Satisfiable: q.formula = ctx.loosen(vc.hypothesis, eps); break;  // within eps (SEMANTICS §5)
     case VcShape::Disjoint:
     case VcShape::Contained: {
       for (const solver::TermId t : vc.point.c) q.point_vars.push_back(ctx.term(t).n);
@@ -254,7 +255,7 @@ class Decider {
     switch (s.verdict) {
       case solver::Verdict::Sat:
         r.verdict = VcVerdict::Proved;
-        r.how = "satisfied by a state re-checked with interval arithmetic";
+        r.how = "satisfied within eps by a state re-checked with interval arithmetic";
         r.witness = witness_of(ctx_, q, s.witness.point);
         break;
       case solver::Verdict::Unsat:
@@ -828,7 +829,10 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   const auto run = [&] {
     tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
       const Vc& vc = set.vcs[i];
-      if (vc_shape(vc.kind) == VcShape::Contained && vc.a && vc.b && same_shape(*vc.a, *vc.b)) {
+      if (!vc.error.empty()) {
+        results[i].verdict = VcVerdict::Unknown;
+        results[i].how = "could not be generated: " + vc.error;
+      } else if (vc_shape(vc.kind) == VcShape::Contained && vc.a && vc.b && same_shape(*vc.a, *vc.b)) {
         results[i].verdict = VcVerdict::Proved;
         results[i].how = "the two footprints are the same shape";
       } else {

@@ -95,8 +95,8 @@ struct Part {
 
 class Generator {
  public:
-  Generator(const frontend::ModelInfo& info, const checker::CheckResult& comm, VcSet& out)
-      : info_(info), comm_(comm), out_(out) {
+  Generator(const frontend::ModelInfo& info, const checker::CheckResult& comm, double eps, VcSet& out)
+      : info_(info), comm_(comm), out_(out), eps_(eps) {
     out_.ctx = std::make_unique<solver::Context>();
     out_.model = std::make_unique<SymbolicModel>(info, *out_.ctx);
     ctx_ = out_.ctx.get();
@@ -122,29 +122,42 @@ class Generator {
  private:
   // ------------------------------------------------------------------ helpers
 
+  // Every failure is recorded (once in out_.errors) and counted, so that the VCs built from a failed
+  // ingredient can say so: nothing is skipped (SEMANTICS §5), such a VC is unknown.
   void error(const std::string& message) {
+    ++error_count_;
+    last_error_ = message;
     if (std::find(out_.errors.begin(), out_.errors.end(), message) == out_.errors.end()) out_.errors.push_back(message);
   }
+  // The last error recorded since `mark` (a value of error_count_), or "" when there was none.
+  std::string errors_since(std::size_t mark) const { return error_count_ > mark ? last_error_ : std::string(); }
+  static std::string first_of(const std::string& a, const std::string& b) { return a.empty() ? b : a; }
 
-  std::optional<SymValue> eval(const Expr& e, const std::string& process, const std::map<std::string, SymValue>& b = {}) {
+  std::optional<SymValue> eval(const Expr& e, const std::string& process, const std::map<std::string, SymValue>& b = {},
+                               StartReads start = StartReads::Itself) {
     std::string err;
-    auto v = model_->evaluate(e, process, &err, b);
+    auto v = model_->evaluate(e, process, &err, b, std::nullopt, start);
     if (!v) error(process + ": " + err);
     return v;
   }
 
-  std::optional<FormulaId> formula(const Expr* e, const std::string& process, const std::map<std::string, SymValue>& b = {}) {
+  std::optional<FormulaId> formula(const Expr* e, const std::string& process, const std::map<std::string, SymValue>& b = {},
+                                   StartReads start = StartReads::Itself) {
     if (!e) return ctx_->truth();
-    auto v = eval(*e, process, b);
+    auto v = eval(*e, process, b, start);
     if (!v) return std::nullopt;
     if (const SymBool* f = std::get_if<SymBool>(&*v)) return f->f;
     error(process + ": " + std::to_string(e->range.begin.line) + ":" + std::to_string(e->range.begin.col) + ": expected a formula");
     return std::nullopt;
   }
 
-  std::optional<SymShape> shape(const Expr* e, const std::string& process, const std::map<std::string, SymValue>& b = {}) {
-    if (!e) return std::nullopt;
-    auto v = eval(*e, process, b);
+  std::optional<SymShape> shape(const Expr* e, const std::string& process, const std::map<std::string, SymValue>& b = {},
+                                StartReads start = StartReads::Itself) {
+    if (!e) {
+      error(process + ": no footprint to compare");
+      return std::nullopt;
+    }
+    auto v = eval(*e, process, b, start);
     if (!v) return std::nullopt;
     if (SymShape* s = std::get_if<SymShape>(&*v)) return std::move(*s);
     error(process + ": " + std::to_string(e->range.begin.line) + ":" + std::to_string(e->range.begin.col) + ": expected a shape");
@@ -160,6 +173,13 @@ class Generator {
       }
     }
     return ctx_->truth();
+  }
+  // The annotation as a hypothesis: its equalities mean |a - b| <= eps there too, as where it is proved
+  // (SEMANTICS §5), so an eps-sized drift per round is not assumed away.
+  std::optional<FormulaId> assumed_annotation(const ResolvedProcess& p, const std::optional<std::string>& label) {
+    const auto a = annotation(p, label);
+    if (!a) return std::nullopt;
+    return ctx_->relax_equalities(*a, eps_);
   }
   bool has_annotation(const ResolvedProcess& p, const std::optional<std::string>& label) const {
     if (!label || !p.annotations) return false;
@@ -183,13 +203,18 @@ class Generator {
 
   int var_index(TermId t) const { return ctx_->term(t).n; }
 
-  // Every state variable of every process: current -> start.
+  // Every state variable and input of every process: current -> start. (A connected input is its source
+  // state's variable, so it maps with it; an unconnected one is not tied to its start value by the frame
+  // rule: it may change during a round, SEMANTICS §5.)
   std::map<int, TermId> to_start() {
     std::map<int, TermId> map;
     for (const ResolvedProcess& p : info_.processes) {
+      const std::string& name = p.decl->name.text;
       for (const frontend::StateDecl* s : p.type->states) {
-        const std::string& name = p.decl->name.text;
         map[var_index(model_->variable(name, s->name.text))] = model_->variable(name, s->name.text, Instant::Start);
+      }
+      for (const frontend::Name* in : p.type->inputs) {
+        map[var_index(model_->variable(name, in->text))] = model_->variable(name, in->text, Instant::Start);
       }
     }
     return map;
@@ -302,6 +327,18 @@ class Generator {
     return vars.empty();
   }
 
+  // `shape` with `map` applied to every term.
+  SymShape substituted(SymShape shape, const std::map<int, TermId>& map) {
+    for (TermId& t : shape.frame.r) t = substitute_term(*ctx_, t, map);
+    for (TermId& t : shape.frame.t) t = substitute_term(*ctx_, t, map);
+    for (TermId& t : shape.scalars) t = substitute_term(*ctx_, t, map);
+    for (SymPoint& p : shape.points) {
+      for (TermId& t : p.c) t = substitute_term(*ctx_, t, map);
+    }
+    for (SymShape& part : shape.parts) part = substituted(std::move(part), map);
+    return shape;
+  }
+
   // Calls f(term, suffix) on each term of every binding (bind() gives scalars, points and vectors): suffix
   // is "" for a scalar, ".x", ".y", ".z" for a coordinate.
   template <class F>
@@ -363,18 +400,19 @@ class Generator {
   }
   const Expr* own_fp(const ResolvedProcess& p) const { return p.type->own ? p.type->own->shape.get() : nullptr; }
 
-  // Membership formulas of `s` at the footprint point; nullopt (recorded as an error) for a hull.
-  std::optional<FormulaId> inside(const SymShape& s, const SymPoint& p, const std::string& who) {
+  // Membership formulas of `s` at the footprint point; nullopt for a hull (its VCs are decided by
+  // enclosures only, and have no witness search).
+  std::optional<FormulaId> inside(const SymShape& s, const SymPoint& p, Vc& vc) {
     const auto f = model_->inside(p, s);
-    if (!f) error(who + ": a hull footprint has no membership formula (its VCs are decided by enclosures only)");
+    if (!f) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
     return f;
   }
 
   // -------------------------------------------------------------- the VCs
 
   void add_footprint_vc(Vc vc, SymShape a, SymShape b) {
-    const auto in_a = inside(a, point_, vc.first);
-    const auto in_b = inside(b, point_, vc.second);
+    const auto in_a = inside(a, point_, vc);
+    const auto in_b = inside(b, point_, vc);
     vc.point = point_;
     vc.in_a = in_a ? *in_a : -1;
     vc.in_b = in_b ? *in_b : -1;
@@ -398,9 +436,9 @@ class Generator {
         error(name + ": " + err);
         return std::nullopt;
       };
+      const std::size_t mark = error_count_;
       const auto own = as_shape(own_fp(p));
       const auto abs = as_shape(p.type->abstract->shape.get());
-      if (!own || !abs) continue;
       Vc vc;
       vc.kind = VcKind::Abstraction;
       vc.id = "abstraction/" + name;
@@ -409,6 +447,11 @@ class Generator {
       vc.first = vc.second = name;
       vc.a_role = "own footprint (in its root frame)";
       vc.b_role = "abstract footprint (in its root frame)";
+      const std::string why = errors_since(mark);
+      if (!own || !abs || !why.empty()) {
+        add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
+        continue;
+      }
       add_footprint_vc(std::move(vc), *own, *abs);
     }
   }
@@ -429,6 +472,15 @@ class Generator {
     return ctx_->conj(fs);
   }
 
+  // Whether the communication check took every branch of the path from a reachable state: a path
+  // that tracked data rules out gives no VC (SEMANTICS §5).
+  bool reachable(const std::string& process, const checker::MotionTarget& t) const {
+    for (const checker::PathCondition& c : t.conditions) {
+      if (!comm_.branches_taken.count({process, c.cond, c.value})) return false;
+    }
+    return true;
+  }
+
   FormulaId path_conditions(const std::vector<checker::PathCondition>& conds) {
     std::vector<FormulaId> fs;
     for (const checker::PathCondition& c : conds) {
@@ -438,28 +490,63 @@ class Generator {
   }
 
   void initial_vcs() {
+    const std::size_t init_mark = error_count_;
     const FormulaId init = initial_state();
+    const std::string init_error = errors_since(init_mark);
+    if (init_error.empty()) out_.initial_hypothesis = init;
     for (const ResolvedProcess& p : info_.processes) {
       if (!p.program) continue;
       const std::string& name = p.decl->name.text;
       for (const checker::MotionTarget& t : checker::first_motion_points(*p.program)) {
-        if (t.terminates || !has_annotation(p, t.label)) continue;
+        if (t.terminates || !has_annotation(p, t.label) || !reachable(name, t)) continue;
+        const std::size_t mark = error_count_;
         const auto goal = annotation(p, t.label);
-        if (!goal) continue;
         Vc vc;
+        vc.error = first_of(init_error, errors_since(mark));
         vc.kind = VcKind::Initial;
         vc.id = "initial/" + name + "/" + *t.label;
         vc.title = "the initial state satisfies the annotation of " + *t.label + " for " + name;
         vc.hypothesis = ctx_->conj(init, path_conditions(t.conditions));
-        vc.goal = *goal;
+        vc.goal = goal ? *goal : ctx_->truth();
         vc.first = name;
         out_.vcs.push_back(std::move(vc));
       }
     }
   }
 
-  // A parked process's state (SEMANTICS §3): what its last motion's post left, from the annotation at
-  // that motion (over the state before it, "P.v@before"), or the initial state if it never moved.
+  // Copies of the variables of every process but `own` read by `f`: what `f` said about them held at
+  // another moment than now (SEMANTICS §3, terminated processes). `tag` names the moment in the copies'
+  // names ("Q.v@end(P)"). The copies satisfy their processes' invariants, which held then too.
+  FormulaId elsewhere_then(FormulaId f, const std::string& own, const std::string& tag) {
+    std::vector<int> vars;
+    formula_variables(*ctx_, f, vars);
+    std::map<int, TermId> copies;
+    std::vector<FormulaId> fs;
+    for (const ResolvedProcess& q : info_.processes) {
+      const std::string& qn = q.decl->name.text;
+      if (qn == own) continue;
+      std::map<int, TermId> mine;
+      auto copy = [&](const std::string& var) {
+        const TermId cur = model_->variable(qn, var);
+        const int idx = var_index(cur);
+        if (!std::binary_search(vars.begin(), vars.end(), idx) || copies.count(idx)) return;
+        const solver::Variable& v = ctx_->variables()[static_cast<std::size_t>(idx)];
+        copies[idx] = mine[idx] = model_->free_variable(v.name + "@" + tag, v.domain);
+      };
+      for (const frontend::StateDecl* s : q.type->states) copy(s->name.text);
+      for (const frontend::Name* in : q.type->inputs) copy(in->text);
+      if (!mine.empty()) fs.push_back(substitute(*ctx_, invariant(qn, Instant::Current), mine));
+    }
+    if (copies.empty()) return f;
+    fs.push_back(substitute(*ctx_, f, copies));
+    return ctx_->conj(fs);
+  }
+
+  // A parked process's state (SEMANTICS §3 "Terminated processes"): its own variables keep the values
+  // its last motion left them, so its last post holds of them, with start(v) read at that motion's
+  // start ("P.v@before", which satisfied the annotation there and the invariant). What the post and the
+  // annotation said about other processes held at those moments only: their variables are copies there.
+  // A process that never moved has its initial values.
   FormulaId parked_state(const Part& part) {
     const std::string& name = part.name;
     if (!part.motion) {
@@ -473,7 +560,6 @@ class Generator {
       }
       return ctx_->conj(fs);
     }
-    // before: every variable of this process's earlier state; start(v) in the post reads it too.
     std::map<int, TermId> before_of_current, before_of_start;
     std::vector<FormulaId> fs;
     const std::set<std::string> mods = modifies_of(*part.process, *part.motion);
@@ -485,47 +571,52 @@ class Generator {
       before_of_start[var_index(model_->variable(name, s->name.text, Instant::Start))] = before;
       if (!mods.count(s->name.text)) fs.push_back(ctx_->eq(cur, before));
     }
-    if (const auto a = annotation(*part.process, part.label)) {
-      // Only this process's variables move to the earlier state; others' facts are not carried over.
-      std::vector<int> vars;
-      formula_variables(*ctx_, *a, vars);
-      bool own_only = true;
-      for (const int v : vars) own_only = own_only && before_of_current.count(v);
-      if (own_only) fs.push_back(substitute(*ctx_, *a, before_of_current));
+    if (const auto a = assumed_annotation(*part.process, part.label)) {
+      fs.push_back(elsewhere_then(substitute(*ctx_, *a, before_of_current), name, "before(" + name + ")"));
     }
     fs.push_back(substitute(*ctx_, invariant(name, Instant::Current), before_of_current));
-    if (const auto post = formula(part.motion->post.get(), name, part.bindings)) {
-      fs.push_back(substitute(*ctx_, *post, before_of_start));
+    if (const auto post = formula(part.motion->post.get(), name, part.bindings, StartReads::MotionStart)) {
+      fs.push_back(elsewhere_then(substitute(*ctx_, *post, before_of_start), name, "end(" + name + ")"));
     }
     return ctx_->conj(fs);
   }
 
   // Which footprint footprint_of() gives, in words.
   static std::string footprint_role(const Part& part, FootprintRole role) {
-    if (!part.moving) {
-      if (!part.motion) return "own footprint (parked, never moved)";
-      return "post footprint of " + part.motion->name.text + " (parked)";
-    }
+    if (!part.moving) return part.motion ? "own footprint (parked)" : "own footprint (parked, never moved)";
     const char* phase = role == FootprintRole::Pre ? "pre" : role == FootprintRole::Inv ? "inv" : "post";
     return std::string(phase) + " footprint of " + part.motion->name.text;
   }
 
+  // A parked process occupies its own footprint at its state, wherever its parents carry it now
+  // (SEMANTICS §3); a moving one its motion's footprint of the phase, with start(v) read at the
+  // motion's start in the inv and post phases.
   std::optional<SymShape> footprint_of(const Part& part, FootprintRole role) {
-    if (!part.moving) {
-      if (!part.motion) return shape(own_fp(*part.process), part.name);
-      return shape(motion_fp(*part.process, *part.motion, FootprintRole::Post), part.name, part.bindings);
-    }
-    return shape(motion_fp(*part.process, *part.motion, role), part.name,
-                 role == FootprintRole::Pre ? part.bindings : part.start_bindings);
+    if (!part.moving) return shape(own_fp(*part.process), part.name);
+    if (role == FootprintRole::Pre) return shape(motion_fp(*part.process, *part.motion, role), part.name, part.bindings);
+    return shape(motion_fp(*part.process, *part.motion, role), part.name, part.start_bindings, StartReads::MotionStart);
   }
 
+  // A footprint VC whose shapes could not be built: unknown, never skipped.
+  void add_failed_vc(Vc vc, const std::string& why) {
+    vc.error = why;
+    out_.vcs.push_back(std::move(vc));
+  }
+
+  // `frame`: the frame rule's substitution of the phase (unmodified variables are their start values).
   void collision_vcs(std::size_t k, const std::string& ctext, const std::vector<Part>& parts, FormulaId hyp,
-                     VcKind kind, FootprintRole role, const char* phase) {
+                     const std::string& hyp_error, VcKind kind, FootprintRole role, const char* phase,
+                     const std::map<int, TermId>& frame) {
     std::vector<std::optional<SymShape>> fps;
-    for (const Part& part : parts) fps.push_back(footprint_of(part, role));
+    std::vector<std::string> fp_errors;
+    for (const Part& part : parts) {
+      const std::size_t mark = error_count_;
+      fps.push_back(footprint_of(part, role));
+      if (fps.back()) fps.back() = substituted(std::move(*fps.back()), frame);
+      fp_errors.push_back(errors_since(mark));
+    }
     for (std::size_t i = 0; i < parts.size(); ++i) {
       for (std::size_t j = i + 1; j < parts.size(); ++j) {
-        if (!fps[i] || !fps[j]) continue;
         Vc vc;
         vc.kind = kind;
         vc.combination = k;
@@ -537,10 +628,14 @@ class Generator {
         vc.touching = info_.touching.count({parts[i].name, parts[j].name}) > 0;
         vc.a_role = footprint_role(parts[i], role);
         vc.b_role = footprint_role(parts[j], role);
+        const std::string why = first_of(hyp_error, first_of(fp_errors[i], fp_errors[j]));
+        if (!fps[i] || !fps[j] || !why.empty()) {
+          add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
+          continue;
+        }
         add_footprint_vc(std::move(vc), *fps[i], *fps[j]);
       }
       for (std::size_t o = 0; o < obstacles_.size(); ++o) {
-        if (!fps[i] || !obstacles_[o]) continue;
         const std::string& oname = info_.obstacles[o]->name.text;
         Vc vc;
         vc.kind = kind;
@@ -553,18 +648,29 @@ class Generator {
         vc.touching = info_.touching.count({parts[i].name, oname}) > 0;
         vc.a_role = footprint_role(parts[i], role);
         vc.b_role = "obstacle";
+        const std::string why = first_of(hyp_error, first_of(fp_errors[i], obstacle_errors_[o]));
+        if (!fps[i] || !obstacles_[o] || !why.empty()) {
+          add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
+          continue;
+        }
         add_footprint_vc(std::move(vc), *fps[i], *obstacles_[o]);
       }
     }
   }
 
+  // Each moving process's own footprint inside its motion's footprint of the phase. (A parked process
+  // is its own footprint: nothing to contain.)
   void containment_vcs(std::size_t k, const std::string& ctext, const std::vector<Part>& parts, FormulaId hyp,
-                       VcKind kind, FootprintRole role, const char* phase) {
+                       const std::string& hyp_error, VcKind kind, FootprintRole role, const char* phase,
+                       const std::map<int, TermId>& frame) {
     for (const Part& part : parts) {
       if (!part.moving) continue;
-      const auto own = shape(own_fp(*part.process), part.name);
-      const auto fp = footprint_of(part, role);
-      if (!own || !fp) continue;
+      const std::size_t mark = error_count_;
+      auto own = shape(own_fp(*part.process), part.name);
+      auto fp = footprint_of(part, role);
+      if (own) own = substituted(std::move(*own), frame);
+      if (fp) fp = substituted(std::move(*fp), frame);
+      const std::string why = first_of(hyp_error, errors_since(mark));
       Vc vc;
       vc.kind = kind;
       vc.combination = k;
@@ -574,6 +680,10 @@ class Generator {
       vc.first = vc.second = part.name;
       vc.a_role = "own footprint";
       vc.b_role = footprint_role(part, role);
+      if (!own || !fp || !why.empty()) {
+        add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
+        continue;
+      }
       add_footprint_vc(std::move(vc), *own, *fp);
     }
   }
@@ -584,6 +694,7 @@ class Generator {
     for (const frontend::ObstacleDecl* o : info_.obstacles) {
       std::optional<SymFrame> root;
       std::string err;
+      const bool placed = o->place.component || o->place.mount;
       if (o->place.component) {
         root = model_->frame(o->place.component->text, o->place.mount ? o->place.mount->text : std::string(frontend::kRootFrame), &err);
       } else if (o->place.mount) {
@@ -594,12 +705,17 @@ class Generator {
         }
       }
       std::optional<SymShape> s;
-      const auto v = model_->evaluate(*o->shape, "", &err, {}, root);
+      std::optional<SymValue> v;
+      // An obstacle whose place has no symbolic form is not at the world origin: its VCs are unknown.
+      if (!placed || root) v = model_->evaluate(*o->shape, "", &err, {}, root);
       if (v && std::holds_alternative<SymShape>(*v)) {
         s = std::get<SymShape>(*v);
         out_.obstacles.emplace_back(o->name.text, *s);
+        obstacle_errors_.emplace_back();
       } else {
-        error("obstacle " + o->name.text + ": " + err);
+        const std::string message = "obstacle " + o->name.text + ": " + (err.empty() ? "its place has no symbolic form" : err);
+        error(message);
+        obstacle_errors_.push_back(message);
       }
       obstacles_.push_back(std::move(s));
     }
@@ -610,10 +726,14 @@ class Generator {
     const std::string ctext = describe(combo);
     const std::string tag = combo_tag(k);
     const std::map<int, TermId> start = to_start();
+    const std::size_t mark = error_count_;
     std::vector<Part> parts;
     for (const checker::ComboEntry& e : combo) {
       const ResolvedProcess* p = info_.process(e.process);
-      if (!p) continue;
+      if (!p) {
+        error(e.process + ": not a process of the model");
+        continue;
+      }
       Part part;
       part.process = p;
       part.name = e.process;
@@ -634,102 +754,128 @@ class Generator {
         const auto it = p->type->motions.find(motion);
         if (it == p->type->motions.end()) {
           error(e.process + ": no motion '" + motion + "' in its type");
-          return;
-        }
-        part.motion = it->second;
-        part.bindings = bind(*p, *part.motion, args, tag);
-        if (part.moving) {
-          part.modifies = modifies_of(*p, *part.motion);
-          part.start_bindings = at_start(part.bindings, start);
+          if (part.moving) continue;
         } else {
-          forget_moved_arguments(part.bindings, tag);
-          part.start_bindings = part.bindings;
+          part.motion = it->second;
+          part.bindings = bind(*p, *part.motion, args, tag);
+          if (part.moving) {
+            part.modifies = modifies_of(*p, *part.motion);
+            part.start_bindings = at_start(part.bindings, start);
+          } else {
+            forget_moved_arguments(part.bindings, tag);
+            part.start_bindings = part.bindings;
+          }
         }
       }
       parts.push_back(std::move(part));
     }
+    const std::string parts_error = errors_since(mark);
 
-    // Pre phase: the state at the start of the round.
+    // Pre phase: the state at the start of the round, under the annotations (as hypotheses) and the
+    // invariants; parked processes where their last motion left them.
+    const std::size_t pre_mark = error_count_;
     std::vector<FormulaId> pre_hyp;
     for (const Part& part : parts) {
       pre_hyp.push_back(invariant(part.name, Instant::Current));
       if (part.moving) {
-        if (const auto a = annotation(*part.process, part.label)) pre_hyp.push_back(*a);
+        if (const auto a = assumed_annotation(*part.process, part.label)) pre_hyp.push_back(*a);
       } else {
         pre_hyp.push_back(parked_state(part));
       }
     }
     const FormulaId hyp_pre = ctx_->conj(pre_hyp);
-    std::vector<FormulaId> pres;
+    if (out_.combination_hypotheses.size() <= k) out_.combination_hypotheses.resize(k + 1, -1);
+    out_.combination_hypotheses[k] = hyp_pre;
+    const std::string pre_error = first_of(parts_error, errors_since(pre_mark));
     for (const Part& part : parts) {
       if (!part.moving) continue;
+      const std::size_t goal_mark = error_count_;
       const auto pre = formula(part.motion->pre.get(), part.name, part.bindings);
-      if (!pre) continue;
-      pres.push_back(*pre);
       Vc vc;
       vc.kind = VcKind::Precondition;
       vc.combination = k;
       vc.id = tag + "/precondition/" + part.name;
       vc.title = "precondition of " + part.motion->name.text + " for " + part.name + " at " + ctext;
       vc.hypothesis = hyp_pre;
-      vc.goal = *pre;
+      vc.goal = pre ? *pre : ctx_->truth();
       vc.first = part.name;
+      vc.error = first_of(pre_error, errors_since(goal_mark));
       out_.vcs.push_back(std::move(vc));
     }
-    containment_vcs(k, ctext, parts, hyp_pre, VcKind::PreContainment, FootprintRole::Pre, "pre");
-    collision_vcs(k, ctext, parts, hyp_pre, VcKind::PreCollision, FootprintRole::Pre, "pre");
+    containment_vcs(k, ctext, parts, hyp_pre, pre_error, VcKind::PreContainment, FootprintRole::Pre, "pre", {});
+    collision_vcs(k, ctext, parts, hyp_pre, pre_error, VcKind::PreCollision, FootprintRole::Pre, "pre", {});
 
     // The round: the start state is the pre state moved to the @start variables; what no motion
-    // modifies keeps its start value (the frame rule).
-    std::vector<FormulaId> round{substitute(*ctx_, ctx_->conj(hyp_pre, ctx_->conj(pres)), start)};
+    // modifies keeps its start value (the frame rule), by substitution, so that an annotation that
+    // holds at the start and is proved again at the end is the same atom (no rounding gap between an
+    // equality assumed within eps and proved within eps). The preconditions are goals of the pre phase,
+    // not hypotheses here: a false precondition must not make its round's VCs vacuous (SEMANTICS §5).
+    const std::size_t round_mark = error_count_;
+    std::map<int, TermId> unmodified;
     for (const Part& part : parts) {
-      round.push_back(invariant(part.name, Instant::Current));
       for (const frontend::StateDecl* s : part.process->type->states) {
         if (part.modifies.count(s->name.text)) continue;
-        round.push_back(ctx_->eq(model_->variable(part.name, s->name.text), model_->variable(part.name, s->name.text, Instant::Start)));
+        unmodified[var_index(model_->variable(part.name, s->name.text))] = model_->variable(part.name, s->name.text, Instant::Start);
       }
     }
+    std::vector<FormulaId> round{substitute(*ctx_, hyp_pre, start)};
+    for (const Part& part : parts) round.push_back(invariant(part.name, Instant::Current));
     const FormulaId frame = ctx_->conj(round);
+    const std::string frame_error = first_of(pre_error, errors_since(round_mark));
     std::vector<FormulaId> invs{frame}, posts{frame};
+    const std::size_t inv_mark = error_count_;
     for (const Part& part : parts) {
       if (!part.moving) continue;
-      if (const auto f = formula(part.motion->inv.get(), part.name, part.start_bindings)) invs.push_back(*f);
-      if (const auto f = formula(part.motion->post.get(), part.name, part.start_bindings)) posts.push_back(*f);
+      if (const auto f = formula(part.motion->inv.get(), part.name, part.start_bindings, StartReads::MotionStart)) invs.push_back(*f);
     }
-    const FormulaId hyp_inv = ctx_->conj(invs);
-    const FormulaId hyp_post = ctx_->conj(posts);
+    const std::string inv_error = first_of(frame_error, errors_since(inv_mark));
+    const std::size_t post_mark = error_count_;
+    for (const Part& part : parts) {
+      if (!part.moving) continue;
+      if (const auto f = formula(part.motion->post.get(), part.name, part.start_bindings, StartReads::MotionStart)) posts.push_back(*f);
+    }
+    const std::string post_error = first_of(frame_error, errors_since(post_mark));
+    const FormulaId hyp_inv = substitute(*ctx_, ctx_->conj(invs), unmodified);
+    const FormulaId hyp_post = substitute(*ctx_, ctx_->conj(posts), unmodified);
 
-    satisfiable_vc(k, VcKind::InvSat, "the invs are satisfiable at " + ctext, hyp_inv);
-    containment_vcs(k, ctext, parts, hyp_inv, VcKind::InvContainment, FootprintRole::Inv, "inv");
-    collision_vcs(k, ctext, parts, hyp_inv, VcKind::InvCollision, FootprintRole::Inv, "inv");
+    satisfiable_vc(k, VcKind::InvSat, "the invs are satisfiable at " + ctext, hyp_inv, inv_error);
+    containment_vcs(k, ctext, parts, hyp_inv, inv_error, VcKind::InvContainment, FootprintRole::Inv, "inv", unmodified);
+    collision_vcs(k, ctext, parts, hyp_inv, inv_error, VcKind::InvCollision, FootprintRole::Inv, "inv", unmodified);
 
-    satisfiable_vc(k, VcKind::PostSat, "the posts are satisfiable at " + ctext, hyp_post);
-    next_annotation_vcs(k, ctext, combo, parts, hyp_post);
-    containment_vcs(k, ctext, parts, hyp_post, VcKind::PostContainment, FootprintRole::Post, "post");
-    collision_vcs(k, ctext, parts, hyp_post, VcKind::PostCollision, FootprintRole::Post, "post");
+    satisfiable_vc(k, VcKind::PostSat, "the posts are satisfiable at " + ctext, hyp_post, post_error);
+    next_annotation_vcs(k, ctext, combo, parts, hyp_post, post_error, unmodified);
+    containment_vcs(k, ctext, parts, hyp_post, post_error, VcKind::PostContainment, FootprintRole::Post, "post", unmodified);
+    collision_vcs(k, ctext, parts, hyp_post, post_error, VcKind::PostCollision, FootprintRole::Post, "post", unmodified);
   }
 
   // "The invs (posts) of combination k are satisfiable together": id cK/inv-sat (cK/post-sat).
-  void satisfiable_vc(std::size_t k, VcKind kind, std::string title, FormulaId hypothesis) {
+  void satisfiable_vc(std::size_t k, VcKind kind, std::string title, FormulaId hypothesis, const std::string& why) {
     Vc vc;
     vc.kind = kind;
     vc.combination = k;
     vc.id = combo_tag(k) + "/" + vc_kind_name(kind);
     vc.title = std::move(title);
     vc.hypothesis = hypothesis;
+    vc.error = why;
     out_.vcs.push_back(std::move(vc));
   }
 
   void next_annotation_vcs(std::size_t k, const std::string& ctext, const checker::Combination& combo,
-                           const std::vector<Part>& parts, FormulaId hyp_post) {
-    for (std::size_t i = 0; i < parts.size() && i < combo.size(); ++i) {
-      const Part& part = parts[i];
+                           const std::vector<Part>& parts, FormulaId hyp_post, const std::string& why,
+                           const std::map<int, TermId>& frame) {
+    for (const Part& part : parts) {
       if (!part.moving || !part.process->program) continue;
+      const checker::ComboEntry* entry = nullptr;
+      for (const checker::ComboEntry& e : combo) {
+        if (e.process == part.name) entry = &e;
+      }
+      if (!entry) continue;
       std::set<std::string> seen;
-      for (const checker::MotionTarget& t : checker::next_motion_points(*part.process->program, combo[i].loc)) {
-        if (t.terminates || !has_annotation(*part.process, t.label)) continue;
+      for (const checker::MotionTarget& t : checker::next_motion_points(*part.process->program, entry->loc)) {
+        if (t.terminates || !has_annotation(*part.process, t.label) || !reachable(part.name, t)) continue;
+        const std::size_t mark = error_count_;
         const auto goal = annotation(*part.process, t.label);
-        if (!goal) continue;
+        const FormulaId conds = substitute(*ctx_, path_conditions(t.conditions), frame);
         std::string id = combo_tag(k) + "/post-implies-next/" + part.name + "/" + *t.label;
         for (int n = 2; !seen.insert(id).second; ++n) id = combo_tag(k) + "/post-implies-next/" + part.name + "/" + *t.label + "#" + std::to_string(n);
         Vc vc;
@@ -737,10 +883,11 @@ class Generator {
         vc.combination = k;
         vc.id = id;
         vc.title = "post implies the annotation of " + *t.label + " for " + part.name + " at " + ctext;
-        vc.hypothesis = ctx_->conj(hyp_post, path_conditions(t.conditions));
-        vc.goal = *goal;
+        vc.hypothesis = ctx_->conj(hyp_post, conds);
+        vc.goal = goal ? substitute(*ctx_, *goal, frame) : ctx_->truth();
         vc.first = part.name;
         vc.note = "path to " + where(t.loc);
+        vc.error = first_of(why, errors_since(mark));
         out_.vcs.push_back(std::move(vc));
       }
     }
@@ -753,6 +900,10 @@ class Generator {
   SymbolicModel* model_ = nullptr;
   SymPoint point_;
   std::vector<std::optional<SymShape>> obstacles_;
+  std::vector<std::string> obstacle_errors_;  // parallel to obstacles_: why it has no shape ("" if it has one)
+  double eps_ = 1e-9;
+  std::size_t error_count_ = 0;  // errors recorded so far (duplicates too)
+  std::string last_error_;
   bool obstacles_loaded_ = false;
 };
 
@@ -767,9 +918,9 @@ std::string describe(const checker::Combination& c) {
   return out + ")";
 }
 
-VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication) {
+VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication, double eps) {
   VcSet out;
-  Generator g(info, communication, out);
+  Generator g(info, communication, eps, out);
   g.run();
   return out;
 }

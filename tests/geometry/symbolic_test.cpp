@@ -354,16 +354,21 @@ Counts check_model_against_evaluator(const std::string& path, int samples, std::
   std::string error;
   auto add_expr = [&](const std::string& what, const Expr& e, const std::string& process,
                       const std::map<std::string, SymValue>& sb,
-                      std::function<std::map<std::string, geometry::Value>()> nb, bool membership) {
-    const std::optional<SymValue> v = h.sym().evaluate(e, process, &error, sb);
+                      std::function<std::map<std::string, geometry::Value>()> nb, bool membership,
+                      bool motion_start = false) {
+    // start(v) reads the motion's start only in its inv, post and inv/post footprints (SEMANTICS §5).
+    const std::optional<SymValue> v = h.sym().evaluate(e, process, &error, sb, std::nullopt,
+                                                       motion_start ? geometry::StartReads::MotionStart : geometry::StartReads::Itself);
     ASSERT_TRUE(v.has_value()) << what << ": " << error;
     Check c;
     c.what = path + " " + what;
     c.value = *v;
     const Expr* ep = &e;
-    c.numeric = [ep, process, nb](ModelEvaluator& n) {
+    c.numeric = [ep, process, nb, motion_start](ModelEvaluator& n) {
       std::string err;
-      auto r = n.evaluate(*ep, process, &err, nb ? nb() : std::map<std::string, geometry::Value>{});
+      ModelEvaluator itself(n.info(), n.state());  // start(v) = v
+      ModelEvaluator& ev = motion_start ? n : itself;
+      auto r = ev.evaluate(*ep, process, &err, nb ? nb() : std::map<std::string, geometry::Value>{});
       EXPECT_TRUE(r.has_value()) << err;
       return r;
     };
@@ -430,11 +435,11 @@ Counts check_model_against_evaluator(const std::string& path, int samples, std::
       const MotionDecl* md = m;
       auto nb = [num_bindings, md, pm]() { return num_bindings(*md, pm); };
       if (m->pre) add_expr(pm + " pre", *m->pre, name, sb, nb, false);
-      if (m->inv) add_expr(pm + " inv", *m->inv, name, sb, nb, false);
-      if (m->post) add_expr(pm + " post", *m->post, name, sb, nb, false);
+      if (m->inv) add_expr(pm + " inv", *m->inv, name, sb, nb, false, true);
+      if (m->post) add_expr(pm + " post", *m->post, name, sb, nb, false, true);
       for (const FootprintRole role : {FootprintRole::Pre, FootprintRole::Inv, FootprintRole::Post}) {
         if (const Expr* fp = motion_footprint(*m, role)) {
-          add_expr(pm + " footprint " + footprint_role_name(role), *fp, name, sb, nb, true);
+          add_expr(pm + " footprint " + footprint_role_name(role), *fp, name, sb, nb, true, role != FootprintRole::Pre);
         }
       }
     }

@@ -39,19 +39,24 @@ const char* overall(const geometry::CollisionSummary& s) {
   return "proved";
 }
 
+const char* tag_of(const VcResult& r) {
+  if (r.verdict == VcVerdict::Refuted) return "REFUTED";
+  if (r.verdict == VcVerdict::Unknown) return "unknown";
+  return r.vacuous ? "vacuous" : "proved ";
+}
+
 }  // namespace
 
 void print_collisions_text(const checker::CheckResult& communication, const geometry::CollisionReport& report,
                            double eps, std::ostream& out) {
   out << "communication: ok (" << communication.stats.states << " states, " << communication.combinations.size()
       << " motion-primitive combinations)\n";
-  for (const std::string& e : report.set.errors) out << "warning: no symbolic form: " << e << "\n";
+  for (const std::string& w : report.summary.warnings) out << "warning: " << w << "\n";
   const auto& vcs = report.set.vcs;
   for (std::size_t i = 0; i < vcs.size(); ++i) {
     const VcResult& r = report.results[i];
-    const char* tag = r.verdict == VcVerdict::Proved ? "proved " : r.verdict == VcVerdict::Refuted ? "REFUTED" : "unknown";
-    out << tag << "  " << seconds(r.seconds) << "  " << vcs[i].id << "  " << vcs[i].title << "\n";
-    if (r.verdict == VcVerdict::Proved) continue;
+    out << tag_of(r) << "  " << seconds(r.seconds) << "  " << vcs[i].id << "  " << vcs[i].title << "\n";
+    if (r.verdict == VcVerdict::Proved && !r.vacuous) continue;
     out << "         " << r.how << "\n";
     if (r.witness && (r.verdict == VcVerdict::Refuted)) {
       out << "         witness: " << witness_text(*r.witness) << "\n";
@@ -64,11 +69,14 @@ void print_collisions_text(const checker::CheckResult& communication, const geom
     if (!vcs[i].note.empty()) out << "         " << vcs[i].note << "\n";
   }
   const geometry::CollisionSummary& s = report.summary;
-  out << "summary: " << s.vcs << " VCs, " << s.proved << " proved, " << s.refuted << " refuted, " << s.unknown
-      << " unknown, " << seconds(s.seconds) << ", eps = " << num(eps) << "\n";
+  out << "summary: " << s.vcs << " VCs, " << s.proved << " proved (" << s.vacuous << " of them vacuous), " << s.refuted
+      << " refuted, " << s.unknown << " unknown, " << seconds(s.seconds) << ", eps = " << num(eps) << "\n";
   out << "verdict: " << overall(s);
   if (s.refuted > 0) out << " (a VC is false: see the witnesses above)";
   else if (s.unknown > 0) out << " (some VCs could not be decided; nothing is claimed for them)";
+  else if (s.vcs == 0) out << " (the model has no VC: nothing to prove, no footprint, annotation or motion contract was checked)";
+  else if (s.vacuous == s.vcs) out << " (every VC is vacuous: the model contradicts itself)";
+  else if (s.vacuous > 0) out << " (every VC proved; " << s.vacuous << " vacuously: their hypotheses are unsatisfiable, listed above)";
   else out << " (every VC proved)";
   out << "\n";
 }
@@ -85,8 +93,9 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
                         {"combinations", communication.combinations.size()}};
   j["summary"] = {{"vcs", report.summary.vcs},         {"proved", report.summary.proved},
                   {"refuted", report.summary.refuted}, {"unknown", report.summary.unknown},
-                  {"seconds", report.summary.seconds}};
+                  {"vacuous", report.summary.vacuous}, {"seconds", report.summary.seconds}};
   j["errors"] = report.set.errors;
+  j["warnings"] = report.summary.warnings;
   json list = json::array();
   for (std::size_t i = 0; i < report.set.vcs.size(); ++i) {
     const geometry::Vc& vc = report.set.vcs[i];
@@ -96,6 +105,7 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
            {"kind", geometry::vc_kind_name(vc.kind)},
            {"verdict", geometry::to_string(r.verdict)},
            {"how", r.how},
+           {"vacuous", r.vacuous},
            {"seconds", r.seconds},
            {"boxes", r.boxes}};
     if (!vc.first.empty()) v["first"] = vc.first;

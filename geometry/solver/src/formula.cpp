@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -251,7 +252,145 @@ FormulaId Context::relax_equalities(FormulaId f, double eps) {
 }
 
 FormulaId Context::vc(FormulaId hyp, FormulaId goal, double eps) {
-  return conj(hyp, negate(relax_equalities(goal, eps)));
+  const FormulaId negated = negate(relax_equalities(goal, eps));
+  return conj(hyp, simplify_under(negated, hyp));
+}
+
+FormulaId Context::loosen(FormulaId f, double eps) {
+  const FormulaNode n = formula(f);  // copy: building may reallocate
+  switch (n.kind) {
+    case FKind::True:
+    case FKind::False: return f;
+    case FKind::Atom:
+      switch (n.rel) {
+        case Rel::Le: return make_atom(sub(n.term, constant(eps)), Rel::Le);
+        case Rel::Lt: return make_atom(sub(n.term, constant(eps)), Rel::Lt);
+        case Rel::Eq: return make_atom(sub(abs(n.term), constant(eps)), Rel::Le);
+        case Rel::Ne: return f;
+      }
+      return f;
+    case FKind::And:
+    case FKind::Or: {
+      std::vector<FormulaId> cs;
+      for (const FormulaId c : n.children) cs.push_back(loosen(c, eps));
+      return n.kind == FKind::And ? conj(std::move(cs)) : disj(std::move(cs));
+    }
+  }
+  return f;
+}
+
+FormulaId Context::simplify_under(FormulaId f, FormulaId facts) {
+  // The literals `facts` asserts at its top level, by (term, relation): terms are interned, so the same
+  // atom built twice has the same key, and its complement is what negate() builds.
+  std::set<std::pair<TermId, Rel>> known, refuted;
+  auto note = [&](FormulaId lit) {
+    const FormulaNode n = formula(lit);
+    if (n.kind != FKind::Atom) return;
+    known.emplace(n.term, n.rel);
+    const FormulaNode c = formula(negate(lit));
+    if (c.kind == FKind::Atom) refuted.emplace(c.term, c.rel);
+  };
+  const FormulaNode top = formula(facts);
+  if (top.kind == FKind::And) {
+    for (const FormulaId c : top.children) note(c);
+  } else {
+    note(facts);
+  }
+  if (known.empty()) return f;
+  auto rec = [&](auto&& self, FormulaId g) -> FormulaId {
+    const FormulaNode n = formula(g);  // copy: building may reallocate
+    switch (n.kind) {
+      case FKind::True:
+      case FKind::False: return g;
+      case FKind::Atom:
+        if (known.count({n.term, n.rel})) return truth();
+        if (refuted.count({n.term, n.rel})) return falsity();
+        return g;
+      case FKind::And:
+      case FKind::Or: {
+        std::vector<FormulaId> cs;
+        for (const FormulaId c : n.children) cs.push_back(self(self, c));
+        return n.kind == FKind::And ? conj(std::move(cs)) : disj(std::move(cs));
+      }
+    }
+    return g;
+  };
+  return rec(rec, f);
+}
+
+namespace {
+// The partial operations' conditions over a DAG of terms, memoised: frames share their subterms heavily.
+class DefinednessBuilder {
+ public:
+  explicit DefinednessBuilder(Context& ctx) : ctx_(ctx) {}
+  FormulaId term(TermId x) {
+    if (const auto it = memo_.find(x); it != memo_.end()) return it->second;
+    const TermNode n = ctx_.term(x);
+    std::vector<FormulaId> fs;
+    if (n.op != Op::Const && n.op != Op::Var) {
+      if (n.a >= 0) fs.push_back(term(n.a));
+      if (n.b >= 0) fs.push_back(term(n.b));
+    }
+    switch (n.op) {
+      case Op::Sqrt: fs.push_back(ctx_.ge(n.a, ctx_.constant(0))); break;
+      case Op::Div: fs.push_back(ctx_.ne(n.b, ctx_.constant(0))); break;
+      case Op::Pow:
+        if (n.n < 0) fs.push_back(ctx_.ne(n.a, ctx_.constant(0)));
+        break;
+      case Op::Atan2: fs.push_back(ctx_.disj(ctx_.ne(n.a, ctx_.constant(0)), ctx_.ne(n.b, ctx_.constant(0)))); break;
+      case Op::Tan: fs.push_back(ctx_.ne(ctx_.cos(n.a), ctx_.constant(0))); break;
+      default: break;
+    }
+    const FormulaId d = ctx_.conj(std::move(fs));
+    memo_.emplace(x, d);
+    return d;
+  }
+  FormulaId formula(FormulaId f) {
+    const FormulaNode n = ctx_.formula(f);
+    switch (n.kind) {
+      case FKind::True:
+      case FKind::False: return ctx_.truth();
+      case FKind::Atom: return term(n.term);
+      case FKind::And:
+      case FKind::Or: {
+        std::vector<FormulaId> cs;
+        for (const FormulaId c : n.children) cs.push_back(formula(c));
+        return ctx_.conj(std::move(cs));
+      }
+    }
+    return ctx_.truth();
+  }
+
+ private:
+  Context& ctx_;
+  std::unordered_map<TermId, FormulaId> memo_;
+};
+}  // namespace
+
+FormulaId Context::defined_term(TermId t) { return DefinednessBuilder(*this).term(t); }
+FormulaId Context::defined(FormulaId f) { return DefinednessBuilder(*this).formula(f); }
+
+FormulaId Context::lax(FormulaId f) {
+  DefinednessBuilder defs(*this);
+  auto rec = [&](auto&& self, FormulaId g) -> FormulaId {
+    const FormulaNode n = formula(g);  // copy: building may reallocate
+    switch (n.kind) {
+      case FKind::True:
+      case FKind::False: return g;
+      case FKind::Atom: {
+        const FormulaId d = defs.term(n.term);
+        return formula(d).kind == FKind::True ? g : disj(g, negate(d));  // defined and true, or undefined
+      }
+      case FKind::And:
+      case FKind::Or: {
+        std::vector<FormulaId> cs;
+        for (const FormulaId c : n.children) cs.push_back(self(self, c));
+        return n.kind == FKind::And ? conj(std::move(cs)) : disj(std::move(cs));
+      }
+    }
+    return g;
+  };
+  return rec(rec, f);
 }
 
 std::vector<Interval> Context::domain() const {

@@ -4,8 +4,14 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
+
+namespace pgcd::frontend {
+struct Expr;
+}
 
 namespace pgcd::checker {
 
@@ -102,6 +108,9 @@ struct CheckResult {
   std::vector<Combination> combinations;   // distinct, sorted
   std::vector<std::size_t> discovery_order;  // combinations[discovery_order[k]] is the k-th one the
                                              // breadth-first search met (a readable listing order)
+  // Every branch outcome taken from a reachable state: (process, condition, value). The conditions are
+  // the programs' own expression nodes (the AST the check was given).
+  std::set<std::tuple<std::string, const frontend::Expr*, bool>> branches_taken;
   std::vector<TraceStep> trace;            // to the deadlock, or the stem of the Zeno lasso
   std::size_t lasso_start = 0;             // for Zeno: trace[lasso_start..] is the cycle
   std::vector<Warning> warnings;

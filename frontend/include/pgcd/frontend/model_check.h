@@ -54,6 +54,8 @@ struct ModelInfo {
   std::map<std::string, const WorldMount*> world_mounts;
   std::vector<const ObstacleDecl*> obstacles;
   std::set<std::pair<std::string, std::string>> touching;    // both orders
+  // `connect P.v to Q.w`: (Q, w) -> (P, v). Q's input w equals P's state v at every moment (SEMANTICS §1).
+  std::map<std::pair<std::string, std::string>, std::pair<std::string, std::string>> connections;
   std::unordered_map<const Expr*, Sort> sorts;               // every checked expression
 
   const ResolvedProcess* process(std::string_view name) const;

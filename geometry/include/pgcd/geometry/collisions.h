@@ -18,6 +18,10 @@ namespace pgcd::geometry {
 
 struct CollisionSummary {
   std::size_t vcs = 0, proved = 0, refuted = 0, unknown = 0;
+  std::size_t vacuous = 0;  // of the proved: those whose hypotheses are unsatisfiable (SEMANTICS §5)
+  // The model contradicts itself: a vacuous initial state, vacuous combinations; and the expressions
+  // without a symbolic form (each makes the VCs built from it unknown).
+  std::vector<std::string> warnings;
   double seconds = 0;  // generation and discharge, wall clock
 };
 

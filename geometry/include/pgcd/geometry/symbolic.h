@@ -54,6 +54,10 @@ enum class Instant {
   Start,    // the state at which the current motion started ("P.v@start"); start(v) reads it
 };
 
+// What start(v) reads: in a motion's inv, post and inv/post footprints the value at the motion's start
+// ("P.v@start"); anywhere else (annotations, preconditions, invariants, pre footprints) v itself.
+enum class StartReads { Itself, MotionStart };
+
 class SymbolicModel {
  public:
   // `info` and `ctx` must outlive this object. `eps` is the tolerance of `==` in goals; formulas are built
@@ -61,7 +65,7 @@ class SymbolicModel {
   SymbolicModel(const frontend::ModelInfo& info, solver::Context& ctx);
 
   // The solver variable of a state variable or input of `process` ("P.v" or "P.v@start"), created on first
-  // use with the range of its `state ... between` declaration (evaluated; unbounded: [-1e6, 1e6]).
+  // use with the range of its `state ... between` declaration. A connected input is its source state.
   solver::TermId variable(const std::string& process, const std::string& var, Instant instant = Instant::Current);
   // The solver variable named `name` (e.g. a footprint point "p.x"), created on first use with `domain`.
   solver::TermId free_variable(const std::string& name, solver::Interval domain);
@@ -72,7 +76,8 @@ class SymbolicModel {
   // (e.g. inside() of a hull, which needs a convex-combination witness).
   std::optional<SymValue> evaluate(const frontend::Expr& expr, const std::string& process, std::string* error,
                                    const std::map<std::string, SymValue>& bindings = {},
-                                   const std::optional<SymFrame>& root_pose = std::nullopt);
+                                   const std::optional<SymFrame>& root_pose = std::nullopt,
+                                   StartReads start = StartReads::Itself);
 
   // Conjunction of `process`'s invariants and state ranges at `instant`.
   std::optional<solver::FormulaId> invariant(const std::string& process, Instant instant, std::string* error);

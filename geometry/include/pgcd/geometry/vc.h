@@ -8,8 +8,9 @@
 // inv and post phases the variables that no motion of the combination modifies are the start values
 // themselves, so the annotations constrain them directly; the modified ones are related to the start
 // only through the motion's inv or post (the frame rule, §5 item 2: the annotation is weakened by
-// `modifies`). The start state satisfies the annotations, the invariants and each motion's precondition
-// (the precondition is a VC of its own, so assuming it here is assume-guarantee, not an extra axiom).
+// `modifies`). The start state satisfies the annotations and the invariants; the preconditions are goals
+// of the pre phase only (assuming them would make a round with a false precondition vacuous).
+// Unconnected inputs may change during a round; a connected input is its source state's variable.
 #pragma once
 
 #include <memory>
@@ -61,6 +62,9 @@ struct Vc {
   SymPoint point;
   solver::FormulaId in_a = -1, in_b = -1;
   std::string note;             // a one-line remark (e.g. why a term is unconstrained)
+  // Non-empty: the VC could not be built (an expression without a symbolic form, a missing footprint).
+  // It is reported unknown with this reason, never skipped (SEMANTICS §5).
+  std::string error;
 };
 
 // All VCs of one model. The solver context is shared by every VC; it is complete once generate_vcs
@@ -77,11 +81,17 @@ struct VcSet {
   // They over-approximate: a VC true for all their values is proved, but a witness that picks their
   // values (a collision, or a satisfying state of a satisfiability VC) may not exist for the real ones.
   std::vector<int> unknown_values;
+  // The hypotheses of each combination's pre phase (parallel to combinations) and of the initial state
+  // (-1 when there is none): a vacuous one means the model contradicts itself there.
+  std::vector<solver::FormulaId> combination_hypotheses;
+  solver::FormulaId initial_hypothesis = -1;
 };
 
 // Generates every VC of SEMANTICS §5, each once, in a stable order: abstraction VCs, the initial-state
 // VCs, then per combination (discovery order) pre, inv, post. `info` and the programs must outlive the set.
-VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication);
+// `eps` is the equality tolerance: equalities of annotations mean |a - b| <= eps also where they are
+// assumed (SEMANTICS §5).
+VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication, double eps = 1e-9);
 
 // A one-line description of a combination: "(A4: RetractArm, B2: Idle, C1: Idle)".
 std::string describe(const checker::Combination& c);

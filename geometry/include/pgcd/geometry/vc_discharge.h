@@ -35,6 +35,7 @@ struct VcResult {
   std::optional<VcWitness> witness;
   std::size_t boxes = 0;  // state boxes examined by the enclosures, plus solver boxes
   double seconds = 0;
+  bool vacuous = false;   // proved because no state satisfies the hypotheses (SEMANTICS §5: reported)
 };
 
 struct DischargeOptions {

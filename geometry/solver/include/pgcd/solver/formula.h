@@ -88,7 +88,17 @@ class Context {
   // Equalities t = 0 become |t| <= eps and disequalities t != 0 become |t| > eps.
   FormulaId relax_equalities(FormulaId f, double eps);
   // The VC "hyp implies goal" as a satisfiability query: hyp ∧ ¬relax(goal, eps). unsat = proved.
+  // The negated goal is simplified under hyp's top-level literals (simplify_under).
   FormulaId vc(FormulaId hyp, FormulaId goal, double eps = 1e-9);
+  // `f` with every atom that is a top-level conjunct of `facts` replaced by true and every complement of
+  // one by false: unit propagation, so `facts ∧ f` is equivalent to `facts ∧ result`. A goal assumed
+  // and proved as the same atom is then decided at once (interval contraction alone cannot close the
+  // rounding gap between |t| <= eps assumed and |t| > eps refuted).
+  FormulaId simplify_under(FormulaId f, FormulaId facts);
+  // `f` with every atom loosened by eps: t <= 0 becomes t <= eps, t < 0 becomes t < eps, t = 0 becomes
+  // |t| <= eps (t != 0 stays). Satisfiability "within eps" (SEMANTICS §5: the satisfiability of posts
+  // and invariants is proved within eps); unsatisfiable means `f` is too.
+  FormulaId loosen(FormulaId f, double eps);
 
   [[nodiscard]] const TermNode& term(TermId t) const { return terms_[static_cast<std::size_t>(t)]; }
   [[nodiscard]] const FormulaNode& formula(FormulaId f) const {
@@ -99,6 +109,16 @@ class Context {
   [[nodiscard]] std::vector<Interval> domain() const;
   [[nodiscard]] std::string show(TermId t) const;
   [[nodiscard]] std::string show_formula(FormulaId f) const;
+
+  // Definedness (SEMANTICS §5, "Undefined terms"). `defined(f)` is the condition under which every term
+  // of `f` is defined: sqrt of a non-negative number, division by a nonzero one, a negative power of a
+  // nonzero one, atan2 away from (0, 0), tan away from its poles; true when `f` has no partial operation.
+  // `lax(f)` reads every atom whose term may be undefined as true there (`f` itself reads it as false),
+  // so "lax(hyp) and not defined(hyp and goal)" is unsatisfiable exactly when no state the hypothesis may
+  // admit makes a term undefined.
+  FormulaId defined(FormulaId f);
+  FormulaId defined_term(TermId t);
+  FormulaId lax(FormulaId f);
 
   // Interval value of every term on a box (indexed by TermId), in topological (creation) order.
   void evaluate(const std::vector<Interval>& box, std::vector<Interval>& values) const;

@@ -1,0 +1,171 @@
+#include "verdict_audit.h"
+
+#include <map>
+#include <optional>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "pgcd/geometry/enclosure.h"
+#include "pgcd/solver/solver.h"
+#include "substitution.h"
+
+namespace pgcd::geometry {
+
+using solver::FormulaId;
+using solver::TermId;
+
+namespace {
+
+// Every term of a shape (frame, arguments, parts).
+void shape_terms(const SymShape& s, std::vector<TermId>& out) {
+  out.insert(out.end(), s.frame.r.begin(), s.frame.r.end());
+  out.insert(out.end(), s.frame.t.begin(), s.frame.t.end());
+  out.insert(out.end(), s.scalars.begin(), s.scalars.end());
+  for (const SymPoint& p : s.points) out.insert(out.end(), p.c.begin(), p.c.end());
+  for (const SymShape& part : s.parts) shape_terms(part, out);
+}
+
+// The condition under which every term a VC reads is defined.
+FormulaId vc_definedness(solver::Context& ctx, const Vc& vc) {
+  std::vector<FormulaId> fs{ctx.defined(vc.hypothesis)};
+  if (vc_shape(vc.kind) == VcShape::Implication) fs.push_back(ctx.defined(vc.goal));
+  std::vector<TermId> terms;
+  if (vc.a) shape_terms(*vc.a, terms);
+  if (vc.b) shape_terms(*vc.b, terms);
+  for (const TermId t : terms) fs.push_back(ctx.defined_term(t));
+  return ctx.conj(std::move(fs));
+}
+
+// The context's domain with the variables `f` does not read fixed (they cannot matter).
+solver::Box domain_for(const solver::Context& ctx, FormulaId f) {
+  std::vector<int> vars;
+  formula_variables(ctx, f, vars);
+  solver::Box box = ctx.domain();
+  std::vector<char> keep(box.size(), 0);
+  for (const int v : vars) keep[static_cast<std::size_t>(v)] = 1;
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    if (keep[i]) continue;
+    const solver::Interval& x = box[i];
+    box[i] = solver::Interval::point(x.contains(0.0) ? 0.0 : x.mid());
+  }
+  return box;
+}
+
+}  // namespace
+
+AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const DischargeOptions& options) {
+  solver::Context& ctx = *set.ctx;
+  AuditFindings findings;
+
+  // The queries, built single-threaded (building grows the context), each solved once.
+  // Vacuity asks whether the hypotheses are satisfiable within eps (as the satisfiability VCs do, every
+  // atom loosened by eps): unsatisfiable even so means vacuous. It only labels proved VCs, so it runs on
+  // a small budget; definedness decides verdicts and gets the full one.
+  std::vector<FormulaId> queries;
+  std::vector<bool> small;
+  std::map<FormulaId, std::size_t> query_of;
+  auto query = [&](FormulaId f, bool labels_only) {
+    const auto [it, fresh] = query_of.emplace(f, queries.size());
+    if (fresh) {
+      queries.push_back(f);
+      small.push_back(labels_only);
+    } else if (!labels_only) {
+      small[it->second] = false;
+    }
+    return it->second;
+  };
+  auto vacuity_query = [&](FormulaId h) { return query(ctx.loosen(h, options.eps), true); };
+  // Satisfiability of hypotheses already settled by the satisfiability VCs.
+  std::map<FormulaId, bool> known_sat;
+  for (std::size_t i = 0; i < set.vcs.size(); ++i) {
+    const Vc& vc = set.vcs[i];
+    if (!vc.error.empty() || vc_shape(vc.kind) != VcShape::Satisfiable) continue;
+    if (results[i].verdict == VcVerdict::Proved) known_sat[vc.hypothesis] = true;
+    if (results[i].verdict == VcVerdict::Refuted) known_sat[vc.hypothesis] = false;
+  }
+
+  std::vector<std::optional<std::size_t>> definedness(set.vcs.size()), vacuity(set.vcs.size());
+  for (std::size_t i = 0; i < set.vcs.size(); ++i) {
+    const Vc& vc = set.vcs[i];
+    const VcResult& r = results[i];
+    if (!vc.error.empty() || vc.hypothesis < 0) continue;
+    // A witness was re-checked with every term defined at it; the other verdicts rest on the whole
+    // hypothesis, where an undefined atom reads false.
+    const bool by_witness = vc_shape(vc.kind) == VcShape::Satisfiable ? r.verdict == VcVerdict::Proved
+                                                                       : r.verdict == VcVerdict::Refuted;
+    if (r.verdict != VcVerdict::Unknown && !by_witness) {
+      const FormulaId d = vc_definedness(ctx, vc);
+      if (ctx.formula(d).kind != solver::FKind::True) definedness[i] = query(ctx.conj(ctx.lax(vc.hypothesis), ctx.negate(d)), false);
+    }
+    if (r.verdict == VcVerdict::Proved && vc_shape(vc.kind) != VcShape::Satisfiable && !known_sat.count(vc.hypothesis)) {
+      vacuity[i] = vacuity_query(vc.hypothesis);
+    }
+  }
+  std::vector<std::optional<std::size_t>> combination_vacuity(set.combination_hypotheses.size());
+  for (std::size_t k = 0; k < set.combination_hypotheses.size(); ++k) {
+    const FormulaId h = set.combination_hypotheses[k];
+    if (h >= 0 && !known_sat.count(h)) combination_vacuity[k] = vacuity_query(h);
+  }
+  std::optional<std::size_t> initial_vacuity;
+  if (set.initial_hypothesis >= 0 && !known_sat.count(set.initial_hypothesis)) initial_vacuity = vacuity_query(set.initial_hypothesis);
+
+  std::vector<solver::Result> answers(queries.size());
+  const auto run = [&] {
+    tbb::parallel_for(std::size_t{0}, queries.size(), [&](std::size_t q) {
+      solver::Options so;
+      so.max_boxes = small[q] ? std::min<std::size_t>(options.solver_boxes, 2000) : options.solver_boxes;
+      so.eps = options.eps;
+      answers[q] = solver::solve(ctx, queries[q], domain_for(ctx, queries[q]), so);
+    });
+  };
+  if (options.jobs > 0) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);
+    run();
+  } else {
+    run();
+  }
+  auto unsat = [&](const std::optional<std::size_t>& q, FormulaId h) -> std::optional<bool> {
+    if (!q) {
+      const auto it = known_sat.find(h);
+      if (it == known_sat.end()) return std::nullopt;
+      return !it->second;
+    }
+    const solver::Verdict v = answers[*q].verdict;
+    if (v == solver::Verdict::Unknown) return std::nullopt;
+    return v == solver::Verdict::Unsat;
+  };
+
+  for (std::size_t i = 0; i < set.vcs.size(); ++i) {
+    const Vc& vc = set.vcs[i];
+    VcResult& r = results[i];
+    if (definedness[i] && answers[*definedness[i]].verdict != solver::Verdict::Unsat) {
+      const bool seen = answers[*definedness[i]].verdict == solver::Verdict::Sat;
+      r.verdict = VcVerdict::Unknown;
+      r.vacuous = false;
+      r.how = std::string(seen ? "a state the hypotheses admit makes a term undefined (sqrt of a negative, division "
+                                 "by zero, atan2(0, 0) or tan at a pole)"
+                               : "definedness of its terms (sqrt, division, atan2, tan) could not be proved") +
+              "; the argument was: " + r.how;
+      continue;
+    }
+    if (r.verdict != VcVerdict::Proved || vc.hypothesis < 0 || vc_shape(vc.kind) == VcShape::Satisfiable) continue;
+    if (r.how.rfind("vacuous", 0) == 0 || unsat(vacuity[i], vc.hypothesis).value_or(false)) {
+      r.vacuous = true;
+      if (r.how.rfind("vacuous", 0) != 0) r.how = "vacuous: the hypotheses are unsatisfiable; " + r.how;
+    }
+  }
+  if (set.initial_hypothesis >= 0 && unsat(initial_vacuity, set.initial_hypothesis).value_or(false)) {
+    findings.warnings.push_back("the initial state is vacuous: the initial values contradict the invariants");
+  }
+  for (std::size_t k = 0; k < combination_vacuity.size(); ++k) {
+    const FormulaId h = set.combination_hypotheses[k];
+    if (h >= 0 && unsat(combination_vacuity[k], h).value_or(false)) {
+      findings.warnings.push_back("combination c" + std::to_string(k + 1) + " " + describe(set.combinations[k]) +
+                                  " is vacuous: its annotations, invariants and parked states contradict each other");
+    }
+  }
+  return findings;
+}
+
+}  // namespace pgcd::geometry

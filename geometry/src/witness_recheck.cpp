@@ -1,0 +1,409 @@
+#include "pgcd/geometry/witness_recheck.h"
+
+#include <array>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "pgcd/geometry/evaluator.h"
+#include "pgcd/geometry/shape_membership.h"
+
+namespace pgcd::geometry {
+
+using frontend::Expr;
+using frontend::FootprintRole;
+using frontend::MotionDecl;
+using frontend::ResolvedProcess;
+
+namespace {
+
+enum class Phase { Pre, Inv, Post, Initial, Abstraction };
+
+Phase phase_of(VcKind kind) {
+  switch (kind) {
+    case VcKind::Abstraction: return Phase::Abstraction;
+    case VcKind::Initial: return Phase::Initial;
+    case VcKind::Precondition:
+    case VcKind::PreContainment:
+    case VcKind::PreCollision: return Phase::Pre;
+    case VcKind::InvSat:
+    case VcKind::InvContainment:
+    case VcKind::InvCollision: return Phase::Inv;
+    case VcKind::PostSat:
+    case VcKind::PostImpliesNext:
+    case VcKind::PostContainment:
+    case VcKind::PostCollision: return Phase::Post;
+  }
+  return Phase::Pre;
+}
+
+// A witness judged by the numeric evaluator. `fail` is set by the first check that does not hold.
+class Recheck {
+ public:
+  Recheck(const frontend::ModelInfo& info, const VcSet& set, const Vc& vc, const VcWitness& w, double eps)
+      : info_(info), set_(set), vc_(vc), eps_(eps), phase_(phase_of(vc.kind)) {
+    const auto& vars = set.ctx->variables();
+    for (std::size_t i = 0; i < vars.size() && i < w.values.size(); ++i) values_[vars[i].name] = w.values[i];
+    if (phase_ == Phase::Pre || phase_ == Phase::Inv || phase_ == Phase::Post) combination_ = &set.combinations.at(vc.combination);
+    build_states();
+  }
+
+  // The first check that fails ("" when all hold); `skipped` collects what could not be judged.
+  std::string run(const std::optional<Point3>& point, std::set<std::string>& skipped) {
+    skipped_ = &skipped;
+    hypotheses();
+    if (!failure_.empty()) return failure_;
+    switch (vc_shape(vc_.kind)) {
+      case VcShape::Implication: goal(); break;
+      case VcShape::Disjoint:
+      case VcShape::Contained:
+        if (!point) skipped.insert("the witness has no point");
+        else footprints(*point);
+        break;
+      case VcShape::Satisfiable: break;
+    }
+    return failure_;
+  }
+
+ private:
+  double value(const std::string& name) const {
+    const auto it = values_.find(name);
+    return it == values_.end() ? 0.0 : it->second;
+  }
+
+  // The state the VC speaks of and the round's start state, from the witness's variables: in the inv
+  // and post phases what the round's motions do not modify is its start value (vc.h).
+  void build_states() {
+    std::set<std::string> modified;
+    if (combination_ && phase_ != Phase::Pre) {
+      for (const checker::ComboEntry& e : *combination_) {
+        const ResolvedProcess* p = info_.process(e.process);
+        if (!p || !e.motion) continue;
+        const auto m = p->type->motions.find(*e.motion);
+        if (m == p->type->motions.end()) continue;
+        if (m->second->modifies) {
+          for (const frontend::Name& n : *m->second->modifies) modified.insert(e.process + "." + n.text);
+        } else {
+          for (const frontend::StateDecl* s : p->type->states) modified.insert(e.process + "." + s->name.text);
+        }
+      }
+    }
+    for (const ResolvedProcess& p : info_.processes) {
+      const std::string& name = p.decl->name.text;
+      auto add = [&](const std::string& var, bool free_in_round) {
+        const std::string key = name + "." + var;
+        const bool own_value = phase_ == Phase::Pre || phase_ == Phase::Initial || phase_ == Phase::Abstraction ||
+                               free_in_round || modified.count(key);
+        current_[key] = value(own_value ? key : key + "@start");
+        start_[key] = value(key + "@start");
+      };
+      for (const frontend::StateDecl* s : p.type->states) add(s->name.text, false);
+      for (const frontend::Name* in : p.type->inputs) add(in->text, true);
+    }
+    if (phase_ == Phase::Pre) start_ = current_;  // the round starts at the pre state
+  }
+
+  void fail(std::string what) {
+    if (failure_.empty()) failure_ = std::move(what);
+  }
+
+  std::optional<Value> evaluate(const Expr& e, const std::string& process, bool with_start,
+                                const std::map<std::string, Value>& bindings, double tolerance,
+                                const Eigen::Isometry3d& root = Eigen::Isometry3d::Identity()) {
+    ModelEvaluator ev(info_, current_);
+    ev.set_equality_tolerance(tolerance);
+    if (with_start) ev.set_start_state(start_);
+    std::string err;
+    auto v = ev.evaluate(e, process, &err, bindings, root);
+    if (!v) skipped_->insert("an expression the evaluator cannot compute (" + err + ")");
+    return v;
+  }
+
+  // Whether formula `e` holds; nullopt when it cannot be judged. `at_start`: evaluated at the round's
+  // start state (an annotation assumed there).
+  std::optional<bool> holds(const Expr& e, const std::string& process, bool at_start, bool motion_start,
+                            const std::map<std::string, Value>& bindings = {}) {
+    const StateValues saved = current_;
+    if (at_start) current_ = start_;
+    auto v = evaluate(e, process, motion_start, bindings, eps_);
+    current_ = saved;
+    if (!v) return std::nullopt;
+    if (const bool* b = std::get_if<bool>(&*v)) return *b;
+    return std::nullopt;
+  }
+
+  const Expr* annotation(const ResolvedProcess& p, const std::optional<std::string>& label) const {
+    if (!label || !p.annotations) return nullptr;
+    for (const frontend::Annotation& a : p.annotations->annotations) {
+      for (const frontend::Name& l : a.labels) {
+        if (l.text == *label) return a.formula.get();
+      }
+    }
+    return nullptr;
+  }
+
+  // The process's invariants and state ranges at the VC's state (and at the start, for inv and post).
+  void invariants(const ResolvedProcess& p) {
+    const std::string& name = p.decl->name.text;
+    for (const bool at_start : {false, true}) {
+      if (at_start && (phase_ == Phase::Pre || phase_ == Phase::Initial || phase_ == Phase::Abstraction)) continue;
+      const StateValues& state = at_start ? start_ : current_;
+      const char* when = at_start ? " at the round's start" : "";
+      for (const frontend::StateDecl* s : p.type->states) {
+        if (!s->lower || !s->upper) continue;
+        const auto lo = evaluate(*s->lower, name, false, {}, 0);
+        const auto hi = evaluate(*s->upper, name, false, {}, 0);
+        const double* l = lo ? std::get_if<double>(&*lo) : nullptr;
+        const double* h = hi ? std::get_if<double>(&*hi) : nullptr;
+        const double v = state.at(name + "." + s->name.text);
+        if (l && h && !(std::min(*l, *h) <= v && v <= std::max(*l, *h))) {
+          fail(name + "." + s->name.text + " = " + std::to_string(v) + " is outside its range" + when);
+        }
+      }
+      for (const Expr* inv : p.type->invariants) {
+        if (holds(*inv, name, at_start, false) == false) fail("an invariant of " + name + " is false" + when);
+      }
+    }
+  }
+
+  // Motion parameters at the motion's start, as the VC generator binds them (vc_generation.cpp bind()).
+  std::optional<std::map<std::string, Value>> bindings(const ResolvedProcess& p, const MotionDecl& m,
+                                                        const checker::ComboEntry& e) {
+    std::map<std::string, Value> b;
+    ModelEvaluator ev(info_, start_);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < m.params.size(); ++i) {
+      const frontend::MotionParam& param = m.params[i];
+      const checker::ArgFrame f = i < e.arg_frames.size() ? e.arg_frames[i] : checker::ArgFrame{1, {}};
+      const std::size_t width = param.sort == frontend::Sort::Scalar ? 1 : 3;
+      if (f.width != width || k + width > e.args.size()) return std::nullopt;
+      for (std::size_t c = 0; c < width; ++c) {
+        if (!e.args[k + c]) return std::nullopt;
+      }
+      if (width == 1) {
+        b[param.name.text] = *e.args[k];
+        k += 1;
+        continue;
+      }
+      const Eigen::Vector3d local(*e.args[k], *e.args[k + 1], *e.args[k + 2]);
+      k += 3;
+      std::string err;
+      std::optional<Eigen::Isometry3d> frame = Eigen::Isometry3d::Identity();
+      if (!f.process.empty()) frame = ev.frame(f.process, std::string(frontend::kRootFrame), &err);
+      else if (!(param.frame && param.frame->text == frontend::kWorldFrame))
+        frame = ev.frame(p.decl->name.text, param.frame ? param.frame->text : std::string(frontend::kRootFrame), &err);
+      if (!frame) return std::nullopt;
+      if (param.sort == frontend::Sort::Point) b[param.name.text] = PointValue{*frame * local};
+      else b[param.name.text] = VectorValue{frame->linear() * local};
+    }
+    return b;
+  }
+
+  void hypotheses() {
+    if (phase_ == Phase::Abstraction || phase_ == Phase::Initial) {
+      for (const ResolvedProcess& p : info_.processes) {
+        if (phase_ == Phase::Initial || p.decl->name.text == vc_.first) invariants(p);
+      }
+      if (phase_ == Phase::Initial) initial_values();
+      return;
+    }
+    for (const checker::ComboEntry& e : *combination_) {
+      const ResolvedProcess* p = info_.process(e.process);
+      if (!p) continue;
+      invariants(*p);
+      if (!e.motion) {
+        if (e.loc.line != 0) skipped_->insert("the post of " + e.process + "'s last motion (parked)");
+        continue;
+      }
+      if (const Expr* a = annotation(*p, e.label)) {
+        if (holds(*a, e.process, true, false) == false) fail("the annotation of " + *e.label + " is false at the round's start");
+      }
+      if (phase_ == Phase::Pre) continue;
+      const MotionDecl& m = *p->type->motions.at(*e.motion);
+      const Expr* f = phase_ == Phase::Inv ? m.inv.get() : m.post.get();
+      if (!f) continue;
+      const auto b = bindings(*p, m, e);
+      if (!b) {
+        skipped_->insert("the " + std::string(phase_ == Phase::Inv ? "inv" : "post") + " of " + *e.motion + " (arguments not known)");
+        continue;
+      }
+      if (holds(*f, e.process, false, true, *b) == false) {
+        fail(std::string("the ") + (phase_ == Phase::Inv ? "inv" : "post") + " of " + *e.motion + " for " + e.process + " is false");
+      }
+    }
+  }
+
+  void initial_values() {
+    for (const ResolvedProcess& p : info_.processes) {
+      if (!p.initial) continue;
+      for (const frontend::Assignment& a : p.initial->values) {
+        const auto v = evaluate(*a.value, p.decl->name.text, false, {}, 0);
+        const double* d = v ? std::get_if<double>(&*v) : nullptr;
+        const std::string key = p.decl->name.text + "." + a.var.text;
+        if (d && *d != current_[key]) fail(key + " is not its initial value");
+      }
+    }
+  }
+
+  // The label a post-implies-next or initial VC proves: its id's last part ("c3/post-implies-next/C/C2#2").
+  std::string target_label() const {
+    std::string label = vc_.id.substr(vc_.id.rfind('/') + 1);
+    return label.substr(0, label.find('#'));
+  }
+
+  void goal() {
+    const ResolvedProcess* p = info_.process(vc_.first);
+    if (!p) return;
+    const Expr* g = nullptr;
+    std::map<std::string, Value> b;
+    if (vc_.kind == VcKind::Precondition) {
+      for (const checker::ComboEntry& e : *combination_) {
+        if (e.process != vc_.first || !e.motion) continue;
+        const MotionDecl& m = *p->type->motions.at(*e.motion);
+        g = m.pre.get();
+        const auto bound = bindings(*p, m, e);
+        if (!bound) {
+          skipped_->insert("the precondition (arguments not known)");
+          return;
+        }
+        b = *bound;
+      }
+    } else {
+      g = annotation(*p, target_label());
+    }
+    if (!g) return;
+    if (vc_.kind != VcKind::Initial) skipped_->insert("the branch conditions on the way");
+    const auto h = holds(*g, vc_.first, false, false, b);
+    if (h == true) fail("the goal holds at the witness");
+  }
+
+  // The footprint of `component` in this VC at the witness state; nullopt when it cannot be placed.
+  std::optional<PlacedShape> footprint(const std::string& component, bool own) {
+    for (const frontend::ObstacleDecl* o : info_.obstacles) {
+      if (o->name.text != component) continue;
+      ModelEvaluator ev(info_, current_);
+      std::string err;
+      std::optional<Eigen::Isometry3d> root = Eigen::Isometry3d::Identity();
+      if (o->place.component) {
+        root = ev.frame(o->place.component->text, o->place.mount ? o->place.mount->text : std::string(frontend::kRootFrame), &err);
+      } else if (o->place.mount) {
+        root = ev.world_mount(o->place.mount->text, &err);
+      }
+      if (!root) return std::nullopt;
+      const auto v = evaluate(*o->shape, "", false, {}, 0, *root);
+      if (!v || !std::holds_alternative<PlacedShape>(*v)) return std::nullopt;
+      return std::get<PlacedShape>(*v);
+    }
+    const ResolvedProcess* p = info_.process(component);
+    if (!p) return std::nullopt;
+    const Expr* expr = nullptr;
+    std::map<std::string, Value> b;
+    bool with_start = false;
+    if (vc_.kind == VcKind::Abstraction) {
+      expr = own ? p->type->own->shape.get() : p->type->abstract->shape.get();
+    } else {
+      const auto e = std::find_if(combination_->begin(), combination_->end(),
+                                  [&](const checker::ComboEntry& x) { return x.process == component; });
+      if (e == combination_->end()) return std::nullopt;
+      if (own || !e->motion) {
+        expr = p->type->own ? p->type->own->shape.get() : nullptr;  // a parked process: its own footprint
+      } else {
+        const MotionDecl& m = *p->type->motions.at(*e->motion);
+        const FootprintRole role = phase_ == Phase::Pre ? FootprintRole::Pre : phase_ == Phase::Inv ? FootprintRole::Inv : FootprintRole::Post;
+        expr = frontend::motion_footprint(m, role);
+        if (!expr) expr = p->type->abstract ? p->type->abstract->shape.get() : p->type->own->shape.get();
+        const auto bound = bindings(*p, m, *e);
+        if (!bound) return std::nullopt;
+        b = *bound;
+        with_start = phase_ != Phase::Pre;
+      }
+    }
+    if (!expr) return std::nullopt;
+    const auto v = evaluate(*expr, component, with_start, b, 0);
+    if (!v || !std::holds_alternative<PlacedShape>(*v)) return std::nullopt;
+    return std::get<PlacedShape>(*v);
+  }
+
+  void footprints(const Point3& witness_point) {
+    Eigen::Vector3d point(witness_point[0], witness_point[1], witness_point[2]);
+    if (vc_.kind == VcKind::Abstraction) {
+      // Compared in the process's own frame: its ancestors' state does not matter; the evaluator places
+      // both footprints in the world at the witness's values, so the point moves along.
+      ModelEvaluator ev(info_, current_);
+      std::string err;
+      const auto root = ev.frame(vc_.first, std::string(frontend::kRootFrame), &err);
+      if (!root) {
+        skipped_->insert("the footprints (no root frame: " + err + ")");
+        return;
+      }
+      point = *root * point;
+    }
+    const bool contained = vc_shape(vc_.kind) == VcShape::Contained;
+    const auto a = footprint(vc_.first, contained);
+    const auto b = footprint(vc_.second, false);
+    if (!a || !b) {
+      skipped_->insert("the footprints (not placed)");
+      return;
+    }
+    // Touching footprints collide only deeper than eps: the six neighbours at eps are inside both too.
+    std::vector<Eigen::Vector3d> probes{point};
+    if (vc_.touching && !contained) {
+      for (int axis = 0; axis < 3; ++axis) {
+        for (const double d : {-eps_, eps_}) {
+          Eigen::Vector3d q = point;
+          q[axis] += d;
+          probes.push_back(q);
+        }
+      }
+    }
+    for (const Eigen::Vector3d& q : probes) {
+      const auto in_a = contains(*a, q);
+      const auto in_b = contains(*b, q);
+      if (!in_a || !in_b) {
+        skipped_->insert("the witness point (a hull has no numeric membership)");
+        return;
+      }
+      if (!*in_a) fail("the witness point is not in " + vc_.first + "'s footprint");
+      if (contained && *in_b) fail("the witness point is inside the outer footprint");
+      if (!contained && !*in_b) fail("the witness point is not in " + vc_.second + "'s footprint");
+      if (contained) break;
+    }
+  }
+
+  const frontend::ModelInfo& info_;
+  const VcSet& set_;
+  const Vc& vc_;
+  double eps_;
+  Phase phase_;
+  const checker::Combination* combination_ = nullptr;
+  std::map<std::string, double> values_;
+  StateValues current_, start_;
+  std::set<std::string>* skipped_ = nullptr;
+  std::string failure_;
+};
+
+}  // namespace
+
+void recheck_witnesses(const frontend::ModelInfo& info, const VcSet& set, std::vector<VcResult>& results, double eps) {
+  for (std::size_t i = 0; i < set.vcs.size(); ++i) {
+    VcResult& r = results[i];
+    const Vc& vc = set.vcs[i];
+    if (r.verdict != VcVerdict::Refuted || !r.witness || vc_shape(vc.kind) == VcShape::Satisfiable) continue;
+    std::set<std::string> skipped;
+    Recheck check(info, set, vc, *r.witness, eps);
+    const std::string failure = check.run(r.witness->point, skipped);
+    if (!failure.empty()) {
+      r.verdict = VcVerdict::Unknown;
+      r.how = "the witness failed the independent re-check (" + failure + "): no refutation; it was: " + r.how;
+      continue;
+    }
+    r.how += "; re-checked by the numeric evaluator";
+    if (!skipped.empty()) {
+      std::string list;
+      for (const std::string& s : skipped) list += (list.empty() ? "" : ", ") + s;
+      r.how += " (not re-checked there: " + list + ")";
+    }
+  }
+}
+
+}  // namespace pgcd::geometry

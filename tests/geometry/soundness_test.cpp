@@ -1,0 +1,328 @@
+// Regression tests of the soundness audit of `--collisions` (SEMANTICS §5, "What makes a proved sound"):
+// each model is small, and each was proved (or falsely refuted) before the rule it tests was honoured.
+// The item numbers are those of the audit's list, quoted in each test's comment.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "collisions_support.h"
+#include "pgcd/geometry/witness_recheck.h"
+
+namespace pgcd::geometry {
+namespace {
+
+using Run = testing::CollisionRun;
+
+std::shared_ptr<Run> run_model(const std::string& name, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-soundness-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.pgcdm") << text;
+  auto run = testing::run_collisions((dir / "model.pgcdm").string());
+  fs::remove_all(dir);
+  return run;
+}
+
+std::string listing(const CollisionReport& r) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    s << to_string(r.results[i].verdict) << (r.results[i].vacuous ? " (vacuous) " : " ") << r.set.vcs[i].id << ": "
+      << r.results[i].how << "\n";
+  }
+  for (const std::string& w : r.summary.warnings) s << "warning: " << w << "\n";
+  return s.str();
+}
+
+// The verdict of the one VC whose id matches `pattern` (a test failure when there is not exactly one).
+std::optional<VcVerdict> verdict_of(const CollisionReport& r, const std::string& pattern) {
+  const std::regex re(pattern);
+  std::optional<VcVerdict> found;
+  int n = 0;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (!std::regex_match(r.set.vcs[i].id, re)) continue;
+    ++n;
+    found = r.results[i].verdict;
+  }
+  EXPECT_EQ(n, 1) << pattern << "\n" << listing(r);
+  return n == 1 ? found : std::nullopt;
+}
+
+// A block on the floor that moves along x; `Go(t)` ends at x == t.
+const char* const kBlock = R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Stay() { modifies; }
+  motion Go(t: scalar) { modifies x; post x == t; }
+}
+)";
+
+// 1. An expression without a symbolic form (`%`) in a footprint: its VCs were dropped and the model
+// "proved" while the block sits inside the wall. They are unknown now, never skipped.
+TEST(Soundness, AFootprintWithoutSymbolicFormMakesItsVcsUnknown) {
+  const auto run = run_model("modulo", R"(
+type Odd {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x % 3, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Stay() { modifies; }
+}
+process A : Odd on world program { A0: m_Stay; }
+obstacle wall = box(world, point(0, 0, 0.25), vector(0.1, 2, 0.25));
+initial A { x = 0; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(verdict_of(r, "c1/pre-collision/A/wall"), VcVerdict::Unknown);
+  EXPECT_EQ(verdict_of(r, "c1/post-collision/A/wall"), VcVerdict::Unknown);
+  EXPECT_GT(r.summary.unknown, 0u) << listing(r);
+  EXPECT_FALSE(r.summary.warnings.empty());
+}
+
+// 2. start(v) in an annotation is v itself: A1's `start(x) == 0` is false after Go(1) (x is 1 there);
+// read as "x at the start of the previous motion" it was proved.
+TEST(Soundness, StartInAnAnnotationIsTheCurrentValue) {
+  const auto run = run_model("start-annotation", std::string(kBlock) + R"(
+process A : Block on world program { A0: m_Go(1); A1: m_Stay; }
+initial A { x = 0; }
+annotate A { A0: x == 0; A1: start(x) == 0; }
+)");
+  ASSERT_TRUE(run->report);
+  EXPECT_EQ(verdict_of(*run->report, "c1/post-implies-next/A/A1"), VcVerdict::Refuted);
+}
+
+// 16. start(v) in a precondition is v itself too (it was a separate variable: a false alarm).
+TEST(Soundness, StartInAPreconditionIsTheCurrentValue) {
+  const auto run = run_model("start-pre", R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; pre start(x) == 0; post x == t; }
+  motion Stay() { modifies; }
+}
+process A : Block on world program { A0: m_Go(1); A1: m_Stay; }
+initial A { x = 0; }
+annotate A { A0: x == 0; A1: x == 1; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(verdict_of(r, "c1/precondition/A"), VcVerdict::Proved);
+  EXPECT_EQ(r.summary.proved, r.summary.vcs) << listing(r);
+}
+
+// 3. A parked process is its own footprint where its parents carry it: the arm parks (its last motion's
+// footprint written in the world, at the origin) and the cart drives it into the beam at x = 5.
+TEST(Soundness, AParkedChildMovesWithItsParent) {
+  const auto run = run_model("parked", R"(
+type Cart {
+  state x between -10 and 10;
+  mount top = root * translate(x, 0, 1);
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; post x == t; }
+  motion Stay() { modifies; }
+}
+type Knob {
+  state a between -1 and 1;
+  footprint own = sphere(root, 0.1);
+  motion Settle() { modifies; footprint = sphere(world * translate(0, 0, 1), 0.2); }
+}
+process C : Cart on world program { C0: m_Stay; C1: m_Go(5); C2: m_Stay; }
+process K : Knob on C.top program { K0: m_Settle; }
+obstacle beam = box(world, point(5, 0, 1), vector(0.3, 0.3, 0.05));
+touching C, K;
+initial C { x = 0; }
+initial K { a = 0; }
+annotate C { C0: x == 0; C1: x == 0; C2: x == 5; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_GT(r.summary.refuted, 0u) << listing(r);
+  bool beam = false;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].first == "K" && r.set.vcs[i].second == "beam" && r.results[i].verdict == VcVerdict::Refuted) beam = true;
+  }
+  EXPECT_TRUE(beam) << listing(r);
+}
+
+// 14. A false precondition hides nothing: the round's post collision is refuted too (it was "proved"
+// under the precondition x == 3, which the annotation x == 0 contradicts).
+TEST(Soundness, AFalsePreconditionDoesNotHideItsRound) {
+  const auto run = run_model("false-pre", R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; pre x == 3; post x == t; }
+  motion Stay() { modifies; }
+}
+process A : Block on world program { A0: m_Go(5); A1: m_Stay; }
+obstacle wall = box(world, point(5, 0, 0.25), vector(0.1, 2, 0.25));
+initial A { x = 0; }
+annotate A { A0: x == 0; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(verdict_of(r, "c1/precondition/A"), VcVerdict::Refuted);
+  EXPECT_EQ(verdict_of(r, "c1/post-collision/A/wall"), VcVerdict::Refuted);
+}
+
+// 10. An annotation's equality means |a - b| <= eps where it is assumed too: a creep of eps/2 per round
+// was proved to keep x == 0 forever.
+TEST(Soundness, AnEpsDriftPerRoundIsCaught) {
+  const auto run = run_model("creep", R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Creep() { modifies x; post x == start(x) + 0.0000000005; }
+}
+process A : Block on world program { while (true) { A0: m_Creep; } }
+initial A { x = 0; }
+annotate A { A0: x == 0; }
+)");
+  ASSERT_TRUE(run->report);
+  EXPECT_EQ(verdict_of(*run->report, "c1/post-implies-next/A/A0"), VcVerdict::Refuted);
+}
+
+// A connected input follows its source state during the round (11 and 17); an unconnected one may
+// change (11).
+const char* const kFollower = R"(
+type Cart {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; post x == t; }
+  motion Stay() { modifies; }
+}
+type Watcher {
+  state s between -1 and 1;
+  input w;
+  footprint own = sphere(root * translate(0, 5, 0), 0.1);
+  motion Look() { modifies; }
+}
+process C : Cart on world program { C0: m_Go(5); C1: m_Stay; }
+process W : Watcher on world program { W0: m_Look; W1: m_Look; }
+initial C { x = 0; }
+initial W { s = 0; }
+annotate C { C0: x == 0; }
+)";
+
+TEST(Soundness, AConnectedInputFollowsItsStateDuringARound) {
+  const auto stale = run_model("connect-stale", std::string(kFollower) + "connect C.x to W.w;\nannotate W { W0: w == 0; W1: w == 0; }\n");
+  ASSERT_TRUE(stale->report);
+  EXPECT_EQ(verdict_of(*stale->report, "c1/post-implies-next/W/W1"), VcVerdict::Refuted);
+  const auto moved = run_model("connect-moved", std::string(kFollower) + "connect C.x to W.w;\nannotate W { W0: w == 0; W1: w == 5; }\n");
+  ASSERT_TRUE(moved->report);
+  EXPECT_EQ(verdict_of(*moved->report, "c1/post-implies-next/W/W1"), VcVerdict::Proved);
+}
+
+TEST(Soundness, AnUnconnectedInputMayChangeDuringARound) {
+  const auto run = run_model("input-free", std::string(kFollower) + "annotate W { W0: w == 0; W1: w == 0; }\n");
+  ASSERT_TRUE(run->report);
+  EXPECT_EQ(verdict_of(*run->report, "c1/post-implies-next/W/W1"), VcVerdict::Refuted);
+}
+
+// 5. An atom over an undefined term is not true as a goal, nor does it exclude states as a hypothesis.
+TEST(Soundness, UndefinedTermsAreNeverProved) {
+  const auto goal = run_model("sqrt-goal", R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; pre sqrt(x) <= 1; post x == t; }
+  motion Stay() { modifies; }
+}
+process A : Block on world program { A0: m_Go(1); A1: m_Stay; }
+initial A { x = -5; }
+annotate A { A0: x == -5; }
+)");
+  ASSERT_TRUE(goal->report);
+  EXPECT_NE(verdict_of(*goal->report, "c1/precondition/A"), VcVerdict::Proved);
+
+  const auto hyp = run_model("sqrt-hypothesis", R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; pre x >= 0; post x == t; }
+  motion Stay() { modifies; }
+}
+process A : Block on world program { A0: m_Go(1); A1: m_Stay; }
+initial A { x = 0; }
+annotate A { A0: sqrt(x) <= 1; }
+)");
+  ASSERT_TRUE(hyp->report);
+  EXPECT_NE(verdict_of(*hyp->report, "c1/precondition/A"), VcVerdict::Proved);
+}
+
+// 15. "Post implies next annotation" follows the paths the communication check found: the branch that
+// the tracked `mode` rules out gives no VC (it was a false refutation of A2's annotation).
+TEST(Soundness, PathsThatTrackedDataRulesOutGiveNoVc) {
+  const auto run = run_model("tracked-branch", std::string(kBlock) + R"(
+process A : Block on world program {
+  mode = 1;
+  A0: m_Go(1);
+  if (mode == 1) { A1: m_Stay; } else { A2: m_Stay; }
+}
+initial A { x = 0; }
+annotate A { A0: x == 0; A1: x == 1; A2: x == 5; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(verdict_of(r, "c1/post-implies-next/A/A1"), VcVerdict::Proved);
+  for (const Vc& vc : r.set.vcs) EXPECT_EQ(vc.id.find("A2"), std::string::npos) << vc.id;
+  EXPECT_EQ(r.summary.proved, r.summary.vcs) << listing(r);
+}
+
+// Vacuity is reported: a combination whose annotations contradict each other proves its VCs only
+// vacuously, and the report says so.
+TEST(Soundness, VacuousVcsAreCountedAndWarnedAbout) {
+  const auto run = run_model("vacuous", std::string(kBlock) + R"(
+process A : Block on world program { A0: m_Stay; }
+initial A { x = 0; }
+annotate A { A0: x == 0 && x == 1; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_GT(r.summary.vacuous, 0u) << listing(r);
+  bool warned = false;
+  for (const std::string& w : r.summary.warnings) warned = warned || w.find("c1") != std::string::npos;
+  EXPECT_TRUE(warned) << listing(r);
+}
+
+// Refutations are re-checked by the numeric evaluator in production: a real witness passes, and the
+// same witness with the state moved to where the goal holds is no refutation any more.
+TEST(Soundness, WitnessesAreRecheckedIndependently) {
+  auto run = run_model("recheck", R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; pre x == 3; post x == t; }
+  motion Stay() { modifies; }
+}
+process A : Block on world program { A0: m_Go(5); A1: m_Stay; }
+initial A { x = 0; }
+annotate A { A0: x <= 1; }
+)");
+  ASSERT_TRUE(run->report);
+  CollisionReport& r = *run->report;
+  std::size_t pre = r.set.vcs.size();
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].id == "c1/precondition/A") pre = i;
+  }
+  ASSERT_LT(pre, r.set.vcs.size());
+  ASSERT_EQ(r.results[pre].verdict, VcVerdict::Refuted) << listing(r);
+  EXPECT_NE(r.results[pre].how.find("re-checked by the numeric evaluator"), std::string::npos) << r.results[pre].how;
+  // Move x to 3 (the precondition holds there, the annotation x <= 1 does not): not a witness.
+  std::vector<VcResult> tampered = r.results;
+  ASSERT_TRUE(tampered[pre].witness);
+  const auto& vars = r.set.ctx->variables();
+  for (std::size_t v = 0; v < vars.size(); ++v) {
+    if (vars[v].name == "A.x") tampered[pre].witness->values[v] = 3;
+  }
+  tampered[pre].verdict = VcVerdict::Refuted;
+  recheck_witnesses(*run->checked->info, r.set, tampered, 1e-9);
+  EXPECT_EQ(tampered[pre].verdict, VcVerdict::Unknown) << tampered[pre].how;
+}
+
+}  // namespace
+}  // namespace pgcd::geometry
