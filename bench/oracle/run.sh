@@ -4,13 +4,13 @@
 # executions of the oracle; then the counts added up. Any disagreement (a model pgcd-mc proves and an
 # execution violates) is printed by its worker with the model's path and trace, and copied to FOUND.
 #
-#   bench/oracle/run.sh [N] [J]       env: BUILD (default build-h3), EXECUTIONS (4), TIMEOUT (10 s),
+#   bench/oracle/run.sh [N] [J]       env: BUILD (default build), EXECUTIONS (4), TIMEOUT (10 s),
 #                                           FIRST_SEED (1000001), OUT (/tmp/pgcd-oracle-long)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 n=${1:-10000}
 jobs=${2:-2}
-build=${BUILD:-$root/build-h3}
+build=${BUILD:-$root/build}
 out=${OUT:-/tmp/pgcd-oracle-long}
 first=${FIRST_SEED:-1000001}
 mkdir -p "$out/found"
