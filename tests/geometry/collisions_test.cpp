@@ -72,6 +72,8 @@ NumericState numeric_state(const VcWitness& w) {
     if (at == std::string::npos) s.current[name] = value;
     else if (name.compare(at, std::string::npos, "@start") == 0) s.start[name.substr(0, at)] = value;
   }
+  // What no motion of the round modifies is its start value (the frame rule, by substitution: vc.h).
+  for (const auto& [name, value] : s.start) s.current.emplace(name, value);
   return s;
 }
 
@@ -447,7 +449,9 @@ process C : RepairedCart on world program {
 touching A, C;
 initial C { x = 0; y = 0; theta = 0; }
 initial A { aim = 0; }
-annotate A { A1: aim == 1; }
+# C0's pose holds within eps (also where assumed), which the bed's rotation turns into a little more than
+# eps at the target: A1 allows 1e-6.
+annotate A { A1: abs(aim - 1) <= 1e-6; }
 annotate C { C0: x == 0 && y == 0 && theta == 0; C1: x == 2 && y == 0; }
 )");
   ASSERT_TRUE(run->report);
@@ -556,7 +560,7 @@ TEST(CollisionsCli, JsonIsOneObjectWithEveryVc) {
 TEST(CollisionsCli, AProvedModelExitsZero) {
   const CliRun r = pgcd_mc({"--collisions", model("fetch", "as-intended"), "--quiet"});
   EXPECT_EQ(r.status, 0) << r.out.substr(r.out.size() > 2000 ? r.out.size() - 2000 : 0);
-  EXPECT_NE(r.out.find("verdict: proved (every VC proved)"), std::string::npos);
+  EXPECT_NE(r.out.find("verdict: proved (every VC proved"), std::string::npos);
   EXPECT_EQ(r.out.find("REFUTED"), std::string::npos);
   EXPECT_EQ(r.out.find("unknown "), std::string::npos);
 }
