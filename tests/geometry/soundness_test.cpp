@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "collisions_support.h"
+#include "pgcd/cli/run.h"
 #include "pgcd/geometry/witness_recheck.h"
 
 namespace pgcd::geometry {
@@ -322,6 +323,48 @@ annotate A { A0: x <= 1; }
   tampered[pre].verdict = VcVerdict::Refuted;
   recheck_witnesses(*run->checked->info, r.set, tampered, 1e-9);
   EXPECT_EQ(tampered[pre].verdict, VcVerdict::Unknown) << tampered[pre].how;
+}
+
+// The command line: a VC without a symbolic form makes the run inconclusive (exit 3), and a model with
+// no VC says so instead of "every VC proved".
+struct Cli {
+  int status = -1;
+  std::string out;
+};
+Cli collisions_cli(const std::string& name, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-soundness-cli-" + name + "-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.pgcdm") << text;
+  std::ostringstream out, err;
+  Cli r;
+  r.status = ::pgcd::cli::run({"--collisions", (dir / "model.pgcdm").string(), "--quiet"}, out, err, false);
+  r.out = out.str() + err.str();
+  fs::remove_all(dir);
+  return r;
+}
+
+TEST(Soundness, TheCommandLineSaysUnknownAndNoVc) {
+  const Cli unknown = collisions_cli("modulo", R"(
+type Odd {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x % 3, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Stay() { modifies; }
+}
+process A : Odd on world program { A0: m_Stay; }
+obstacle wall = box(world, point(0, 0, 0.25), vector(0.1, 2, 0.25));
+initial A { x = 0; }
+)");
+  EXPECT_EQ(unknown.status, 3) << unknown.out;
+  EXPECT_NE(unknown.out.find("warning: no symbolic form"), std::string::npos) << unknown.out;
+
+  const Cli none = collisions_cli("no-vc", std::string(kBlock) + R"(
+process A : Block on world program { skip; }
+initial A { x = 0; }
+)");
+  EXPECT_EQ(none.status, 0) << none.out;
+  EXPECT_NE(none.out.find("the model has no VC"), std::string::npos) << none.out;
+  EXPECT_EQ(none.out.find("every VC proved"), std::string::npos) << none.out;
 }
 
 }  // namespace

@@ -133,6 +133,19 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: pgcd-oracle --cli PGCD_MC [options] [MODEL.pgcdm...]\n"
+                   "  Checks each model (and --random N generated ones) with `PGCD_MC --collisions --json`, then runs\n"
+                   "  random concrete executions of it; a model that pgcd-mc proves and an execution violates is a\n"
+                   "  DISAGREEMENT (exit 1). A SUMMARY line closes the output.\n"
+                   "  --random N        generate N random models      --first-seed S  their first seed (1)\n"
+                   "  --executions K    executions per model (8)       --rounds R      rounds per execution (8)\n"
+                   "  --timeout SEC     per pgcd-mc run (60)           --seed S        the executions' seed (1)\n"
+                   "  --out DIR         keep generated models there    --found DIR     copy disagreements there\n"
+                   "  --known FILE      known disagreements (tests/oracle/known_bugs.txt)\n"
+                   "  --keep            keep temporary files           --verbose       every execution's log\n";
+      return 0;
+    }
     if (a == "--cli") cli = next();
     else if (a == "--random") random_models = std::stol(next());
     else if (a == "--first-seed") first_seed = std::stoull(next());
