@@ -63,10 +63,8 @@ type Block {
 }
 )";
 
-// 1. An expression without a symbolic form (`%`) in a footprint: its VCs were dropped and the model
-// "proved" while the block sits inside the wall. They are unknown now, never skipped.
-TEST(Soundness, AFootprintWithoutSymbolicFormMakesItsVcsUnknown) {
-  const auto run = run_model("modulo", R"(
+// A block inside a wall, its frame written with `%` (no symbolic form).
+const char* const kModulo = R"(
 type Odd {
   state x between -10 and 10;
   footprint own = box(root * translate(x % 3, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
@@ -75,7 +73,12 @@ type Odd {
 process A : Odd on world program { A0: m_Stay; }
 obstacle wall = box(world, point(0, 0, 0.25), vector(0.1, 2, 0.25));
 initial A { x = 0; }
-)");
+)";
+
+// 1. An expression without a symbolic form (`%`) in a footprint: its VCs were dropped and the model
+// "proved" while the block sits inside the wall. They are unknown now, never skipped.
+TEST(Soundness, AFootprintWithoutSymbolicFormMakesItsVcsUnknown) {
+  const auto run = run_model("modulo", kModulo);
   ASSERT_TRUE(run->report);
   const CollisionReport& r = *run->report;
   EXPECT_EQ(verdict_of(r, "c1/pre-collision/A/wall"), VcVerdict::Unknown);
@@ -345,16 +348,7 @@ Cli collisions_cli(const std::string& name, const std::string& text) {
 }
 
 TEST(Soundness, TheCommandLineSaysUnknownAndNoVc) {
-  const Cli unknown = collisions_cli("modulo", R"(
-type Odd {
-  state x between -10 and 10;
-  footprint own = box(root * translate(x % 3, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
-  motion Stay() { modifies; }
-}
-process A : Odd on world program { A0: m_Stay; }
-obstacle wall = box(world, point(0, 0, 0.25), vector(0.1, 2, 0.25));
-initial A { x = 0; }
-)");
+  const Cli unknown = collisions_cli("modulo", kModulo);
   EXPECT_EQ(unknown.status, 3) << unknown.out;
   EXPECT_NE(unknown.out.find("warning: no symbolic form"), std::string::npos) << unknown.out;
 

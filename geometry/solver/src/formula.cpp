@@ -256,27 +256,37 @@ FormulaId Context::vc(FormulaId hyp, FormulaId goal, double eps) {
   return conj(hyp, simplify_under(negated, hyp));
 }
 
-FormulaId Context::loosen(FormulaId f, double eps) {
-  const FormulaNode n = formula(f);  // copy: building may reallocate
+namespace {
+// `f` with every atom `a` replaced by `fn(a, node)`, the And/Or structure kept (the atom-wise rewrites:
+// loosening, unit propagation, the lax reading).
+template <class Fn>
+FormulaId map_atoms(Context& ctx, FormulaId f, Fn&& fn) {
+  const FormulaNode n = ctx.formula(f);  // copy: building may reallocate
   switch (n.kind) {
     case FKind::True:
     case FKind::False: return f;
-    case FKind::Atom:
-      switch (n.rel) {
-        case Rel::Le: return make_atom(sub(n.term, constant(eps)), Rel::Le);
-        case Rel::Lt: return make_atom(sub(n.term, constant(eps)), Rel::Lt);
-        case Rel::Eq: return make_atom(sub(abs(n.term), constant(eps)), Rel::Le);
-        case Rel::Ne: return f;
-      }
-      return f;
+    case FKind::Atom: return fn(f, n);
     case FKind::And:
     case FKind::Or: {
       std::vector<FormulaId> cs;
-      for (const FormulaId c : n.children) cs.push_back(loosen(c, eps));
-      return n.kind == FKind::And ? conj(std::move(cs)) : disj(std::move(cs));
+      for (const FormulaId c : n.children) cs.push_back(map_atoms(ctx, c, fn));
+      return n.kind == FKind::And ? ctx.conj(std::move(cs)) : ctx.disj(std::move(cs));
     }
   }
   return f;
+}
+}  // namespace
+
+FormulaId Context::loosen(FormulaId f, double eps) {
+  return map_atoms(*this, f, [&](FormulaId atom, const FormulaNode& n) {
+    switch (n.rel) {
+      case Rel::Le: return make_atom(sub(n.term, constant(eps)), Rel::Le);
+      case Rel::Lt: return make_atom(sub(n.term, constant(eps)), Rel::Lt);
+      case Rel::Eq: return make_atom(sub(abs(n.term), constant(eps)), Rel::Le);
+      case Rel::Ne: return atom;
+    }
+    return atom;
+  });
 }
 
 FormulaId Context::simplify_under(FormulaId f, FormulaId facts) {
@@ -297,25 +307,11 @@ FormulaId Context::simplify_under(FormulaId f, FormulaId facts) {
     note(facts);
   }
   if (known.empty()) return f;
-  auto rec = [&](auto&& self, FormulaId g) -> FormulaId {
-    const FormulaNode n = formula(g);  // copy: building may reallocate
-    switch (n.kind) {
-      case FKind::True:
-      case FKind::False: return g;
-      case FKind::Atom:
-        if (known.count({n.term, n.rel})) return truth();
-        if (refuted.count({n.term, n.rel})) return falsity();
-        return g;
-      case FKind::And:
-      case FKind::Or: {
-        std::vector<FormulaId> cs;
-        for (const FormulaId c : n.children) cs.push_back(self(self, c));
-        return n.kind == FKind::And ? conj(std::move(cs)) : disj(std::move(cs));
-      }
-    }
-    return g;
-  };
-  return rec(rec, f);
+  return map_atoms(*this, f, [&](FormulaId atom, const FormulaNode& n) {
+    if (known.count({n.term, n.rel})) return truth();
+    if (refuted.count({n.term, n.rel})) return falsity();
+    return atom;
+  });
 }
 
 namespace {
@@ -372,25 +368,10 @@ FormulaId Context::defined(FormulaId f) { return DefinednessBuilder(*this).formu
 
 FormulaId Context::lax(FormulaId f) {
   DefinednessBuilder defs(*this);
-  auto rec = [&](auto&& self, FormulaId g) -> FormulaId {
-    const FormulaNode n = formula(g);  // copy: building may reallocate
-    switch (n.kind) {
-      case FKind::True:
-      case FKind::False: return g;
-      case FKind::Atom: {
-        const FormulaId d = defs.term(n.term);
-        return formula(d).kind == FKind::True ? g : disj(g, negate(d));  // defined and true, or undefined
-      }
-      case FKind::And:
-      case FKind::Or: {
-        std::vector<FormulaId> cs;
-        for (const FormulaId c : n.children) cs.push_back(self(self, c));
-        return n.kind == FKind::And ? conj(std::move(cs)) : disj(std::move(cs));
-      }
-    }
-    return g;
-  };
-  return rec(rec, f);
+  return map_atoms(*this, f, [&](FormulaId atom, const FormulaNode& n) {
+    const FormulaId d = defs.term(n.term);
+    return formula(d).kind == FKind::True ? atom : disj(atom, negate(d));  // defined and true, or undefined
+  });
 }
 
 std::vector<Interval> Context::domain() const {
