@@ -63,6 +63,18 @@ type Block {
 }
 )";
 
+// kBlock with a precondition on Go.
+std::string block_with_pre(const std::string& pre) {
+  return R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; pre )" + pre + R"(; post x == t; }
+  motion Stay() { modifies; }
+}
+)";
+}
+
 // A block inside a wall, its frame written with `%` (no symbolic form).
 const char* const kModulo = R"(
 type Odd {
@@ -101,13 +113,7 @@ annotate A { A0: x == 0; A1: start(x) == 0; }
 
 // 16. start(v) in a precondition is v itself too (it was a separate variable: a false alarm).
 TEST(Soundness, StartInAPreconditionIsTheCurrentValue) {
-  const auto run = run_model("start-pre", R"(
-type Block {
-  state x between -10 and 10;
-  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
-  motion Go(t: scalar) { modifies x; pre start(x) == 0; post x == t; }
-  motion Stay() { modifies; }
-}
+  const auto run = run_model("start-pre", block_with_pre("start(x) == 0") + R"(
 process A : Block on world program { A0: m_Go(1); A1: m_Stay; }
 initial A { x = 0; }
 annotate A { A0: x == 0; A1: x == 1; }
@@ -155,13 +161,7 @@ annotate C { C0: x == 0; C1: x == 0; C2: x == 5; }
 // 14. A false precondition hides nothing: the round's post collision is refuted too (it was "proved"
 // under the precondition x == 3, which the annotation x == 0 contradicts).
 TEST(Soundness, AFalsePreconditionDoesNotHideItsRound) {
-  const auto run = run_model("false-pre", R"(
-type Block {
-  state x between -10 and 10;
-  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
-  motion Go(t: scalar) { modifies x; pre x == 3; post x == t; }
-  motion Stay() { modifies; }
-}
+  const auto run = run_model("false-pre", block_with_pre("x == 3") + R"(
 process A : Block on world program { A0: m_Go(5); A1: m_Stay; }
 obstacle wall = box(world, point(5, 0, 0.25), vector(0.1, 2, 0.25));
 initial A { x = 0; }
@@ -229,13 +229,7 @@ TEST(Soundness, AnUnconnectedInputMayChangeDuringARound) {
 
 // 5. An atom over an undefined term is not true as a goal, nor does it exclude states as a hypothesis.
 TEST(Soundness, UndefinedTermsAreNeverProved) {
-  const auto goal = run_model("sqrt-goal", R"(
-type Block {
-  state x between -10 and 10;
-  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
-  motion Go(t: scalar) { modifies x; pre sqrt(x) <= 1; post x == t; }
-  motion Stay() { modifies; }
-}
+  const auto goal = run_model("sqrt-goal", block_with_pre("sqrt(x) <= 1") + R"(
 process A : Block on world program { A0: m_Go(1); A1: m_Stay; }
 initial A { x = -5; }
 annotate A { A0: x == -5; }
@@ -243,13 +237,7 @@ annotate A { A0: x == -5; }
   ASSERT_TRUE(goal->report);
   EXPECT_NE(verdict_of(*goal->report, "c1/precondition/A"), VcVerdict::Proved);
 
-  const auto hyp = run_model("sqrt-hypothesis", R"(
-type Block {
-  state x between -10 and 10;
-  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
-  motion Go(t: scalar) { modifies x; pre x >= 0; post x == t; }
-  motion Stay() { modifies; }
-}
+  const auto hyp = run_model("sqrt-hypothesis", block_with_pre("x >= 0") + R"(
 process A : Block on world program { A0: m_Go(1); A1: m_Stay; }
 initial A { x = 0; }
 annotate A { A0: sqrt(x) <= 1; }
@@ -296,13 +284,7 @@ annotate A { A0: x == 0 && x == 1; }
 // Refutations are re-checked by the numeric evaluator in production: a real witness passes, and the
 // same witness with the state moved to where the goal holds is no refutation any more.
 TEST(Soundness, WitnessesAreRecheckedIndependently) {
-  auto run = run_model("recheck", R"(
-type Block {
-  state x between -10 and 10;
-  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
-  motion Go(t: scalar) { modifies x; pre x == 3; post x == t; }
-  motion Stay() { modifies; }
-}
+  auto run = run_model("recheck", block_with_pre("x == 3") + R"(
 process A : Block on world program { A0: m_Go(5); A1: m_Stay; }
 initial A { x = 0; }
 annotate A { A0: x <= 1; }
