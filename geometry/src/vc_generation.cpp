@@ -497,6 +497,7 @@ class Generator {
     for (const ResolvedProcess& p : info_.processes) {
       if (!p.program) continue;
       const std::string& name = p.decl->name.text;
+      std::set<std::string> seen;
       for (const checker::MotionTarget& t : checker::first_motion_points(*p.program)) {
         if (t.terminates || !has_annotation(p, t.label) || !reachable(name, t)) continue;
         const std::size_t mark = error_count_;
@@ -505,6 +506,7 @@ class Generator {
         vc.error = first_of(init_error, errors_since(mark));
         vc.kind = VcKind::Initial;
         vc.id = "initial/" + name + "/" + *t.label;
+        for (int n = 2; !seen.insert(vc.id).second; ++n) vc.id = "initial/" + name + "/" + *t.label + "#" + std::to_string(n);
         vc.title = "the initial state satisfies the annotation of " + *t.label + " for " + name;
         vc.hypothesis = ctx_->conj(init, path_conditions(t.conditions));
         vc.goal = goal ? *goal : ctx_->truth();
