@@ -26,6 +26,26 @@ bool ResolvedType::has_input(std::string_view name) const {
   return false;
 }
 
+const Expr* annotation_at(const ResolvedProcess& p, std::string_view label) {
+  if (!p.annotations) return nullptr;
+  for (const Annotation& a : p.annotations->annotations) {
+    for (const Name& l : a.labels) {
+      if (l.text == label) return a.formula.get();
+    }
+  }
+  return nullptr;
+}
+
+std::set<std::string> modified_states(const ResolvedType& type, const MotionDecl& motion) {
+  std::set<std::string> out;
+  if (motion.modifies) {
+    for (const Name& n : *motion.modifies) out.insert(n.text);
+  } else {
+    for (const StateDecl* s : type.states) out.insert(s->name.text);
+  }
+  return out;
+}
+
 const Expr* motion_footprint(const MotionDecl& motion, FootprintRole role) {
   for (std::size_t i = 0; i < motion.footprints.size(); ++i) {
     const bool shared = motion.footprint_all_roles && i == 0;

@@ -123,4 +123,16 @@ void term_variables(const solver::Context& ctx, TermId t, std::vector<int>& out)
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
+std::vector<solver::Interval> domain_of_variables(const solver::Context& ctx, const std::vector<int>& vars) {
+  std::vector<solver::Interval> box = ctx.domain();
+  std::vector<char> keep(box.size(), 0);
+  for (const int v : vars) keep[static_cast<std::size_t>(v)] = 1;
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    if (keep[i]) continue;
+    const double m = box[i].contains(0.0) ? 0.0 : box[i].mid();
+    box[i] = solver::Interval::point(m);
+  }
+  return box;
+}
+
 }  // namespace pgcd::geometry

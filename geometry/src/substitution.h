@@ -17,4 +17,8 @@ solver::TermId substitute_term(solver::Context& ctx, solver::TermId t, const std
 void formula_variables(const solver::Context& ctx, solver::FormulaId f, std::vector<int>& out);
 void term_variables(const solver::Context& ctx, solver::TermId t, std::vector<int>& out);
 
+// The context's domain with every variable outside `vars` fixed at one value (0 when its domain holds
+// it, else the midpoint): a formula that reads only `vars` is unchanged, and the solver splits nothing else.
+std::vector<solver::Interval> domain_of_variables(const solver::Context& ctx, const std::vector<int>& vars);
+
 }  // namespace pgcd::geometry

@@ -152,19 +152,6 @@ Query prepare(VcSet& set, const Vc& vc, double eps) {
   return q;
 }
 
-// The domain restricted to `vars`: every other variable is fixed at one value, which changes nothing
-// (the formula does not read it) but keeps the solver from splitting it.
-Box restricted_domain(const solver::Context& ctx, const std::vector<int>& vars) {
-  Box box = ctx.domain();
-  std::vector<char> keep(box.size(), 0);
-  for (const int v : vars) keep[static_cast<std::size_t>(v)] = 1;
-  for (std::size_t i = 0; i < box.size(); ++i) {
-    if (keep[i]) continue;
-    const double m = box[i].contains(0.0) ? 0.0 : box[i].mid();
-    box[i] = Interval::point(m);
-  }
-  return box;
-}
 
 VcWitness witness_of(const solver::Context& ctx, const Query& q, const std::vector<double>& point) {
   VcWitness w;
@@ -229,7 +216,7 @@ class Decider {
 
   VcResult implication(const Query& q) const {
     VcResult r;
-    const solver::Result s = solver::solve(ctx_, q.formula, restricted_domain(ctx_, q.variables), solver_options());
+    const solver::Result s = solver::solve(ctx_, q.formula, domain_of_variables(ctx_, q.variables), solver_options());
     r.boxes = s.stats.boxes;
     switch (s.verdict) {
       case solver::Verdict::Unsat:
@@ -250,7 +237,7 @@ class Decider {
 
   VcResult satisfiable(const Query& q) const {
     VcResult r;
-    const solver::Result s = solver::solve(ctx_, q.formula, restricted_domain(ctx_, q.variables), solver_options());
+    const solver::Result s = solver::solve(ctx_, q.formula, domain_of_variables(ctx_, q.variables), solver_options());
     r.boxes = s.stats.boxes;
     switch (s.verdict) {
       case solver::Verdict::Sat:
@@ -647,7 +634,7 @@ class Decider {
 
   VcResult footprint(const Vc& vc, const Query& q) const {
     VcResult r;
-    Box root = restricted_domain(ctx_, q.variables);
+    Box root = domain_of_variables(ctx_, q.variables);
     const solver::Options so = solver_options();
     if (!solver::contract(ctx_, vc.hypothesis, root, so)) {
       r.verdict = VcVerdict::Proved;
@@ -733,7 +720,7 @@ class Decider {
     }
     // Last resort: the whole question to the solver (a proof or a witness anywhere), on a small budget:
     // where the enclosures failed, branch and prune over state and point rarely succeeds.
-    Box domain = restricted_domain(ctx_, q.variables);
+    Box domain = domain_of_variables(ctx_, q.variables);
     if (!restrict_point(vc, q, root, domain)) {
       r.verdict = VcVerdict::Proved;
       r.how = "the footprints' enclosures over the states share no point";

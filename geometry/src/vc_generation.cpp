@@ -166,13 +166,8 @@ class Generator {
 
   // The annotation at `label` of `process` (true when the label has none).
   std::optional<FormulaId> annotation(const ResolvedProcess& p, const std::optional<std::string>& label) {
-    if (!label || !p.annotations) return ctx_->truth();
-    for (const frontend::Annotation& a : p.annotations->annotations) {
-      for (const frontend::Name& l : a.labels) {
-        if (l.text == *label) return formula(a.formula.get(), p.decl->name.text);
-      }
-    }
-    return ctx_->truth();
+    if (!label) return ctx_->truth();
+    return formula(frontend::annotation_at(p, *label), p.decl->name.text);  // null: true
   }
   // The annotation as a hypothesis: its equalities mean |a - b| <= eps there too, as where it is proved
   // (SEMANTICS §5), so an eps-sized drift per round is not assumed away.
@@ -182,13 +177,7 @@ class Generator {
     return ctx_->relax_equalities(*a, eps_);
   }
   bool has_annotation(const ResolvedProcess& p, const std::optional<std::string>& label) const {
-    if (!label || !p.annotations) return false;
-    for (const frontend::Annotation& a : p.annotations->annotations) {
-      for (const frontend::Name& l : a.labels) {
-        if (l.text == *label) return true;
-      }
-    }
-    return false;
+    return label && frontend::annotation_at(p, *label);
   }
 
   FormulaId invariant(const std::string& process, Instant instant) {
@@ -221,13 +210,7 @@ class Generator {
   }
 
   std::set<std::string> modifies_of(const ResolvedProcess& p, const MotionDecl& m) const {
-    std::set<std::string> out;
-    if (m.modifies) {
-      for (const frontend::Name& n : *m.modifies) out.insert(n.text);
-    } else {
-      for (const frontend::StateDecl* s : p.type->states) out.insert(s->name.text);
-    }
-    return out;
+    return frontend::modified_states(*p.type, m);
   }
 
   // Point `local` in frame `f`, as world coordinates.

@@ -41,15 +41,7 @@ FormulaId vc_definedness(solver::Context& ctx, const Vc& vc) {
 solver::Box domain_for(const solver::Context& ctx, FormulaId f) {
   std::vector<int> vars;
   formula_variables(ctx, f, vars);
-  solver::Box box = ctx.domain();
-  std::vector<char> keep(box.size(), 0);
-  for (const int v : vars) keep[static_cast<std::size_t>(v)] = 1;
-  for (std::size_t i = 0; i < box.size(); ++i) {
-    if (keep[i]) continue;
-    const solver::Interval& x = box[i];
-    box[i] = solver::Interval::point(x.contains(0.0) ? 0.0 : x.mid());
-  }
-  return box;
+  return domain_of_variables(ctx, vars);
 }
 
 }  // namespace

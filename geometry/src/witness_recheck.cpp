@@ -81,11 +81,7 @@ class Recheck {
         if (!p || !e.motion) continue;
         const auto m = p->type->motions.find(*e.motion);
         if (m == p->type->motions.end()) continue;
-        if (m->second->modifies) {
-          for (const frontend::Name& n : *m->second->modifies) modified.insert(e.process + "." + n.text);
-        } else {
-          for (const frontend::StateDecl* s : p->type->states) modified.insert(e.process + "." + s->name.text);
-        }
+        for (const std::string& v : frontend::modified_states(*p->type, *m->second)) modified.insert(e.process + "." + v);
       }
     }
     for (const ResolvedProcess& p : info_.processes) {
@@ -132,14 +128,8 @@ class Recheck {
     return std::nullopt;
   }
 
-  const Expr* annotation(const ResolvedProcess& p, const std::optional<std::string>& label) const {
-    if (!label || !p.annotations) return nullptr;
-    for (const frontend::Annotation& a : p.annotations->annotations) {
-      for (const frontend::Name& l : a.labels) {
-        if (l.text == *label) return a.formula.get();
-      }
-    }
-    return nullptr;
+  static const Expr* annotation(const ResolvedProcess& p, const std::optional<std::string>& label) {
+    return label ? frontend::annotation_at(p, *label) : nullptr;
   }
 
   // The process's invariants and state ranges at the VC's state (and at the start, for inv and post).

@@ -66,6 +66,12 @@ struct ModelInfo {
 // own footprint, applies: docs/model-language.md §5).
 const Expr* motion_footprint(const MotionDecl& motion, FootprintRole role);
 
+// The formula `annotate P { L: f; }` attaches to label `label` of process `p`; null when it has none.
+const Expr* annotation_at(const ResolvedProcess& p, std::string_view label);
+
+// The state variables a motion may change: its `modifies` list, or every state variable of the type.
+std::set<std::string> modified_states(const ResolvedType& type, const MotionDecl& motion);
+
 // Checks everything semantic; reports each problem at its position. Returns nullopt if there was an
 // error (warnings allowed).
 std::optional<ModelInfo> check_model(const Model& model, Diagnostics& diags);
