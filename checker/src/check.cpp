@@ -89,6 +89,9 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
     }
   }
 
+  for (const auto& [q, at, c] : x.receives_before_round)
+    r.receives_before_round.emplace(m.procs[q].name, m.procs[q].cfa.locs[at].where, c);
+
   std::optional<Lasso> lasso;
   if (!x.first_deadlock && std::find(cyclic.begin(), cyclic.end(), true) != cyclic.end())
     lasso = find_zeno(m, x);

@@ -268,6 +268,8 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
         for (std::size_t k = 0; k < e.count; ++k) {
           const Step& step = e.succ[k].step;
           if (step.kind == StepKind::Branch) x.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
+          if (step.kind == StepKind::Send && !s.waited[step.partner])
+            x.receives_before_round.emplace(step.partner, s.loc[step.partner], step.choice);
           add(e.succ[k]);
         }
       } else if (e.round) {

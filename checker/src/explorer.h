@@ -34,7 +34,9 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "frontier_queue.h"
@@ -94,6 +96,9 @@ struct Exploration {
   // local to its process, so a reduced search takes it from the same local state as a full one (it
   // stays enabled until it fires: no round, deadlock or cycle passes it, the proviso guarding cycles).
   std::vector<std::vector<std::uint8_t>> branch_outcomes;
+  // Receives that fired before their process had waited a round there (State::waited): (process,
+  // receive location, case).
+  std::set<std::tuple<std::uint16_t, std::uint16_t, std::uint16_t>> receives_before_round;
   bool complete = true;                       // false: a limit stopped the search
   std::string stop_reason;                    // which limit, when !complete
   std::uint64_t peak_memory_bytes = 0;

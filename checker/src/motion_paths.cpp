@@ -21,7 +21,7 @@ std::optional<std::uint32_t> find_loc(const Cfa& cfa, const StmtLocation& where)
 // assignment after them may have invalidated.
 class PathWalker {
  public:
-  explicit PathWalker(const Cfa& cfa) : cfa_(cfa) {}
+  PathWalker(const Cfa& cfa, const ReceivesBeforeRound& before_round) : cfa_(cfa), before_round_(before_round) {}
 
   void walk(std::uint32_t at, std::vector<PathCondition> conds, bool receives, std::vector<MotionTarget>& out) {
     std::set<std::uint32_t> on_path;
@@ -43,7 +43,9 @@ class PathWalker {
       t.motion = l.motion;
       t.conditions = conds;
       t.receives = receives;
+      t.through = through_;
       out.push_back(std::move(t));
+      if (l.kind == LocKind::Receive) through_receive(at, conds, receives, on_path, out);
       return;
     }
     if (l.kind == LocKind::Exit || l.kind == LocKind::End) {
@@ -82,16 +84,45 @@ class PathWalker {
     on_path.erase(at);
   }
 
-  static void finish_terminating(const std::vector<PathCondition>& conds, bool receives,
-                                 std::vector<MotionTarget>& out) {
+  // The cases of the receive at `at` that may fire before any round, each with the conditions that do
+  // not read the variables it binds.
+  void through_receive(std::uint32_t at, const std::vector<PathCondition>& conds, bool receives,
+                       std::set<std::uint32_t>& on_path, std::vector<MotionTarget>& out) {
+    const CfaLoc& l = cfa_.locs[at];
+    if (on_path.count(at)) return;  // a zero-time cycle through this receive
+    bool any = false;
+    for (std::uint32_t c = 0; c < l.cases.size(); ++c) any = any || before_round_.count({l.where.line, l.where.col, c});
+    if (!any) return;
+    on_path.insert(at);
+    through_.push_back(l.where);
+    for (std::uint32_t c = 0; c < l.cases.size(); ++c) {
+      if (!before_round_.count({l.where.line, l.where.col, c})) continue;
+      std::vector<PathCondition> kept;
+      for (const PathCondition& pc : conds) {
+        std::vector<std::string> reads;
+        collect_reads(*pc.cond, reads);
+        bool binds = false;
+        for (const std::string& v : l.cases[c].params) binds = binds || std::find(reads.begin(), reads.end(), v) != reads.end();
+        if (!binds) kept.push_back(pc);
+      }
+      walk(l.cases[c].target, kept, receives, on_path, out);
+    }
+    through_.pop_back();
+    on_path.erase(at);
+  }
+
+  void finish_terminating(const std::vector<PathCondition>& conds, bool receives, std::vector<MotionTarget>& out) {
     MotionTarget t;
     t.terminates = true;
     t.conditions = conds;
     t.receives = receives;
+    t.through = through_;
     out.push_back(std::move(t));
   }
 
   const Cfa& cfa_;
+  const ReceivesBeforeRound& before_round_;
+  std::vector<StmtLocation> through_;  // the receives passed before any round on the current path
 };
 
 }  // namespace
@@ -104,13 +135,21 @@ std::optional<MotionStatement> motion_statement(const frontend::Program& program
   return MotionStatement{l.motion, l.motion_args, l.label, l.kind == LocKind::Receive};
 }
 
-std::vector<MotionTarget> next_motion_points(const frontend::Program& program, const StmtLocation& from) {
+ReceivesBeforeRound receives_before_round(const CheckResult& result, const std::string& process) {
+  ReceivesBeforeRound out;
+  for (const auto& [p, where, c] : result.receives_before_round)
+    if (p == process) out.emplace(where.line, where.col, c);
+  return out;
+}
+
+std::vector<MotionTarget> next_motion_points(const frontend::Program& program, const StmtLocation& from,
+                                             const ReceivesBeforeRound& before_round) {
   const Cfa cfa = build_cfa("", program);
   std::vector<MotionTarget> out;
   const auto at = find_loc(cfa, from);
   if (!at) return out;
   const CfaLoc& l = cfa.locs[*at];
-  PathWalker walker(cfa);
+  PathWalker walker(cfa, before_round);
   if (l.kind == LocKind::Motion) {
     walker.walk(l.next, {}, false, out);
     return out;
@@ -125,10 +164,11 @@ std::vector<MotionTarget> next_motion_points(const frontend::Program& program, c
   return out;
 }
 
-std::vector<MotionTarget> first_motion_points(const frontend::Program& program) {
+std::vector<MotionTarget> first_motion_points(const frontend::Program& program,
+                                              const ReceivesBeforeRound& before_round) {
   const Cfa cfa = build_cfa("", program);
   std::vector<MotionTarget> out;
-  PathWalker walker(cfa);
+  PathWalker walker(cfa, before_round);
   walker.walk(cfa.entry, {}, false, out);
   return out;
 }

@@ -137,6 +137,7 @@ State initial_state(const Model& m) {
   for (const auto& p : m.procs) {
     s.loc.push_back(static_cast<std::uint16_t>(p.cfa.entry));
     s.last.push_back(kNoMotion);
+    s.waited.push_back(0);
   }
   s.slots.assign(m.total_slots, Value::unknown());
   return s;
@@ -151,6 +152,7 @@ void encode_state(const Model& m, const State& s, std::string& out) {
     header.put(loc, w);
     // Parked: the last motion is all that remains of the process.
     if (loc == kTerminated || pm.data.last_live[loc]) header.put(s.last[p], w);
+    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) header.put(s.waited[p] ? 1 : 0, 1);
   }
   header.flush();
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
@@ -167,6 +169,7 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   const std::size_t n = m.procs.size();
   out.loc.resize(n);
   out.last.resize(n);
+  out.waited.resize(n);
   out.slots.assign(m.total_slots, Value::unknown());
   BitReader header(b);
   for (std::size_t p = 0; p < n; ++p) {
@@ -176,6 +179,9 @@ void decode_state(const Model& m, std::string_view b, State& out) {
     out.loc[p] = loc;
     out.last[p] = kNoMotion;
     if (loc == kTerminated || pm.data.last_live[loc]) out.last[p] = header.get(w);
+    out.waited[p] = 0;
+    // One bit: the reader returns all ones (0xFFFF) for 1.
+    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) out.waited[p] = header.get(1) != 0;
   }
   std::size_t pos = header.byte_end();
   for (std::size_t p = 0; p < n; ++p) {

@@ -1,13 +1,14 @@
 // A global state (SEMANTICS.md §3): per process its control location, its last motion (for parked
-// entries) and the values of its tracked variables; and its canonical byte encoding.
+// entries), whether it has waited at its receive, and the values of its tracked variables; and its
+// canonical byte encoding.
 //
 // The encoding is the identity of a state in the visited set, so it is canonical: values that are
 // dead at a process's location, and a last motion that can no longer be reported, are not written
 // (data_analysis.h), and decoding restores them as Unknown / none. Layout:
 //   a bit-packed header, per process in system order: its location in w bits, w = bit_width(number of
 //     CFA locations) (all ones: kTerminated), then its last motion location (all ones: kNoMotion) in w
-//     bits when the process has terminated or the last motion is live at its location; padded to a
-//     byte;
+//     bits when the process has terminated or the last motion is live at its location, then one bit
+//     `waited` when it stands at a receive; padded to a byte;
 //   then per running process, each live slot in slot order: a tag byte, then 8 bytes per known double
 //     (little-endian host order).
 #pragma once
@@ -29,6 +30,11 @@ inline constexpr std::uint16_t kNoMotion = 0xFFFF;
 struct State {
   std::vector<std::uint16_t> loc;   // per process
   std::vector<std::uint16_t> last;  // per process: location of the last motion executed, or kNoMotion
+  // Per process: 1 when it stands at a receive and has run at least one round of its waiting motion
+  // there. A receive that fires with 0 took its message in the zero-time phase in which the process
+  // arrived, so the path from the previous motion point goes on through the receive without a round
+  // (the VCs must follow it: CheckResult::receives_before_round).
+  std::vector<std::uint8_t> waited;
   std::vector<Value> slots;         // all processes' slots, process p from Model::procs[p].slot_base
 
   friend bool operator==(const State&, const State&) = default;

@@ -20,9 +20,8 @@ Value received(const Model& m, std::size_t sender, std::size_t receiver, Value v
   return v;
 }
 
-}  // namespace
-
-void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
+// The moves of zero_time_steps_of, before the `waited` bits are cleared.
+void zero_time_moves_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
   const std::uint16_t at = s.loc[p];
   if (at == kTerminated) return;
   const ProcessModel& pm = m.procs[p];
@@ -88,6 +87,18 @@ void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vect
   }
 }
 
+}  // namespace
+
+void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
+  const std::size_t first = out.size();
+  zero_time_moves_of(m, s, p, out);
+  // Every zero-time step moves its processes: none of them has waited at where it stands now.
+  for (std::size_t k = first; k < out.size(); ++k) {
+    out[k].state.waited[p] = 0;
+    if (out[k].step.partner != kNoProcess) out[k].state.waited[out[k].step.partner] = 0;
+  }
+}
+
 void zero_time_steps(const Model& m, const State& s, std::vector<Successor>& out) {
   for (std::size_t p = 0; p < m.procs.size(); ++p) zero_time_steps_of(m, s, p, out);
 }
@@ -111,6 +122,7 @@ State round_successor(const Model& m, const State& s) {
     const MLoc& l = m.procs[p].locs[at];
     t.last[p] = at;
     if (l.kind == LocKind::Motion) t.loc[p] = loc16(l.next);
+    t.waited[p] = l.kind == LocKind::Receive ? 1 : 0;
   }
   // The frames may move in the round: the shift of a point received before it is no longer known (value.h).
   for (Value& v : t.slots)

@@ -71,8 +71,17 @@ std::string combo_tag(std::size_t k) {
   return tag;
 }
 
+// A statement's place in its program (the paths' locations carry no file name).
 std::string where(const checker::StmtLocation& loc) {
-  return loc.file + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.col);
+  return "line " + std::to_string(loc.line) + ":" + std::to_string(loc.col);
+}
+
+// The receives a zero-time path passed before any round of their waiting motion, as a note's tail.
+std::string through_text(const checker::MotionTarget& t) {
+  std::string out;
+  for (const checker::StmtLocation& r : t.through)
+    out += (out.empty() ? " through the receive at " : ", ") + where(r);
+  return out.empty() ? out : out + " (a message taken before any round)";
 }
 
 // A combination entry's argument values (checker::ComboEntry::args and arg_frames).
@@ -481,7 +490,8 @@ class Generator {
       if (!p.program) continue;
       const std::string& name = p.decl->name.text;
       std::set<std::string> seen;
-      for (const checker::MotionTarget& t : checker::first_motion_points(*p.program)) {
+      for (const checker::MotionTarget& t :
+           checker::first_motion_points(*p.program, checker::receives_before_round(comm_, name))) {
         if (t.terminates || !has_annotation(p, t.label) || !reachable(name, t)) continue;
         const std::size_t mark = error_count_;
         const auto goal = annotation(p, t.label);
@@ -492,6 +502,7 @@ class Generator {
         for (int n = 2; !seen.insert(vc.id).second; ++n) vc.id = "initial/" + name + "/" + *t.label + "#" + std::to_string(n);
         vc.title = "the initial state satisfies the annotation of " + *t.label + " for " + name;
         vc.hypothesis = ctx_->conj(init, path_conditions(t.conditions));
+        if (!t.through.empty()) vc.note = "path to " + where(t.loc) + through_text(t);
         vc.goal = goal ? *goal : ctx_->truth();
         vc.first = name;
         out_.vcs.push_back(std::move(vc));
@@ -856,7 +867,8 @@ class Generator {
       }
       if (!entry) continue;
       std::set<std::string> seen;
-      for (const checker::MotionTarget& t : checker::next_motion_points(*part.process->program, entry->loc)) {
+      for (const checker::MotionTarget& t : checker::next_motion_points(
+               *part.process->program, entry->loc, checker::receives_before_round(comm_, part.name))) {
         if (t.terminates || !has_annotation(*part.process, t.label) || !reachable(part.name, t)) continue;
         const std::size_t mark = error_count_;
         const auto goal = annotation(*part.process, t.label);
@@ -871,7 +883,7 @@ class Generator {
         vc.hypothesis = ctx_->conj(hyp_post, conds);
         vc.goal = goal ? substitute(*ctx_, *goal, frame) : ctx_->truth();
         vc.first = part.name;
-        vc.note = "path to " + where(t.loc);
+        vc.note = "path to " + where(t.loc) + through_text(t);
         vc.error = first_of(why, errors_since(mark));
         out_.vcs.push_back(std::move(vc));
       }

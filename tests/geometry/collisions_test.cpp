@@ -498,7 +498,7 @@ TEST(CollisionsCli, ARefutedModelExitsOneWithWitnessesAndPictures) {
   EXPECT_NE(r.out.find("witness: "), std::string::npos);
   EXPECT_NE(r.out.find("footprints at the witness:\n           Cart (inv footprint of MoveCart):\n             box_corners"),
             std::string::npos);
-  EXPECT_NE(r.out.find("summary: 168 VCs"), std::string::npos) << r.out.substr(r.out.size() > 400 ? r.out.size() - 400 : 0);
+  EXPECT_NE(r.out.find("summary: 169 VCs"), std::string::npos) << r.out.substr(r.out.size() > 400 ? r.out.size() - 400 : 0);
   EXPECT_NE(r.out.find("eps = 1e-09"), std::string::npos);
   EXPECT_NE(r.out.find("verdict: refuted"), std::string::npos);
   int pictures = 0;

@@ -265,6 +265,59 @@ annotate A { A0: x == 0; A1: x == 1; A2: x == 5; }
   EXPECT_EQ(r.summary.proved, r.summary.vcs) << listing(r);
 }
 
+// Found by the oracle: a receive that takes its message in the zero-time phase in which its process
+// arrived (before any round of its waiting motion) leads to the next motion point without a round, so
+// the annotation there must follow from what held before the receive. Here B receives go(1) at once
+// and starts Go in the initial state, where B1's annotation is false; no VC checked it.
+TEST(Soundness, AReceiveBeforeAnyRoundLeadsOnInZeroTime) {
+  const auto run = run_model("receive-at-once", std::string(kBlock) + R"(
+process A : Block on world program { send(B, go, 1); A0: m_Stay; }
+process B : Block on world program { B0: receive(m_Stay) { case go(v) => skip; } B1: m_Go(v); }
+initial A { x = -5; }
+initial B { x = 0; }
+annotate A { A0: x == -5; }
+annotate B { B0: x == 0; B1: x == 5; }
+)");
+  ASSERT_TRUE(run->report);
+  EXPECT_EQ(verdict_of(*run->report, "initial/B/B1"), VcVerdict::Refuted);
+}
+
+// The same after a motion: B arrives at the receive when Stay ends, and A's send is already there.
+TEST(Soundness, AReceiveBeforeAnyRoundAfterAMotionLeadsOn) {
+  const auto run = run_model("receive-after-motion", std::string(kBlock) + R"(
+process A : Block on world program { A0: m_Stay; send(B, go, 1); A1: m_Stay; }
+process B : Block on world program {
+  B0: m_Stay;
+  B1: receive(m_Stay) { case go(v) => skip; }
+  B2: m_Go(v);
+}
+initial A { x = -5; }
+initial B { x = 0; }
+annotate A { A0: x == -5; A1: x == -5; }
+annotate B { B0: x == 0; B1: x == 0; B2: x == 5; }
+)");
+  ASSERT_TRUE(run->report);
+  EXPECT_EQ(verdict_of(*run->report, "c1/post-implies-next/B/B2"), VcVerdict::Refuted);
+}
+
+// And only where the communication check found it: a message that always comes after a round of the
+// waiting motion gives no zero-time path through the receive (it would be a false alarm on Fetch).
+TEST(Soundness, AReceiveAfterARoundGivesNoZeroTimePath) {
+  const auto run = run_model("receive-after-round", std::string(kBlock) + R"(
+process A : Block on world program { A0: m_Stay; send(B, go, 1); A1: m_Stay; }
+process B : Block on world program { B1: receive(m_Stay) { case go(v) => skip; } B2: m_Stay; }
+initial A { x = -5; }
+initial B { x = 0; }
+annotate A { A0: x == -5; A1: x == -5; }
+annotate B { B1: x == 0; B2: x == 0; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_EQ(verdict_of(r, "c1/post-implies-next/B/B2"), VcVerdict::Proved);
+  for (const Vc& vc : r.set.vcs) EXPECT_NE(vc.id, "initial/B/B2") << listing(r);
+  EXPECT_EQ(r.summary.proved, r.summary.vcs) << listing(r);
+}
+
 // Vacuity is reported: a combination whose annotations contradict each other proves its VCs only
 // vacuously, and the report says so.
 TEST(Soundness, VacuousVcsAreCountedAndWarnedAbout) {

@@ -111,6 +111,10 @@ struct CheckResult {
   // Every branch outcome taken from a reachable state: (process, condition, value). The conditions are
   // the programs' own expression nodes (the AST the check was given).
   std::set<std::tuple<std::string, const frontend::Expr*, bool>> branches_taken;
+  // Every receive that took a message in the zero-time phase in which its process arrived there, before
+  // any round of its waiting motion: (process, the receive statement, the case's index). The path from
+  // the previous motion point goes on through that case to the next one without a round.
+  std::set<std::tuple<std::string, StmtLocation, std::uint32_t>> receives_before_round;
   std::vector<TraceStep> trace;            // to the deadlock, or the stem of the Zeno lasso
   std::size_t lasso_start = 0;             // for Zeno: trace[lasso_start..] is the cycle
   std::vector<Warning> warnings;

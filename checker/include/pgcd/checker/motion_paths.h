@@ -5,6 +5,8 @@
 #pragma once
 
 #include <optional>
+#include <set>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -28,7 +30,15 @@ struct MotionTarget {
   std::string motion;                 // the motion (a receive's waiting motion)
   std::vector<PathCondition> conditions;
   bool receives = false;              // the path starts by receiving a message at the origin receive
+  std::vector<StmtLocation> through;  // receives on the way that took a message before any round
 };
+
+// The receives of one process that may take a message before any round of their waiting motion, as the
+// communication check found them (CheckResult::receives_before_round): (the receive statement's line
+// and column, the index of the case taken). A path that reaches such a receive also goes on through that case in zero
+// time. Empty: every path stops at the first motion point.
+using ReceivesBeforeRound = std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>>;
+ReceivesBeforeRound receives_before_round(const CheckResult& result, const std::string& process);
 
 // The motion statement of `program` at `loc` (a motion or receive statement), with its motion name and
 // argument expressions; nullopt when there is none at that location.
@@ -42,11 +52,14 @@ std::optional<MotionStatement> motion_statement(const frontend::Program& program
 
 // The motion points reachable after one round of the motion at `from`: for a motion statement, every
 // point reachable from its successor; for a receive (its waiting motion ran), the receive itself and
-// every point reachable through one of its cases. Zero-time cycles are cut (they are Zeno cycles, which
+// every point reachable through one of its cases. A path that reaches a receive in `before_round` yields
+// it and also goes on through the listed cases. Zero-time cycles are cut (they are Zeno cycles, which
 // the communication check reports). Literal `true`/`false` conditions prune their dead branch.
-std::vector<MotionTarget> next_motion_points(const frontend::Program& program, const StmtLocation& from);
+std::vector<MotionTarget> next_motion_points(const frontend::Program& program, const StmtLocation& from,
+                                             const ReceivesBeforeRound& before_round = {});
 
 // The motion points reachable from the program's entry.
-std::vector<MotionTarget> first_motion_points(const frontend::Program& program);
+std::vector<MotionTarget> first_motion_points(const frontend::Program& program,
+                                              const ReceivesBeforeRound& before_round = {});
 
 }  // namespace pgcd::checker
