@@ -89,6 +89,12 @@ namespace {
 bool is_num(const Value& v) { return v.kind == Value::Kind::Number; }
 bool is_pnt(const Value& v) { return v.kind == Value::Kind::Point; }
 
+// A boolean that meets a number is 1 or 0, as in the original's Python (SEMANTICS §3): `b == 1`,
+// `b + 1`, `-b`, `abs(b)`. Only `&&`, `||` and `!` read it as a truth value.
+Value as_number(const Value& v) {
+  return v.kind == Value::Kind::Bool ? Value::number(v.boolean ? 1.0 : 0.0) : v;
+}
+
 template <class F>
 Value pointwise(const Value& a, const Value& b, F f) {
   std::array<std::optional<double>, 3> c;
@@ -106,9 +112,12 @@ double floored_mod(double a, double b) {
   return r;
 }
 
-Value eval_binary(BinaryOp op, const Value& a, const Value& b) {
+Value eval_binary(BinaryOp op, const Value& a_in, const Value& b_in) {
   // Coordinates in another process's frame are not comparable with this process's (value.h).
-  if (a.in_sender_frame() || b.in_sender_frame()) return Value::unknown();
+  if (a_in.in_sender_frame() || b_in.in_sender_frame()) return Value::unknown();
+  const bool logical = op == BinaryOp::And || op == BinaryOp::Or;
+  const Value a = logical ? a_in : as_number(a_in);
+  const Value b = logical ? b_in : as_number(b_in);
   switch (op) {
     case BinaryOp::And: {
       const Truth ta = truth_of(a), tb = truth_of(b);
@@ -126,9 +135,7 @@ Value eval_binary(BinaryOp op, const Value& a, const Value& b) {
     case BinaryOp::Ne: {
       bool eq;
       if (is_num(a) && is_num(b)) {
-        eq = a.v[0] == b.v[0];
-      } else if (a.kind == Value::Kind::Bool && b.kind == Value::Kind::Bool) {
-        eq = a.boolean == b.boolean;
+        eq = a.v[0] == b.v[0];  // booleans too, as 1 and 0
       } else if (is_pnt(a) && is_pnt(b) && a.known == 7 && b.known == 7) {
         eq = a.v == b.v;
       } else {
@@ -168,9 +175,13 @@ Value eval_binary(BinaryOp op, const Value& a, const Value& b) {
   return Value::unknown();
 }
 
-Value eval_call(CExpr::Fn fn, const std::vector<Value>& args) {
-  for (const Value& a : args)
+Value eval_call(CExpr::Fn fn, const std::vector<Value>& args_in) {
+  std::vector<Value> args;
+  args.reserve(args_in.size());
+  for (const Value& a : args_in) {
     if (a.in_sender_frame()) return Value::unknown();
+    args.push_back(as_number(a));
+  }
   auto num1 = [&](double (*f)(double)) {
     if (args.size() == 1 && is_num(args[0])) return Value::number(f(args[0].v[0]));
     return Value::unknown();
@@ -260,6 +271,7 @@ Value eval(const CExpr& e, const Value* slots) {
         const Truth t = truth_of(a);
         return t == Truth::Unknown ? Value::unknown() : Value::from_bool(t == Truth::False);
       }
+      if (a.kind == Value::Kind::Bool) return Value::number(a.boolean ? -1.0 : 0.0);
       if (is_num(a)) return Value::number(-a.v[0]);
       if (is_pnt(a)) return pointwise(a, Value::number(-1.0), [](double x, double y) { return x * y; });
       return Value::unknown();

@@ -196,6 +196,18 @@ TEST(HandMade, UnboundedCounterEndsUnknownWithAHint) {
   EXPECT_EQ(check(l, DataSemantics::Abstract, 2000).verdict, Verdict::Ok);
 }
 
+// Issue 13 item 5: `b == 1` with b true was a free choice, and its else branch a deadlock the program
+// does not have. A boolean that meets a number is 1 or 0.
+TEST(HandMade, ABooleanMeetsANumberAsOne) {
+  const auto r = check(pair("bool-meets-number"), DataSemantics::Tracked);
+  EXPECT_EQ(r.verdict, Verdict::Ok);
+  bool move2 = false;
+  for (const auto& c : r.combinations)
+    for (const auto& e : c)
+      if (e.motion == "Move" && e.args.size() == 1 && e.args[0] == 2.0) move2 = true;
+  EXPECT_TRUE(move2);
+}
+
 TEST(HandMade, UnreadCounterIsNotPartOfTheState) {
   const auto r = check(load({{"A", program_path("unread-counter.pgcd")}}), DataSemantics::Tracked, 1000);
   EXPECT_EQ(r.verdict, Verdict::Ok);

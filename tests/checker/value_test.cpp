@@ -43,6 +43,27 @@ TEST(Value, UnknownPropagatesExceptWhereTheResultIsDecided) {
   EXPECT_TRUE(eval_text("foo(1)").is_unknown());  // uninterpreted call
 }
 
+// Issue 13 item 5: a boolean that meets a number is 1 or 0, as in the original's Python; before, `b == 1`
+// with b true was unknown, a free choice whose else branch could deadlock.
+TEST(Value, BooleansMeetNumbersAsOneAndZero) {
+  EXPECT_EQ(eval_text("true == 1"), Value::from_bool(true));
+  EXPECT_EQ(eval_text("false == 0"), Value::from_bool(true));
+  EXPECT_EQ(eval_text("true != 1"), Value::from_bool(false));
+  EXPECT_EQ(eval_text("(a > 1) == 1"), Value::from_bool(true));
+  EXPECT_EQ(eval_text("true + 1"), Value::number(2));
+  EXPECT_EQ(eval_text("true + true"), Value::number(2));
+  EXPECT_EQ(eval_text("false * a"), Value::number(0));
+  EXPECT_EQ(eval_text("-true"), Value::number(-1));
+  EXPECT_EQ(eval_text("true < 2"), Value::from_bool(true));
+  EXPECT_EQ(eval_text("abs(true)"), Value::number(1));
+  EXPECT_EQ(eval_text("Pnt(true, 0, a)"), Value::point({1.0, 0.0, 3.0}));
+  EXPECT_EQ(eval_text("true == false"), Value::from_bool(false));
+  // Logic stays three-valued on truth values: a boolean is not turned into a number there.
+  EXPECT_EQ(eval_text("true && a"), Value::from_bool(true));
+  EXPECT_EQ(eval_text("!false"), Value::from_bool(true));
+  EXPECT_TRUE(eval_text("true == b").is_unknown());
+}
+
 TEST(Value, NumbersAsConditions) {
   EXPECT_EQ(truth_of(Value::number(0)), Truth::False);
   EXPECT_EQ(truth_of(Value::number(-2)), Truth::True);
