@@ -8,9 +8,12 @@
 // may then lack entries.
 //
 // Unbounded tracked data (e.g. `i = i + 1` in a loop whose condition reads i) makes the state space
-// infinite. It is not widened to Unknown behind the user's back: the search ends at --max-states,
-// --max-memory or --time-limit with Unknown, the statistics so far, and a hint that names the
-// variable with the most distinct values and suggests --abstract-data, whose state space is finite.
+// infinite. Where the variable decides a condition it is not widened to Unknown: the search ends at
+// --max-states, --max-memory or --time-limit with Unknown, the statistics so far, and a hint that
+// names the variable with the most distinct values and suggests --abstract-data, whose state space is
+// finite. Where it reaches no condition (only motion arguments and payloads: data_analysis.h), it
+// cannot change a path: past CheckOptions::max_distinct_values the search starts again with it
+// untracked, and a "state-widened" warning says so.
 #include "pgcd/checker/check.h"
 
 #include <algorithm>
@@ -34,7 +37,7 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
       return r;
     }
   }
-  const Model m = build_model(system, options.data, diags, r.warnings);
+  Model m = build_model(system, options.data, diags, r.warnings);
   if (diags.has_errors()) {
     r.verdict = Verdict::Unknown;
     r.reason = "input errors (see the diagnostics)";
@@ -49,13 +52,40 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   limits.max_memory_bytes = options.max_memory_mib << 20;
   limits.time_limit_seconds = options.time_limit_seconds;
   limits.progress = options.progress;
+  limits.progress_interval_seconds = options.progress_interval_seconds;
   limits.partial_order_reduction = options.partial_order_reduction;
   limits.jobs = options.jobs;
   limits.hash_compact = options.hash_compact;
+  limits.max_distinct_values = options.data == DataSemantics::Tracked ? options.max_distinct_values : 0;
   // Without decodable states find_zeno needs the zero-time edges; only worth keeping if a cycle may exist.
   limits.record_zero_edges =
       options.hash_compact && std::find(cyclic.begin(), cyclic.end(), true) != cyclic.end();
-  const Exploration x = explore(m, limits);
+  Exploration x = explore(m, limits);
+  Untracked untracked;
+  double spent = x.seconds;
+  while (x.widen_slot) {
+    // Name the variable, take it out of the state and search again from the start; the time limit
+    // counts every search.
+    for (const ProcessModel& pm : m.procs) {
+      if (*x.widen_slot < pm.slot_base || *x.widen_slot >= pm.slot_base + pm.data.slot_names.size()) continue;
+      const std::string& var = pm.data.slot_names[*x.widen_slot - pm.slot_base];
+      untracked.emplace(pm.name, var);
+      r.warnings.push_back({"state-widened",
+                            "the variable '" + pm.name + "." + var + "' took more than " +
+                                std::to_string(options.max_distinct_values) +
+                                " distinct values and decides no condition (it reaches only motion "
+                                "arguments and payloads): it is untracked, so the motion arguments and "
+                                "payloads it reaches are unknown (?)",
+                            {}});
+    }
+    frontend::Diagnostics again_diags;
+    std::vector<Warning> again_warnings;
+    m = build_model(system, options.data, again_diags, again_warnings, untracked);
+    if (limits.time_limit_seconds > 0) limits.time_limit_seconds = std::max(1e-3, options.time_limit_seconds - spent);
+    x = explore(m, limits);
+    spent += x.seconds;
+  }
+  x.seconds = spent;
 
   r.complete = x.complete;
   r.stats.states = x.store.size();

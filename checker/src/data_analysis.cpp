@@ -20,6 +20,7 @@ struct Flow {
   VarSet assigned;
   std::unordered_map<std::string, VarSet> deps;  // x -> variables read by right-hand sides of x
   VarSet roots;                                   // read by conditions and motion arguments
+  VarSet conditions;                              // read by conditions
 };
 
 Flow flow_of(const Cfa& cfa) {
@@ -34,7 +35,10 @@ Flow flow_of(const Cfa& cfa) {
         }
         break;
       case LocKind::Branch:
-        for (auto& v : reads_of(l.cond)) f.roots.insert(v);
+        for (auto& v : reads_of(l.cond)) {
+          f.roots.insert(v);
+          f.conditions.insert(v);
+        }
         break;
       case LocKind::Receive:
         for (const auto& c : l.cases)
@@ -50,9 +54,64 @@ Flow flow_of(const Cfa& cfa) {
   return f;
 }
 
+// The least fixpoint of "relevant": the seeds, then whatever an assignment to a relevant variable reads,
+// and whatever a payload reads whose receiving parameter is relevant in the destination.
+std::vector<VarSet> close_relevant(const std::vector<Cfa>& cfas, const std::vector<Flow>& flows,
+                                   std::vector<VarSet> relevant) {
+  const std::size_t n = cfas.size();
+  auto index_of = [&](const std::string& name) -> int {
+    for (std::size_t q = 0; q < n; ++q)
+      if (cfas[q].process == name) return static_cast<int>(q);
+    return -1;
+  };
+
+  // Least fixpoint; each round either adds a variable somewhere or stops.
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (std::size_t p = 0; p < n; ++p) {
+      // Through assignments.
+      std::vector<std::string> work(relevant[p].begin(), relevant[p].end());
+      while (!work.empty()) {
+        const std::string x = work.back();
+        work.pop_back();
+        auto it = flows[p].deps.find(x);
+        if (it == flows[p].deps.end()) continue;
+        for (const auto& y : it->second)
+          if (relevant[p].insert(y).second) {
+            work.push_back(y);
+            changed = true;
+          }
+      }
+      // Through payloads: a payload position matters when some receive of the destination that
+      // could take this message binds a relevant parameter there.
+      for (const auto& l : cfas[p].locs) {
+        if (l.kind != LocKind::Send) continue;
+        const int q = index_of(l.dest);
+        if (q < 0) continue;
+        for (const auto& rl : cfas[q].locs) {
+          if (rl.kind != LocKind::Receive) continue;
+          if (rl.sender && *rl.sender != cfas[p].process) continue;
+          for (const auto& c : rl.cases) {
+            if (c.message != l.message) continue;
+            for (std::size_t i = 0; i < c.params.size() && i < l.payload.size(); ++i) {
+              if (!relevant[q].count(c.params[i])) continue;
+              for (auto& v : reads_of(l.payload[i]))
+                if (relevant[p].insert(v).second) changed = true;
+            }
+          }
+        }
+      }
+    }
+  }
+
+  return relevant;
+}
+
 }  // namespace
 
-std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantics semantics) {
+std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantics semantics,
+                                      const Untracked& untracked) {
   const std::size_t n = cfas.size();
   std::vector<ProcessData> out(n);
   for (std::size_t p = 0; p < n; ++p) {
@@ -63,59 +122,20 @@ std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantic
   if (semantics == DataSemantics::Tracked) {
     std::vector<Flow> flows;
     for (const auto& c : cfas) flows.push_back(flow_of(c));
-    std::vector<VarSet> relevant(n);
-    auto index_of = [&](const std::string& name) -> int {
-      for (std::size_t q = 0; q < n; ++q)
-        if (cfas[q].process == name) return static_cast<int>(q);
-      return -1;
-    };
-
-    // Least fixpoint; each round either adds a variable somewhere or stops.
-    bool changed = true;
-    for (std::size_t p = 0; p < n; ++p) relevant[p] = flows[p].roots;
-    while (changed) {
-      changed = false;
-      for (std::size_t p = 0; p < n; ++p) {
-        // Through assignments.
-        std::vector<std::string> work(relevant[p].begin(), relevant[p].end());
-        while (!work.empty()) {
-          const std::string x = work.back();
-          work.pop_back();
-          auto it = flows[p].deps.find(x);
-          if (it == flows[p].deps.end()) continue;
-          for (const auto& y : it->second)
-            if (relevant[p].insert(y).second) {
-              work.push_back(y);
-              changed = true;
-            }
-        }
-        // Through payloads: a payload position matters when some receive of the destination that
-        // could take this message binds a relevant parameter there.
-        for (const auto& l : cfas[p].locs) {
-          if (l.kind != LocKind::Send) continue;
-          const int q = index_of(l.dest);
-          if (q < 0) continue;
-          for (const auto& rl : cfas[q].locs) {
-            if (rl.kind != LocKind::Receive) continue;
-            if (rl.sender && *rl.sender != cfas[p].process) continue;
-            for (const auto& c : rl.cases) {
-              if (c.message != l.message) continue;
-              for (std::size_t i = 0; i < c.params.size() && i < l.payload.size(); ++i) {
-                if (!relevant[q].count(c.params[i])) continue;
-                for (auto& v : reads_of(l.payload[i]))
-                  if (relevant[p].insert(v).second) changed = true;
-              }
-            }
-          }
-        }
-      }
+    std::vector<VarSet> roots(n), conditions(n);
+    for (std::size_t p = 0; p < n; ++p) {
+      roots[p] = flows[p].roots;
+      conditions[p] = flows[p].conditions;
     }
-
+    const std::vector<VarSet> relevant = close_relevant(cfas, flows, roots);
+    const std::vector<VarSet> decides = close_relevant(cfas, flows, conditions);
     for (std::size_t p = 0; p < n; ++p) {
       for (const auto& v : relevant[p]) {
         if (!flows[p].assigned.count(v)) continue;  // never assigned: always Unknown
+        if (untracked.count({cfas[p].process, v})) continue;
         out[p].slot_of[v] = static_cast<int>(out[p].slot_names.size());
         out[p].slot_names.push_back(v);
+        out[p].bounded.push_back(decides[p].count(v) ? 0 : 1);
       }
     }
   }

@@ -12,12 +12,20 @@
 // motion" of a process, which only matters if the process may terminate before its next motion (the
 // parked entry of a terminated process names it, SEMANTICS §3).
 //
+// Bounded variables (SEMANTICS §3): a tracked variable that reaches no condition, only motion
+// arguments and payloads (a counter sent around a ring, a step number passed to a motion), cannot
+// change which paths the programs take, but may make the state space infinite. The explorer counts
+// its distinct values and, past a bound, the check starts again with it untracked (`untracked`): its
+// motion arguments and payloads are then Unknown, which over-approximates every value it had.
+//
 // Under --abstract-data no variable is tracked at all: conditions other than literal true/false are
 // nondeterministic, and motion arguments are known only when they are constant expressions.
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
+#include <utility>
 #include <unordered_map>
 #include <vector>
 
@@ -33,6 +41,9 @@ struct ProcessData {
   std::vector<std::vector<std::uint8_t>> live;
   // Per location: whether the last motion may still be reported in a parked entry.
   std::vector<std::uint8_t> last_live;
+  // Per slot: 1 when the variable reaches no condition (only motion arguments and payloads), so
+  // bounding its distinct values cannot change a verdict.
+  std::vector<std::uint8_t> bounded;
 
   int slot(const std::string& name) const {
     auto it = slot_of.find(name);
@@ -40,8 +51,12 @@ struct ProcessData {
   }
 };
 
+// Variables kept out of the state: (process, variable).
+using Untracked = std::set<std::pair<std::string, std::string>>;
+
 // Processes are identified by Cfa::process; sends to unknown processes are ignored here (they are
-// input errors reported before the analysis runs).
-std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantics semantics);
+// input errors reported before the analysis runs). Variables in `untracked` get no slot.
+std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantics semantics,
+                                      const Untracked& untracked = {});
 
 }  // namespace pgcd::checker

@@ -115,6 +115,15 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
   x.branch_outcomes.resize(m.procs.size());
   for (std::size_t p = 0; p < m.procs.size(); ++p) x.branch_outcomes[p].assign(m.procs[p].locs.size(), 0);
 
+  // The bounded slots and the distinct values (encoded) each has taken so far.
+  std::vector<std::size_t> bounded;
+  if (limits.max_distinct_values > 0)
+    for (const auto& pm : m.procs)
+      for (std::size_t i = 0; i < pm.data.bounded.size(); ++i)
+        if (pm.data.bounded[i]) bounded.push_back(pm.slot_base + i);
+  std::vector<std::unordered_set<std::string>> distinct(bounded.size());
+  std::string value_bytes;
+
   auto stop = [&](std::string why) {
     x.complete = false;
     x.stop_reason = std::move(why);
@@ -148,7 +157,7 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
       stop(std::string("time limit reached (--time-limit ") + buf + " s)");
       return false;
     }
-    if (limits.progress && since(last_progress) >= 1.0) {
+    if (limits.progress && since(last_progress) >= limits.progress_interval_seconds) {
       const double dt = since(last_progress);
       std::fprintf(stderr, "pgcd-mc: %zu states, %.0f states/s, frontier %zu, %.1f MiB\n", x.store.size(),
                    static_cast<double>(x.store.size() - last_progress_states) / dt,
@@ -307,6 +316,22 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
         }
       }
       x.parents.push(e.children);
+      for (std::size_t k = 0; k < bounded.size() && !over && !x.widen_slot; ++k) {
+        const Value& v = s.slots[bounded[k]];
+        if (v.is_unknown()) continue;
+        value_bytes.clear();
+        encode_value(v, value_bytes);
+        if (distinct[k].insert(value_bytes).second && distinct[k].size() > limits.max_distinct_values) {
+          x.widen_slot = bounded[k];
+          stop("a variable passed the bound on distinct values");
+        }
+      }
+      if (x.widen_slot) {
+        ++next;
+        ++done;
+        stopped = true;
+        break;
+      }
       if (over) {
         stop("state limit reached (--max-states " + std::to_string(limits.max_states) + ")");
         ++next;

@@ -55,11 +55,15 @@ struct ExploreLimits {
   std::uint64_t max_memory_bytes = 8192ull << 20;
   double time_limit_seconds = 0.0;  // 0: none
   bool progress = false;
+  double progress_interval_seconds = 1.0;
   bool partial_order_reduction = false;  // expand ample sets of zero-time steps (por.h)
   bool cycle_proviso = false;            // with POR: expand fully when a reduced expansion reaches a
                                          // stored state (not needed for soundness, see por.h)
   unsigned jobs = 1;  // threads that expand chunks of the frontier; the result does not depend on it
   bool hash_compact = false;       // store 64-bit hashes only (state_store.h): not exhaustive
+  // Bounded variables (data_analysis.h): the search stops (Exploration::widen_slot) as soon as one of
+  // them has taken more than this many distinct values in the states expanded; 0: no bound.
+  std::size_t max_distinct_values = 0;
   bool record_zero_edges = false;  // with hash_compact: keep the explored zero-time edges between
                                    // stored states, which find_zeno then searches (it cannot decode)
 };
@@ -101,6 +105,9 @@ struct Exploration {
   std::set<std::tuple<std::uint16_t, std::uint16_t, std::uint16_t>> receives_before_round;
   bool complete = true;                       // false: a limit stopped the search
   std::string stop_reason;                    // which limit, when !complete
+  // The global slot of the bounded variable that passed ExploreLimits::max_distinct_values (then
+  // !complete): the caller starts again with it untracked.
+  std::optional<std::size_t> widen_slot;
   std::uint64_t peak_memory_bytes = 0;
   double seconds = 0.0;
 

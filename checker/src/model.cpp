@@ -13,7 +13,7 @@ frontend::SourcePos pos_of(const CfaLoc& l) { return {l.where.line, l.where.col}
 }  // namespace
 
 Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::Diagnostics& diags,
-                  std::vector<Warning>& warnings) {
+                  std::vector<Warning>& warnings, const Untracked& untracked) {
   Model m;
   m.semantics = semantics;
 
@@ -41,6 +41,12 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
                                 "', which is not a process of the system: it can never take one";
         diags.warning(file, pos_of(l), msg);
         warnings.push_back({"unknown-sender", msg, l.where});
+      }
+      if (l.kind == LocKind::Receive && l.sender && *l.sender == cfas[p].process) {
+        const std::string msg = "receive accepts only messages from '" + *l.sender +
+                                "', the receiving process itself: it can never take one";
+        diags.warning(file, pos_of(l), msg);
+        warnings.push_back({"receive-from-self", msg, l.where});
       }
       if (l.kind != LocKind::Send) continue;
       auto it = index.find(l.dest);
@@ -70,7 +76,7 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
   }
   if (diags.has_errors()) return m;
 
-  std::vector<ProcessData> data = analyse_data(cfas, semantics);
+  std::vector<ProcessData> data = analyse_data(cfas, semantics, untracked);
 
   std::unordered_map<std::string, std::uint32_t> msg_ids;
   auto intern = [&](const std::string& s) {

@@ -64,7 +64,8 @@ struct Model {
 // unknown process, duplicate names, a program too large to encode) go to `diags` as errors and the
 // model is not usable; questionable but legal programs (a label no receive of the destination can
 // take, a sender filter naming no process) are warnings in `diags` and in `warnings`.
+// Variables in `untracked` get no slot (data_analysis.h, bounded variables).
 Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::Diagnostics& diags,
-                  std::vector<Warning>& warnings);
+                  std::vector<Warning>& warnings, const Untracked& untracked = {});
 
 }  // namespace pgcd::checker

@@ -208,6 +208,52 @@ TEST(HandMade, ABooleanMeetsANumberAsOne) {
   EXPECT_TRUE(move2);
 }
 
+// Issue 13 item 3: a counter that reaches only motion arguments and payloads made the state space
+// infinite and the run endless. Past the bound of distinct values (32 by default) it is untracked, the
+// search starts again, and the arguments it reaches are unknown.
+TEST(HandMade, ACounterThatDecidesNothingIsUntrackedPastTheBound) {
+  const auto l = load({{"A", program_path("token-ring-a.pgcd")},
+                       {"B", program_path("token-ring-b.pgcd")},
+                       {"C", program_path("token-ring-c.pgcd")}});
+  const auto r = check(l, DataSemantics::Tracked);
+  EXPECT_EQ(r.verdict, Verdict::Ok);
+  EXPECT_TRUE(r.complete);
+  ASSERT_TRUE(has_warning(r, "state-widened"));
+  std::size_t works = 0;
+  for (const auto& c : r.combinations)
+    for (const auto& e : c) {
+      if (e.motion != "Work") continue;
+      ++works;
+      ASSERT_EQ(e.args.size(), 1u);
+      EXPECT_FALSE(e.args[0].has_value()) << "Work(" << *e.args[0] << ") after the widening";
+    }
+  // One combination per robot at work, the other two waiting.
+  EXPECT_EQ(r.combinations.size(), 3u);
+  EXPECT_EQ(works, 3u);
+  bool named = false;
+  for (const auto& w : r.warnings)
+    named = named || (w.kind == "state-widened" && w.message.find("'A.n'") != std::string::npos &&
+                      w.message.find("32") != std::string::npos);
+  EXPECT_TRUE(named);
+
+  // Without the bound, the search only ends at a limit.
+  CheckOptions o;
+  o.max_states = 5000;
+  o.max_distinct_values = 0;
+  frontend::Diagnostics diags;
+  const auto unbounded = check_communication(l.system, o, diags);
+  EXPECT_EQ(unbounded.verdict, Verdict::Unknown);
+  EXPECT_FALSE(has_warning(unbounded, "state-widened"));
+}
+
+// A variable that decides a condition is never widened (that could change a verdict): the unbounded
+// counter above still ends at the state limit.
+TEST(HandMade, ACounterThatDecidesAConditionIsNotWidened) {
+  const auto r = check(load({{"A", program_path("unbounded-counter.pgcd")}}), DataSemantics::Tracked, 3000);
+  EXPECT_EQ(r.verdict, Verdict::Unknown);
+  EXPECT_FALSE(has_warning(r, "state-widened"));
+}
+
 TEST(HandMade, UnreadCounterIsNotPartOfTheState) {
   const auto r = check(load({{"A", program_path("unread-counter.pgcd")}}), DataSemantics::Tracked, 1000);
   EXPECT_EQ(r.verdict, Verdict::Ok);

@@ -29,7 +29,10 @@ po::options_description visible_options() {
       ("max-states", po::value<std::string>()->value_name("N"), "stop with verdict unknown after N states (default 10000000)")
       ("max-memory", po::value<std::string>()->value_name("MiB"), "stop with verdict unknown above this memory (default 8192)")
       ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none)")
-      ("quiet,q", "no progress line on stderr")
+      ("max-values", po::value<std::string>()->value_name("N"), "a variable that decides no condition (a counter that only "
+                                                               "reaches motion arguments or payloads) is untracked after "
+                                                               "N distinct values, with a warning (default 32; 0: never)")
+      ("quiet,q", "no progress lines on stderr (by default one a second on a terminal, one every 5 s otherwise)")
       ("no-por", "no partial-order reduction: explore every interleaving of zero-time steps")
       ("jobs,j", po::value<std::string>()->value_name("N"), "threads for the search (default 1: on the 2-vCPU test machine "
                                                           "-j 2 measured slower; the result is the same for every N)")
@@ -153,7 +156,8 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     }
     return true;
   };
-  if (!count("max-states", o.max_states) || !count("max-memory", o.max_memory_mib) || !count("jobs", o.jobs))
+  if (!count("max-states", o.max_states) || !count("max-memory", o.max_memory_mib) || !count("jobs", o.jobs) ||
+      !count("max-values", o.max_values))
     return std::nullopt;
   o.jobs_given = vm.count("jobs") > 0;
   if (o.jobs == 0 || o.jobs > 256) {

@@ -23,6 +23,7 @@ struct Options {
   std::uint64_t max_states = 10'000'000;
   std::uint64_t max_memory_mib = 8192;
   double time_limit_seconds = 0.0;
+  std::uint64_t max_values = 32;  // --max-values N: distinct values of a variable that decides no condition
   bool jobs_given = false;              // -j was given (--collisions decides VCs on all cores otherwise)
   double eps = 1e-9;                    // --collisions: equality tolerance (SEMANTICS §5)
   std::optional<std::string> svg_dir;   // --svg DIR

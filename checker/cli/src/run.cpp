@@ -54,7 +54,10 @@ checker::CheckOptions communication_options(const Options& o, bool err_is_termin
   co.max_states = o.max_states;
   co.max_memory_mib = o.max_memory_mib;
   co.time_limit_seconds = o.time_limit_seconds;
-  co.progress = err_is_terminal && !o.quiet;
+  // Progress goes to stderr also when it is not a terminal (a log, CI), less often.
+  co.progress = !o.quiet;
+  co.progress_interval_seconds = err_is_terminal ? 1.0 : 5.0;
+  co.max_distinct_values = static_cast<std::size_t>(o.max_values);
   co.partial_order_reduction = !o.no_por;
   co.jobs = static_cast<unsigned>(o.jobs);
   co.hash_compact = o.hash_compact;

@@ -2,6 +2,7 @@
 // automata and reports deadlocks, Zeno cycles, warnings and the set of motion-primitive combinations.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "pgcd/checker/check_result.h"
@@ -20,7 +21,12 @@ struct CheckOptions {
   std::uint64_t max_states = 10'000'000;
   std::uint64_t max_memory_mib = 8192;
   double time_limit_seconds = 0.0;  // 0: none
-  bool progress = false;            // print a progress line on stderr about once a second
+  bool progress = false;            // print a progress line on stderr every progress_interval_seconds
+  double progress_interval_seconds = 1.0;
+  // SEMANTICS §3: a tracked variable that reaches no condition, only motion arguments and payloads,
+  // and takes more than this many distinct values is untracked (its motion arguments and payloads
+  // become unknown; a "state-widened" warning names it). 0: never.
+  std::size_t max_distinct_values = 32;
   // Partial-order reduction over zero-time steps (explorer's por.h): the same verdict, deadlocks and
   // combination set with fewer states; traces stay valid but need not be the shortest.
   bool partial_order_reduction = true;
