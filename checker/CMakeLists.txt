@@ -2,6 +2,7 @@
 add_library(pgcd_checker
   src/check_result.cpp
   src/value.cpp
+  src/exact_time.cpp
   src/cfa.cpp
   src/data_analysis.cpp
   src/model.cpp

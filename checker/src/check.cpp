@@ -88,6 +88,7 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   x.seconds = spent;
 
   r.complete = x.complete;
+  r.timed = m.timed;
   r.stats.states = x.store.size();
   r.stats.transitions = x.transitions;
   r.stats.rounds = x.rounds;
@@ -135,9 +136,10 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   } else if (lasso) {
     r.verdict = Verdict::Zeno;
     State entry;
-    r.trace = path_to(m, x, lasso->entry, &entry);
+    ExactTime entry_time;
+    r.trace = path_to(m, x, lasso->entry, &entry, &entry_time);
     r.lasso_start = r.trace.size();
-    for (auto& step : lasso_cycle(m, x, *lasso, entry)) r.trace.push_back(std::move(step));
+    for (auto& step : lasso_cycle(m, x, *lasso, entry, entry_time)) r.trace.push_back(std::move(step));
   } else if (!x.complete) {
     r.verdict = Verdict::Unknown;
   } else {
@@ -146,7 +148,9 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
 
   if (!x.complete) {
     r.reason = x.stop_reason + " after " + std::to_string(r.stats.states) + " states";
-    if (r.verdict == Verdict::Unknown) {
+    if (r.verdict == Verdict::Unknown && x.stop_reason.rfind("the duration", 0) == 0) {
+      // Not a limit: a duration that the tracked data does not determine.
+    } else if (r.verdict == Verdict::Unknown) {
       if (auto g = growing_variable(m, x)) {
         r.reason += "; the tracked variable '" + g->first + "' took " + std::to_string(g->second) +
                     " distinct values and may grow without bound: try --abstract-data (every "

@@ -13,10 +13,11 @@ void put_u16(std::string& out, std::uint16_t v) {
 
 }  // namespace
 
-void combination_key(const Model& m, const State& s, std::string& out) {
+void combination_key(const Model& m, const State& s, const RoundPlan& plan, std::string& out) {
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const auto& pm = m.procs[p];
     put_u16(out, s.loc[p]);
+    if (m.timed) out.push_back(static_cast<char>(plan.starts[p] | (plan.ends[p] << 1)));
     if (s.loc[p] == kTerminated) {
       put_u16(out, s.last[p]);
       continue;
@@ -26,7 +27,9 @@ void combination_key(const Model& m, const State& s, std::string& out) {
   }
 }
 
-Combination make_combination(const Model& m, const State& s) {
+Combination make_combination(const Model& m, const State& s) { return make_combination(m, s, plan_round(m, s)); }
+
+Combination make_combination(const Model& m, const State& s, const RoundPlan& plan) {
   Combination combo;
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const auto& pm = m.procs[p];
@@ -46,6 +49,8 @@ Combination make_combination(const Model& m, const State& s) {
       e.label = l.label;
       e.loc = l.where;
       e.waiting = l.kind == LocKind::Receive;
+      e.starts = plan.starts[p] != 0;
+      e.ends = plan.ends[p] != 0;
       const Value* slots = s.slots.data() + pm.slot_base;
       const auto& compiled = pm.locs[s.loc[p]].motion_args;
       for (std::size_t i = 0; i < compiled.size(); ++i) {
@@ -87,6 +92,9 @@ std::string describe_combination(const Combination& c) {
       out += ')';
     }
     if (e.waiting) out += " (waiting)";
+    else if (e.starts && !e.ends) out += " (starts)";
+    else if (!e.starts && !e.ends) out += " (continues)";
+    else if (!e.starts && e.ends) out += " (ends)";
   }
   return out;
 }

@@ -11,13 +11,16 @@
 #include "model.h"
 #include "pgcd/checker/check_result.h"
 #include "state.h"
+#include "transitions.h"
 
 namespace pgcd::checker {
 
 // Appends the key of the round taken from `s` (requires round_ready): equal keys, equal combinations.
-void combination_key(const Model& m, const State& s, std::string& out);
+// In a timed model the key and the entries carry the plan's start and end flags.
+void combination_key(const Model& m, const State& s, const RoundPlan& plan, std::string& out);
 
 // The combination of the round taken from `s`.
+Combination make_combination(const Model& m, const State& s, const RoundPlan& plan);
 Combination make_combination(const Model& m, const State& s);
 
 // "A1: Fold(1, 2) | C0: Idle (waiting) | Cart: parked after B11" — used by traces and the CLI.

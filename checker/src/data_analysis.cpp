@@ -23,8 +23,18 @@ struct Flow {
   VarSet conditions;                              // read by conditions
 };
 
-Flow flow_of(const Cfa& cfa) {
+Flow flow_of(const Cfa& cfa, const std::map<std::uint32_t, std::vector<std::size_t>>* timing) {
   Flow f;
+  if (timing) {
+    for (const auto& [at, args] : *timing)
+      for (const std::size_t i : args) {
+        if (i >= cfa.locs[at].motion_args.size()) continue;
+        for (auto& v : reads_of(cfa.locs[at].motion_args[i])) {
+          f.roots.insert(v);
+          f.conditions.insert(v);
+        }
+      }
+  }
   for (const auto& l : cfa.locs) {
     switch (l.kind) {
       case LocKind::Local:
@@ -111,7 +121,7 @@ std::vector<VarSet> close_relevant(const std::vector<Cfa>& cfas, const std::vect
 }  // namespace
 
 std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantics semantics,
-                                      const Untracked& untracked) {
+                                      const Untracked& untracked, const TimingArgs& timing) {
   const std::size_t n = cfas.size();
   std::vector<ProcessData> out(n);
   for (std::size_t p = 0; p < n; ++p) {
@@ -121,7 +131,7 @@ std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantic
 
   if (semantics == DataSemantics::Tracked) {
     std::vector<Flow> flows;
-    for (const auto& c : cfas) flows.push_back(flow_of(c));
+    for (std::size_t p = 0; p < n; ++p) flows.push_back(flow_of(cfas[p], p < timing.size() ? &timing[p] : nullptr));
     std::vector<VarSet> roots(n), conditions(n);
     for (std::size_t p = 0; p < n; ++p) {
       roots[p] = flows[p].roots;

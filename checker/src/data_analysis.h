@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -54,9 +55,13 @@ struct ProcessData {
 // Variables kept out of the state: (process, variable).
 using Untracked = std::set<std::pair<std::string, std::string>>;
 
+// Per process, per motion location: the arguments that its motion's duration reads. What they read
+// decides when motions end, so it is tracked as a condition is (and never bounded).
+using TimingArgs = std::vector<std::map<std::uint32_t, std::vector<std::size_t>>>;
+
 // Processes are identified by Cfa::process; sends to unknown processes are ignored here (they are
 // input errors reported before the analysis runs). Variables in `untracked` get no slot.
 std::vector<ProcessData> analyse_data(const std::vector<Cfa>& cfas, DataSemantics semantics,
-                                      const Untracked& untracked = {});
+                                      const Untracked& untracked = {}, const TimingArgs& timing = {});
 
 }  // namespace pgcd::checker

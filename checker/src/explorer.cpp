@@ -49,6 +49,7 @@ struct Expansion {
   std::size_t count = 0;
   bool round = false;  // succ[0] is the round successor
   std::string key;     // for a round: its combination key
+  std::string round_error;  // a round is due but a duration could not be computed
   std::uint32_t children = 0;  // new states among the successors
 
   void push(const Model& m, const Step& step, const State& t) {
@@ -79,11 +80,17 @@ void expand(const Model& m, const PartialOrder* por, std::string_view stored, Ex
   if (por) e.reduced = por->ample_steps(e.s, scratch);
   else zero_time_steps(m, e.s, scratch);
   for (const auto& sc : scratch) e.push(m, sc.step, sc.state);
+  e.round_error.clear();
   if (e.count == 0 && round_ready(m, e.s)) {
+    const RoundPlan plan = plan_round(m, e.s);
+    if (!plan.error.empty()) {
+      e.round_error = plan.error;
+      return;
+    }
     e.round = true;
-    e.push(m, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, e.s));
+    e.push(m, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, e.s, plan));
     e.key.clear();
-    combination_key(m, e.s, e.key);
+    combination_key(m, e.s, plan, e.key);
   }
 }
 
@@ -259,6 +266,11 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
       Expansion& e = chunk[done];
       const State& s = e.s;
       bool over = false;
+      if (!e.round_error.empty()) {
+        stop(e.round_error);
+        stopped = true;
+        break;
+      }
       auto add = [&](const Candidate& c) {
         ++x.transitions;
         if (batched) return;

@@ -1,6 +1,9 @@
 #include "model.h"
 
+#include <map>
 #include <unordered_map>
+
+#include "pgcd/frontend/motion_duration.h"
 
 #include "state.h"
 
@@ -48,6 +51,12 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
         diags.warning(file, pos_of(l), msg);
         warnings.push_back({"receive-from-self", msg, l.where});
       }
+      if (l.kind == LocKind::Receive && l.cases.empty()) {
+        const std::string msg = "receive has no cases: it can never take a message, so it runs its waiting motion '" +
+                                l.motion + "' forever";
+        diags.warning(file, pos_of(l), msg);
+        warnings.push_back({"empty-receive", msg, l.where});
+      }
       if (l.kind != LocKind::Send) continue;
       auto it = index.find(l.dest);
       if (it == index.end()) {
@@ -76,7 +85,71 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
   }
   if (diags.has_errors()) return m;
 
-  std::vector<ProcessData> data = analyse_data(cfas, semantics, untracked);
+  // Durations (SEMANTICS §3): constant ones now; those that read arguments per call, whose arguments
+  // must then be tracked.
+  struct Timing {
+    ExactTime constant = ExactTime::one();
+    const frontend::MotionDecl* decl = nullptr;  // set when the duration reads arguments
+    std::vector<std::size_t> params;
+  };
+  std::vector<std::map<std::uint32_t, Timing>> timings(cfas.size());
+  TimingArgs timing_args(cfas.size());
+  for (std::size_t p = 0; p < cfas.size(); ++p) {
+    const ProcessSpec& ps = system[p];
+    if (!ps.info || !ps.resolved || !ps.resolved->type) continue;
+    for (std::uint32_t at = 0; at < cfas[p].locs.size(); ++at) {
+      const CfaLoc& l = cfas[p].locs[at];
+      if (l.kind != LocKind::Motion) continue;
+      const auto it = ps.resolved->type->motions.find(l.motion);
+      if (it == ps.resolved->type->motions.end()) continue;
+      const frontend::MotionDuration d = frontend::motion_duration(*ps.info, *ps.resolved, *it->second);
+      Timing t;
+      if (d.constant) {
+        const auto exact = exact_time_of(*d.constant);
+        if (!exact || exact->is_zero()) {
+          diags.error(system[p].program->file, pos_of(l),
+                      "the duration of motion '" + l.motion + "' is no positive number with at most 18 digits");
+          continue;
+        }
+        t.constant = *exact;
+        if (t.constant == ExactTime::one()) continue;
+      } else {
+        t.decl = it->second;
+        t.params = d.params_read;
+        timing_args[p][at] = d.params_read;
+      }
+      m.timed = true;
+      timings[p][at] = std::move(t);
+    }
+  }
+  if (diags.has_errors()) return m;
+
+  std::vector<ProcessData> data = analyse_data(cfas, semantics, untracked, timing_args);
+
+  // A duration that reads an argument computed from untracked data cannot say when the motion ends.
+  for (std::size_t p = 0; p < cfas.size(); ++p) {
+    for (const auto& [at, t] : timings[p]) {
+      if (!t.decl) continue;
+      const CfaLoc& l = cfas[p].locs[at];
+      for (const std::size_t i : t.params) {
+        if (i >= l.motion_args.size()) continue;
+        std::vector<std::string> reads;
+        collect_reads(*l.motion_args[i], reads);
+        for (const std::string& v : reads) {
+          if (data[p].slot(v) >= 0) continue;
+          diags.error(system[p].program->file, pos_of(l),
+                      "the duration of motion '" + l.motion + "' reads its parameter '" + t.decl->params[i].name.text +
+                          "', and its argument here reads '" + v +
+                          "', which the checker does not track (a physical state, an input, a variable never "
+                          "assigned or an untracked payload" +
+                          (semantics == DataSemantics::Abstract ? std::string(", or any variable under --abstract-data")
+                                                                : std::string()) +
+                          "): a duration must be known");
+        }
+      }
+    }
+  }
+  if (diags.has_errors()) return m;
 
   std::unordered_map<std::string, std::uint32_t> msg_ids;
   auto intern = [&](const std::string& s) {
@@ -91,6 +164,8 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
     pm.place = system[p].place;
     pm.data = std::move(data[p]);
     pm.slot_base = m.total_slots;
+    pm.info = system[p].info;
+    pm.resolved = system[p].resolved;
     m.total_slots += pm.data.slot_names.size();
     const ProcessData& d = pm.data;
     auto slot_of = [&d](const std::string& name) { return d.slot(name); };
@@ -135,6 +210,11 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
           for (const auto* a : l.motion_args) ml.motion_args.push_back(compile(a));
           break;
         default: break;
+      }
+      if (const auto t = timings[p].find(static_cast<std::uint32_t>(pm.locs.size())); t != timings[p].end()) {
+        ml.duration = t->second.constant;
+        ml.timed = t->second.decl;
+        ml.duration_params = t->second.params;
       }
       pm.locs.push_back(std::move(ml));
     }

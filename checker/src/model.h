@@ -8,8 +8,10 @@
 
 #include "cfa.h"
 #include "data_analysis.h"
+#include "exact_time.h"
 #include "pgcd/checker/check.h"
 #include "pgcd/frontend/diagnostics.h"
+#include "pgcd/frontend/model_check.h"
 #include "value.h"
 
 namespace pgcd::checker {
@@ -42,6 +44,13 @@ struct MLoc {
   std::vector<MCase> cases;   // Receive
 
   std::vector<CExpr> motion_args;  // Motion; Receive (the waiting motion)
+
+  // Motion: its duration (SEMANTICS §3), a constant, or computed per call from the arguments
+  // `duration_params` (the motion declaration `timed` says how). A receive's waiting motion has none:
+  // it runs for whatever step the others make.
+  ExactTime duration = ExactTime::one();
+  const frontend::MotionDecl* timed = nullptr;  // non-null: the duration reads these arguments
+  std::vector<std::size_t> duration_params;
 };
 
 struct ProcessModel {
@@ -51,6 +60,8 @@ struct ProcessModel {
   ProcessData data;
   std::vector<MLoc> locs;   // parallel to cfa.locs
   std::size_t slot_base = 0;  // the first of this process's slots in State::slots
+  const frontend::ModelInfo* info = nullptr;           // ProcessSpec::info, for timed durations
+  const frontend::ResolvedProcess* resolved = nullptr;  // ProcessSpec::resolved
 };
 
 struct Model {
@@ -58,6 +69,9 @@ struct Model {
   std::vector<std::string> messages;  // interned message labels
   std::size_t total_slots = 0;
   DataSemantics semantics = DataSemantics::Tracked;
+  // Some motion takes other than one time unit: states carry the motions in progress and combination
+  // entries their start and end flags. Without it every step is one round and nothing of that is stored.
+  bool timed = false;
 };
 
 // Builds the model. Input errors that only show when processes are put together (a send to an

@@ -22,6 +22,18 @@ void put_double(std::string& out, double d) {
   out.append(buf, sizeof buf);
 }
 
+void put_int(std::string& out, std::int64_t v) {
+  char buf[sizeof v];
+  std::memcpy(buf, &v, sizeof v);
+  out.append(buf, sizeof buf);
+}
+
+std::int64_t get_int(std::string_view b, std::size_t pos) {
+  std::int64_t v;
+  std::memcpy(&v, b.data() + pos, sizeof v);
+  return v;
+}
+
 double get_double(std::string_view b, std::size_t pos) {
   double d;
   std::memcpy(&d, b.data() + pos, sizeof d);
@@ -138,6 +150,7 @@ State initial_state(const Model& m) {
     s.loc.push_back(static_cast<std::uint16_t>(p.cfa.entry));
     s.last.push_back(kNoMotion);
     s.waited.push_back(0);
+    s.remaining.push_back(ExactTime::zero());
   }
   s.slots.assign(m.total_slots, Value::unknown());
   return s;
@@ -153,8 +166,18 @@ void encode_state(const Model& m, const State& s, std::string& out) {
     // Parked: the last motion is all that remains of the process.
     if (loc == kTerminated || pm.data.last_live[loc]) header.put(s.last[p], w);
     if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) header.put(s.waited[p] ? 1 : 0, 1);
+    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion)
+      header.put(s.remaining[p].is_zero() ? 0 : 1, 1);
   }
   header.flush();
+  if (m.timed) {
+    for (std::size_t p = 0; p < m.procs.size(); ++p) {
+      const std::uint16_t loc = s.loc[p];
+      if (loc == kTerminated || m.procs[p].locs[loc].kind != LocKind::Motion || s.remaining[p].is_zero()) continue;
+      put_int(out, s.remaining[p].num);
+      put_int(out, s.remaining[p].den);
+    }
+  }
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const auto& pm = m.procs[p];
     const std::uint16_t loc = s.loc[p];
@@ -170,6 +193,8 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   out.loc.resize(n);
   out.last.resize(n);
   out.waited.resize(n);
+  out.remaining.assign(n, ExactTime::zero());
+  std::vector<std::uint8_t> in_progress(n, 0);
   out.slots.assign(m.total_slots, Value::unknown());
   BitReader header(b);
   for (std::size_t p = 0; p < n; ++p) {
@@ -182,8 +207,15 @@ void decode_state(const Model& m, std::string_view b, State& out) {
     out.waited[p] = 0;
     // One bit: the reader returns all ones (0xFFFF) for 1.
     if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) out.waited[p] = header.get(1) != 0;
+    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion) in_progress[p] = header.get(1) != 0;
   }
   std::size_t pos = header.byte_end();
+  for (std::size_t p = 0; p < n; ++p) {
+    if (!in_progress[p]) continue;
+    out.remaining[p].num = get_int(b, pos);
+    out.remaining[p].den = get_int(b, pos + 8);
+    pos += 16;
+  }
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
     const std::uint16_t loc = out.loc[p];

@@ -8,7 +8,9 @@
 //   a bit-packed header, per process in system order: its location in w bits, w = bit_width(number of
 //     CFA locations) (all ones: kTerminated), then its last motion location (all ones: kNoMotion) in w
 //     bits when the process has terminated or the last motion is live at its location, then one bit
-//     `waited` when it stands at a receive; padded to a byte;
+//     `waited` when it stands at a receive, and in a timed model one bit "in progress" when it stands
+//     at a motion statement; padded to a byte;
+//   then per process in progress, its remaining time (two 8-byte integers, num and den);
 //   then per running process, each live slot in slot order: a tag byte, then 8 bytes per known double
 //     (little-endian host order).
 #pragma once
@@ -18,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "exact_time.h"
 #include "value.h"
 
 namespace pgcd::checker {
@@ -35,6 +38,9 @@ struct State {
   // arrived, so the path from the previous motion point goes on through the receive without a round
   // (the VCs must follow it: CheckResult::receives_before_round).
   std::vector<std::uint8_t> waited;
+  // Per process (timed models only, Model::timed): the time its motion still runs, when it stands at a
+  // motion statement whose motion started in an earlier step; zero otherwise (SEMANTICS §3 Durations).
+  std::vector<ExactTime> remaining;
   std::vector<Value> slots;         // all processes' slots, process p from Model::procs[p].slot_base
 
   friend bool operator==(const State&, const State&) = default;

@@ -9,7 +9,7 @@ SystemSpec system_of_model(const frontend::Model& model, const frontend::ModelIn
     if (!p) continue;
     std::string place = p->parent.empty() ? std::string("world") : p->parent;
     if (!p->mount.empty()) place += "." + p->mount;
-    system.push_back({d.name.text, p->program, std::move(place)});
+    system.push_back({d.name.text, p->program, std::move(place), &info, p});
   }
   return system;
 }

@@ -84,7 +84,8 @@ void step_to(const Model& m, const Exploration& x, const PartialOrder* por, cons
 
 }  // namespace
 
-std::vector<TraceStep> path_to(const Model& m, const Exploration& x, StateId target, State* end) {
+std::vector<TraceStep> path_to(const Model& m, const Exploration& x, StateId target, State* end,
+                               ExactTime* end_time) {
   std::vector<StateId> ids;
   for (StateId id = target; id != 0; id = x.parents.parent_of(id)) ids.push_back(id);
   std::reverse(ids.begin(), ids.end());
@@ -93,16 +94,21 @@ std::vector<TraceStep> path_to(const Model& m, const Exploration& x, StateId tar
   std::vector<TraceStep> out;
   State s = initial_state(m), next;
   Step step;
+  ExactTime now = ExactTime::zero();
   for (StateId id : ids) {
     step_to(m, x, por ? &*por : nullptr, s, id, nullptr, step, next);
     out.push_back(describe_step(m, s, step));
+    out.back().time = to_text(now);
+    if (step.kind == StepKind::Round) now = add(now, plan_round(m, s).length).value_or(now);
     s = std::move(next);
   }
   if (end) *end = std::move(s);
+  if (end_time) *end_time = now;
   return out;
 }
 
-std::vector<TraceStep> lasso_cycle(const Model& m, const Exploration& x, const Lasso& lasso, const State& entry) {
+std::vector<TraceStep> lasso_cycle(const Model& m, const Exploration& x, const Lasso& lasso, const State& entry,
+                                   const ExactTime& time) {
   std::vector<TraceStep> out;
   State s = entry, next;
   Step step;
@@ -112,6 +118,7 @@ std::vector<TraceStep> lasso_cycle(const Model& m, const Exploration& x, const L
     // Zeno cycles use every zero-time step (find_zeno), not only the ample sets.
     step_to(m, x, nullptr, s, to, hint.proc == kNoProcess ? nullptr : &hint, step, next);
     out.push_back(describe_step(m, s, step));
+    out.back().time = to_text(time);
     s = std::move(next);
   }
   return out;

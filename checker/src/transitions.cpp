@@ -1,6 +1,9 @@
 #include "transitions.h"
 
 #include <cassert>
+#include <optional>
+
+#include "pgcd/frontend/motion_duration.h"
 
 namespace pgcd::checker {
 
@@ -113,22 +116,99 @@ bool round_ready(const Model& m, const State& s) {
   return someone;
 }
 
-State round_successor(const Model& m, const State& s) {
+namespace {
+
+// The duration of the motion statement at `at` for process p in state s, or an error text.
+std::optional<ExactTime> duration_at(const Model& m, const State& s, std::size_t p, std::uint16_t at,
+                                     std::string& error) {
+  const ProcessModel& pm = m.procs[p];
+  const MLoc& l = pm.locs[at];
+  if (!l.timed) return l.duration;
+  std::vector<std::optional<double>> args(l.timed->params.size());
+  for (const std::size_t i : l.duration_params) {
+    if (i >= l.motion_args.size() || i >= args.size()) continue;
+    const Value v = eval(l.motion_args[i], slots_of(m, s, p));
+    if (v.kind == Value::Kind::Number) args[i] = v.v[0];
+    else if (v.kind == Value::Kind::Bool) args[i] = v.boolean ? 1.0 : 0.0;
+  }
+  const CfaLoc& cl = pm.cfa.locs[at];
+  const std::string where = cl.where.file + ":" + std::to_string(cl.where.line) + ":" + std::to_string(cl.where.col);
+  for (const std::size_t i : l.duration_params) {
+    if (i < args.size() && !args[i]) {
+      error = "the duration of motion '" + cl.motion + "' at " + where + " reads its parameter '" +
+              l.timed->params[i].name.text + "', whose argument is not known in a reachable state";
+      return std::nullopt;
+    }
+  }
+  const auto d = frontend::evaluate_duration(*pm.info, *pm.resolved, *l.timed, args);
+  const auto exact = d ? exact_time_of(*d) : std::nullopt;
+  if (!exact || exact->is_zero()) {
+    error = "the duration of motion '" + cl.motion + "' at " + where + " is no positive number" +
+            (d ? " with at most 18 digits (" + std::to_string(*d) + ")" : std::string(" here"));
+    return std::nullopt;
+  }
+  return exact;
+}
+
+}  // namespace
+
+RoundPlan plan_round(const Model& m, const State& s) {
   assert(round_ready(m, s));
+  const std::size_t n = m.procs.size();
+  RoundPlan plan;
+  plan.starts.assign(n, 0);
+  plan.ends.assign(n, 0);
+  plan.running.assign(n, ExactTime::zero());
+  std::optional<ExactTime> shortest;
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint16_t at = s.loc[p];
+    if (at == kTerminated) continue;
+    if (m.procs[p].locs[at].kind == LocKind::Receive) {
+      plan.starts[p] = plan.ends[p] = 1;
+      continue;
+    }
+    if (!m.timed || s.remaining[p].is_zero()) {
+      plan.starts[p] = 1;
+      const auto d = m.timed ? duration_at(m, s, p, at, plan.error) : std::optional<ExactTime>(ExactTime::one());
+      if (!d) return plan;
+      plan.running[p] = *d;
+    } else {
+      plan.running[p] = s.remaining[p];
+    }
+    if (!shortest || plan.running[p] < *shortest) shortest = plan.running[p];
+  }
+  if (shortest) plan.length = *shortest;
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint16_t at = s.loc[p];
+    if (at != kTerminated && m.procs[p].locs[at].kind == LocKind::Motion) plan.ends[p] = plan.running[p] == plan.length;
+  }
+  return plan;
+}
+
+State round_successor(const Model& m, const State& s, const RoundPlan& plan) {
   State t = s;
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const std::uint16_t at = s.loc[p];
     if (at == kTerminated) continue;
     const MLoc& l = m.procs[p].locs[at];
     t.last[p] = at;
-    if (l.kind == LocKind::Motion) t.loc[p] = loc16(l.next);
     t.waited[p] = l.kind == LocKind::Receive ? 1 : 0;
+    if (l.kind != LocKind::Motion) continue;
+    if (plan.ends[p]) {
+      t.loc[p] = loc16(l.next);
+      t.remaining[p] = ExactTime::zero();
+    } else {
+      // Positive: the step lasts no longer than any running motion.
+      t.remaining[p] = subtract(plan.running[p], plan.length).value_or(ExactTime::zero());
+    }
   }
   // The frames may move in the round: the shift of a point received before it is no longer known (value.h).
   for (Value& v : t.slots)
     if (v.in_sender_frame()) v.after_round = true;
   return t;
 }
+
+State round_successor(const Model& m, const State& s) { return round_successor(m, s, plan_round(m, s)); }
 
 bool all_terminated(const State& s) {
   for (auto l : s.loc)

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "model.h"
@@ -42,8 +43,23 @@ void zero_time_steps(const Model& m, const State& s, std::vector<Successor>& out
 // progress).
 bool round_ready(const Model& m, const State& s);
 
-// The state after a round from `s`: motions complete (control moves past them), receives stay, and
-// each moving process's last motion is the one it just ran. Requires round_ready(m, s).
+// What the time step from `s` does (SEMANTICS §3 "Durations"). A motion that has not started starts
+// (its duration computed from its arguments); the step lasts until the earliest end of a motion, or
+// one unit when only waiting motions run; motions that end then complete, the others stay in
+// progress. A receive's waiting motion runs for the step, starting and ending with it, so unit
+// durations give exactly the rounds of SEMANTICS §3. Requires round_ready(m, s).
+struct RoundPlan {
+  ExactTime length = ExactTime::one();
+  std::vector<std::uint8_t> starts, ends;  // per process; 1 for waiting motions, 0 for terminated ones
+  std::vector<ExactTime> running;          // per process at a motion statement: its time left at the start
+  std::string error;                       // non-empty: a duration could not be computed, no step
+};
+RoundPlan plan_round(const Model& m, const State& s);
+
+// The state after the step from `s`: motions that end complete (control moves past them), the others
+// and receives stay, each moving process's last motion is the one it runs. Requires round_ready(m, s)
+// and a plan without error.
+State round_successor(const Model& m, const State& s, const RoundPlan& plan);
 State round_successor(const Model& m, const State& s);
 
 bool all_terminated(const State& s);

@@ -221,20 +221,39 @@ class ValueChecker {
       if (*f) walk(**f, ev, file, suffix);
     }
     for (const FootprintDecl& fp : m.footprints) walk(*fp.shape, ev, file, suffix);
-    // Durations are parsed but no command honours them yet (SEMANTICS §3): anything but one round is
-    // rejected rather than silently read as one round.
+    // Durations (SEMANTICS §3): a positive number, or an expression over the motion's parameters and
+    // constants, evaluated per call by the commands. `duration between` needs zones: rejected until
+    // they exist, never read as a constant.
     if (m.duration_max) {
       error(file, m.duration_range.begin,
-            "durations are not supported yet: 'duration between " + print_expr(*m.duration_min) + " and " +
-                print_expr(*m.duration_max) + "' would be read as one round",
+            "'duration between " + print_expr(*m.duration_min) + " and " + print_expr(*m.duration_max) +
+                "' is not supported yet (a duration interval needs zones over the motions' clocks); write one "
+                "duration",
             suffix);
     } else if (m.duration_min) {
       const ConstValue v = ev.eval(*m.duration_min);
-      if (!(v.is_number() && v.number == 1)) {
+      // With every parameter at 1, what is still unknown is read from elsewhere (a state, an input).
+      ConstantEvaluator probe(&info_, &type, &params);
+      for (const MotionParam& p : m.params) {
+        ConstValue one;
+        one.kind = ConstValue::Kind::Number;
+        one.number = 1;
+        probe.bind(p.name.text, one);
+      }
+      const ConstValue w = probe.eval(*m.duration_min);
+      if (!w.is_number()) {
         error(file, m.duration_range.begin,
-              "durations are not supported yet: 'duration " + print_expr(*m.duration_min) +
-                  "' would be read as one round (only 'duration 1' is accepted)",
+              "the duration of motion '" + m.name.text + "' reads " +
+                  (w.reads.empty() ? std::string("something that is not a number") : w.reads) +
+                  ": a duration is an expression of the motion's parameters and constants",
               suffix);
+      } else if (v.is_number()) {
+        if (!(std::isfinite(v.number) && v.number > 0)) {
+          error(file, m.duration_range.begin,
+                "the duration of motion '" + m.name.text + "' must be a positive number, but '" +
+                    print_expr(*m.duration_min) + "' is " + format_number(v.number),
+                suffix);
+        }
       }
     }
   }

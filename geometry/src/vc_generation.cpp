@@ -764,6 +764,14 @@ class Generator {
         }
       }
       parts.push_back(std::move(part));
+      // SEMANTICS §3 "Durations": a motion that starts before this step, or ends after it, is only
+      // under its inv at the step's boundaries. The VCs of such steps are not built yet: unknown,
+      // never read as whole rounds (that would assume annotations and posts that do not hold there).
+      if (e.motion && (!e.starts || !e.ends))
+        error(e.process + ": the motion " + *e.motion +
+              (e.starts ? " starts in this step and ends after it"
+                        : e.ends ? " started before this step and ends in it" : " started before this step and ends after it") +
+              " (durations): the VCs of such steps are not built yet");
     }
     const std::string parts_error = errors_since(mark);
 

@@ -158,32 +158,32 @@ TEST(ModelValues, DimensionsThatDependOnTheStateAreLeftToTheGeometry) {
 
 // ------------------------------------------------------------ durations (SEMANTICS §3)
 
-TEST(ModelValues, DurationsOtherThanOneRoundAreInputErrors) {
-  EXPECT_EQ(errors_of(model("param T = 2; motion A() { modifies; duration T; } motion B(d: scalar) { modifies; "
+// Durations are honoured (tests/checker/durations_test.cpp); what cannot be a duration is an input error.
+TEST(ModelValues, DurationsThatAreNoPositiveNumberOrIntervalsAreInputErrors) {
+  EXPECT_EQ(errors_of(model("param T = 0; motion A() { modifies; duration T; } motion B(d: scalar) { modifies; "
                             "duration d; } motion C() { modifies; duration between 1 and 2; }")),
-            "test.pgcdm:1:130: error: durations are not supported yet: 'duration T' would be read as one round (only "
-            "'duration 1' is accepted)\n"
-            "test.pgcdm:1:176: error: durations are not supported yet: 'duration d' would be read as one round (only "
-            "'duration 1' is accepted)\n"
-            "test.pgcdm:1:213: error: durations are not supported yet: 'duration between 1 and 2' would be read as one "
-            "round\n");
+            "test.pgcdm:1:130: error: the duration of motion 'A' must be a positive number, but 'T' is 0\n"
+            "test.pgcdm:1:213: error: 'duration between 1 and 2' is not supported yet (a duration interval needs "
+            "zones over the motions' clocks); write one duration\n");
 }
 
-TEST(ModelValues, DurationOfOneRoundIsFine) {
-  expect_valid(model("param T = 2; motion A() { modifies; duration 1; } motion B() { modifies; duration T / 2; }"));
+TEST(ModelValues, PositiveDurationsAndArgumentDurationsAreFine) {
+  expect_valid(model("param T = 2; motion A() { modifies; duration 1; } motion B() { modifies; duration T / 2; } "
+                     "motion C(t: scalar) { modifies; duration 2 * t; } motion D() { modifies; duration 0.1; }"));
 }
 
 // ------------------------------------------------------------ every command
 
-TEST(ModelValues, EveryCommandThatReadsAModelRejectsThemWithExitTwo) {
+TEST(ModelValues, EveryCommandThatReadsAModelRejectsADurationIntervalWithExitTwo) {
   const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / "pgcd_model_values.pgcdm";
   {
-    std::ofstream(path) << model("motion Slow() { modifies; duration 2; }");
+    std::ofstream(path) << model("motion Slow() { modifies; duration between 1 and 2; }");
   }
   for (const char* command : {"--collisions", "--deadlock", "--show"}) {
     std::ostringstream out, err;
     EXPECT_EQ(cli::run({command, path.string()}, out, err, false), cli::kExitInputError) << command;
-    EXPECT_NE(err.str().find(path.string() + ":1:120: error: durations are not supported yet"), std::string::npos)
+    EXPECT_NE(err.str().find(path.string() + ":1:120: error: 'duration between 1 and 2' is not supported yet"),
+              std::string::npos)
         << command << "\n" << err.str();
   }
   std::filesystem::remove(path);

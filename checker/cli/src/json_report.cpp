@@ -8,7 +8,8 @@
 //   states, transitions, rounds   numbers
 //   combinations list of combinations; each a list with one entry per process, in command-line order:
 //                {process, motion (null when parked), label (or null), file, line, col (line 0: never
-//                 moved), waiting (bool: the waiting motion of a receive), args (numbers, null where
+//                 moved), waiting (bool: the waiting motion of a receive), starts, ends (bools: the
+//                 motion starts in this step, ends at its end; false only with durations), args (numbers, null where
 //                 unknown; points flattened), arg_texts (the arguments as written), arg_frames (one per
 //                 argument: {width (its entries in args), frame (null: the motion parameter's frame;
 //                 else the process in whose root frame the coordinates are, at the round's start),
@@ -16,7 +17,9 @@
 //   discovery_order  indices into combinations, in the order the search first met them
 //   trace        list of steps {step (1-based), kind ("local", "branch", "send", "exit", "end", "round"),
 //                 process (null for rounds), file, line, col (null for rounds), text, and for a send
-//                 partner and message, for a round motions (a combination)}
+//                 partner and message, for a round motions (a combination), time (the time at which
+//                 the step happens: a decimal or n/d string, exact)}
+//   timed        bool: some motion takes other than one time unit
 //   lasso_start  for zeno: the 0-based index in trace where the cycle starts; otherwise null
 //   final_state  for deadlock: one entry per process {process, status, file, line, col, text, detail}
 //   deadlock_states  number of reachable deadlocked states
@@ -43,6 +46,8 @@ json entry_json(const checker::ComboEntry& e) {
   j["line"] = e.loc.line;
   j["col"] = e.loc.col;
   j["waiting"] = e.waiting;
+  j["starts"] = e.starts;
+  j["ends"] = e.ends;
   json args = json::array();
   for (const auto& a : e.args) args.push_back(a ? json(*a) : json(nullptr));
   j["args"] = std::move(args);
@@ -83,6 +88,7 @@ std::string json_report(const CheckResult& r) {
   j["reason"] = r.reason.empty() ? json(nullptr) : json(r.reason);
   j["complete"] = r.complete;
   j["exhaustive"] = r.exhaustive;
+  j["timed"] = r.timed;
   j["omission_probability"] = r.omission_probability;
   j["states"] = r.stats.states;
   j["transitions"] = r.stats.transitions;
@@ -107,6 +113,7 @@ std::string json_report(const CheckResult& r) {
       put_location(s, t.loc);
     }
     s["text"] = t.text;
+    s["time"] = t.time;
     if (t.kind == checker::StepKind::Send) {
       s["partner"] = t.partner;
       s["message"] = t.message;

@@ -56,6 +56,9 @@ std::string entry_text(const checker::ComboEntry& e) {
     s += ')';
   }
   if (e.waiting) s += " (waiting)";
+  else if (e.starts && !e.ends) s += " (starts)";
+  else if (!e.starts && !e.ends) s += " (continues)";
+  else if (!e.starts && e.ends) s += " (ends)";
   return s + " [" + where(e.loc) + "]";
 }
 
@@ -88,15 +91,18 @@ void print_text_report(const CheckResult& r, std::ostream& out) {
       wp = std::max(wp, t.process.size());
       wl = std::max(wl, where(t.loc).size());
     }
-    out << "  " << pad("step", 5) << " " << pad("process", wp) << "  " << pad("location", wl) << "  "
-        << "statement\n";
+    // With durations every step shows its time; with unit rounds the time is the number of rounds before.
+    std::size_t wt = 4;
+    for (const auto& t : r.trace) wt = std::max(wt, t.time.size());
+    out << "  " << pad("step", 5) << " " << (r.timed ? pad("time", wt) + " " : std::string()) << pad("process", wp)
+        << "  " << pad("location", wl) << "  " << "statement\n";
     if (r.trace.empty()) out << "  (the initial state is deadlocked)\n";
     for (std::size_t i = 0; i < r.trace.size(); ++i) {
       if (r.verdict == Verdict::Zeno && i == r.lasso_start) out << "  -- cycle start --\n";
       const auto& t = r.trace[i];
       const bool round = t.kind == checker::StepKind::Round;
-      out << "  " << pad(std::to_string(i + 1), 5) << " " << pad(round ? "(all)" : t.process, wp) << "  "
-          << pad(round ? "-" : where(t.loc), wl) << "  ";
+      out << "  " << pad(std::to_string(i + 1), 5) << " " << (r.timed ? pad(t.time, wt) + " " : std::string())
+          << pad(round ? "(all)" : t.process, wp) << "  " << pad(round ? "-" : where(t.loc), wl) << "  ";
       if (round) {
         out << "round:";
         for (std::size_t k = 0; k < t.motions.size(); ++k) out << (k ? " |" : "") << " " << entry_text(t.motions[k]);

@@ -48,6 +48,11 @@ struct ComboEntry {
   StmtLocation loc;                   // the motion or receive statement; for parked entries, the
                                       // statement of the last motion (line 0 if it never moved)
   bool waiting = false;               // true: the waiting motion of a receive
+  // SEMANTICS §3 "Durations": the motion starts in this step (its pre and the annotation apply) and
+  // ends at its end (its post applies); in between it continues under its inv only. Both are true
+  // with unit durations, for waiting motions (which run step by step) and for parked entries.
+  bool starts = true;
+  bool ends = true;
   std::vector<std::optional<double>> args;  // argument values; nullopt where not known statically
                                             // (points are flattened to their coordinates)
   std::vector<std::string> arg_texts;       // the argument expressions as written (canonical form)
@@ -72,6 +77,7 @@ struct TraceStep {
   std::string text;               // the statement, canonical one-line form
   std::string message;            // for Send: the message label
   Combination motions;            // for Round: the motions executed
+  std::string time;               // the time at which the step happens ("0", "3", "0.3", "1/3")
 };
 
 struct Warning {
@@ -115,6 +121,7 @@ struct CheckResult {
   // any round of its waiting motion: (process, the receive statement, the case's index). The path from
   // the previous motion point goes on through that case to the next one without a round.
   std::set<std::tuple<std::string, StmtLocation, std::uint32_t>> receives_before_round;
+  bool timed = false;                      // some motion takes other than one time unit (durations)
   std::vector<TraceStep> trace;            // to the deadlock, or the stem of the Zeno lasso
   std::size_t lasso_start = 0;             // for Zeno: trace[lasso_start..] is the cycle
   std::vector<Warning> warnings;

@@ -18,6 +18,10 @@ struct ProcessSpec {
   // is shifted between their frames (SEMANTICS §3), which the checker does not compute: the receiver
   // holds it as a point "in the sender's frame" (value.h), unknown to its conditions.
   std::string place = {};
+  // The model's view of the process, for the motions' durations (SEMANTICS §3); null without a model,
+  // where every motion takes one time unit.
+  const frontend::ModelInfo* info = nullptr;
+  const frontend::ResolvedProcess* resolved = nullptr;
 };
 
 // Processes in the user's order; that order is the order of entries in every combination.
