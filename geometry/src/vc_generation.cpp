@@ -100,6 +100,12 @@ struct Part {
   std::map<std::string, SymValue> start_bindings;  // the same for the inv and post phases
   std::optional<std::string> label;
   std::set<std::string> modifies;      // state variables the round's motion may change (moving only)
+  // SEMANTICS §3 "Durations": the motion starts in this step (pre, annotation) and ends at its end
+  // (post). A motion that started earlier reads start(v) at copies of its start ("P.v@mstart(P)"):
+  // `motion_start` maps P's step-start variables to them.
+  bool starts = true;
+  bool ends = true;
+  std::map<int, TermId> motion_start;
 };
 
 class Generator {
@@ -580,6 +586,7 @@ class Generator {
   // Which footprint footprint_of() gives, in words.
   static std::string footprint_role(const Part& part, FootprintRole role) {
     if (!part.moving) return part.motion ? "own footprint (parked)" : "own footprint (parked, never moved)";
+    role = effective_role(part, role);
     const char* phase = role == FootprintRole::Pre ? "pre" : role == FootprintRole::Inv ? "inv" : "post";
     return std::string(phase) + " footprint of " + part.motion->name.text;
   }
@@ -587,10 +594,51 @@ class Generator {
   // A parked process occupies its own footprint at its state, wherever its parents carry it now
   // (SEMANTICS §3); a moving one its motion's footprint of the phase, with start(v) read at the
   // motion's start in the inv and post phases.
+  // SEMANTICS §3 "Durations": a motion in progress at a step boundary occupies its inv footprint there.
+  static FootprintRole effective_role(const Part& part, FootprintRole role) {
+    if ((role == FootprintRole::Pre && !part.starts) || (role == FootprintRole::Post && !part.ends)) return FootprintRole::Inv;
+    return role;
+  }
+
   std::optional<SymShape> footprint_of(const Part& part, FootprintRole role) {
     if (!part.moving) return shape(own_fp(*part.process), part.name);
+    role = effective_role(part, role);
     if (role == FootprintRole::Pre) return shape(motion_fp(*part.process, *part.motion, role), part.name, part.bindings);
-    return shape(motion_fp(*part.process, *part.motion, role), part.name, part.start_bindings, StartReads::MotionStart);
+    auto s = shape(motion_fp(*part.process, *part.motion, role), part.name, part.start_bindings, StartReads::MotionStart);
+    if (s && !part.motion_start.empty()) s = substituted(std::move(*s), part.motion_start);
+    return s;
+  }
+
+  // The copies of a process's variables at the start of a motion that started in an earlier step.
+  void in_progress_copies(Part& part) {
+    for (const frontend::StateDecl* st : part.process->type->states) {
+      const TermId cur = model_->variable(part.name, st->name.text);
+      const solver::Variable& v = ctx_->variables()[static_cast<std::size_t>(var_index(cur))];
+      part.motion_start[var_index(model_->variable(part.name, st->name.text, Instant::Start))] =
+          model_->free_variable(part.name + "." + st->name.text + "@mstart(" + part.name + ")", v.domain);
+    }
+  }
+
+  // A process whose motion started in an earlier step, at this step's start (SEMANTICS §3
+  // "Durations"): the motion's inv holds, with start(v) at the motion's start, where the process's
+  // invariant and annotation held (what the annotation said of other processes held then: copies);
+  // what the motion does not modify has its start value.
+  FormulaId in_progress_state(const Part& part) {
+    const std::string& name = part.name;
+    std::map<int, TermId> current_to_copy;
+    std::vector<FormulaId> fs;
+    for (const frontend::StateDecl* st : part.process->type->states) {
+      const TermId cur = model_->variable(name, st->name.text);
+      const TermId copy = part.motion_start.at(var_index(model_->variable(name, st->name.text, Instant::Start)));
+      current_to_copy[var_index(cur)] = copy;
+      if (!part.modifies.count(st->name.text)) fs.push_back(ctx_->eq(cur, copy));
+    }
+    fs.push_back(substitute(*ctx_, invariant(name, Instant::Current), current_to_copy));
+    if (const auto a = assumed_annotation(*part.process, part.label))
+      fs.push_back(elsewhere_then(substitute(*ctx_, *a, current_to_copy), name, "mstart(" + name + ")"));
+    if (const auto f = formula(part.motion->inv.get(), name, part.start_bindings, StartReads::MotionStart))
+      fs.push_back(substitute(*ctx_, *f, part.motion_start));
+    return ctx_->conj(fs);
   }
 
   // A footprint VC whose shapes could not be built: unknown, never skipped.
@@ -661,6 +709,8 @@ class Generator {
                        const std::map<int, TermId>& frame) {
     for (const Part& part : parts) {
       if (!part.moving) continue;
+      // A motion in progress at a boundary is checked by the inv phase there.
+      if ((role == FootprintRole::Pre && !part.starts) || (role == FootprintRole::Post && !part.ends)) continue;
       const std::size_t mark = error_count_;
       auto own = shape(own_fp(*part.process), part.name);
       auto fp = footprint_of(part, role);
@@ -763,16 +813,19 @@ class Generator {
           }
         }
       }
+      part.starts = !part.moving || e.starts;
+      part.ends = !part.moving || e.ends;
+      // An argument point in some process's frame was shifted at the motion's start: a motion that
+      // started in an earlier step would need that frame then (not tracked): unknown.
+      if (!part.starts)
+        for (const checker::ArgFrame& f : e.arg_frames)
+          if (!f.process.empty())
+            error(e.process + ": the motion " + *e.motion + " started before this step with a point argument in " +
+                  f.process + "'s frame: its VCs are not built for steps after the first");
       parts.push_back(std::move(part));
-      // SEMANTICS §3 "Durations": a motion that starts before this step, or ends after it, is only
-      // under its inv at the step's boundaries. The VCs of such steps are not built yet: unknown,
-      // never read as whole rounds (that would assume annotations and posts that do not hold there).
-      if (e.motion && (!e.starts || !e.ends))
-        error(e.process + ": the motion " + *e.motion +
-              (e.starts ? " starts in this step and ends after it"
-                        : e.ends ? " started before this step and ends in it" : " started before this step and ends after it") +
-              " (durations): the VCs of such steps are not built yet");
     }
+    for (Part& part : parts)
+      if (part.moving && part.motion && !part.starts) in_progress_copies(part);
     const std::string parts_error = errors_since(mark);
 
     // Pre phase: the state at the start of the round, under the annotations (as hypotheses) and the
@@ -781,7 +834,9 @@ class Generator {
     std::vector<FormulaId> pre_hyp;
     for (const Part& part : parts) {
       pre_hyp.push_back(invariant(part.name, Instant::Current));
-      if (part.moving) {
+      if (part.moving && !part.starts) {
+        if (part.motion) pre_hyp.push_back(in_progress_state(part));
+      } else if (part.moving) {
         if (const auto a = assumed_annotation(*part.process, part.label)) pre_hyp.push_back(*a);
       } else {
         pre_hyp.push_back(parked_state(part));
@@ -792,7 +847,7 @@ class Generator {
     out_.combination_hypotheses[k] = hyp_pre;
     const std::string pre_error = first_of(parts_error, errors_since(pre_mark));
     for (const Part& part : parts) {
-      if (!part.moving) continue;
+      if (!part.moving || !part.starts) continue;  // a motion in progress had its pre checked at its start
       const std::size_t goal_mark = error_count_;
       const auto pre = formula(part.motion->pre.get(), part.name, part.bindings);
       Vc vc;
@@ -830,13 +885,17 @@ class Generator {
     const std::size_t inv_mark = error_count_;
     for (const Part& part : parts) {
       if (!part.moving) continue;
-      if (const auto f = formula(part.motion->inv.get(), part.name, part.start_bindings, StartReads::MotionStart)) invs.push_back(*f);
+      if (const auto f = formula(part.motion->inv.get(), part.name, part.start_bindings, StartReads::MotionStart))
+        invs.push_back(substitute(*ctx_, *f, part.motion_start));
     }
     const std::string inv_error = first_of(frame_error, errors_since(inv_mark));
     const std::size_t post_mark = error_count_;
     for (const Part& part : parts) {
       if (!part.moving) continue;
-      if (const auto f = formula(part.motion->post.get(), part.name, part.start_bindings, StartReads::MotionStart)) posts.push_back(*f);
+      // A motion that goes on after this step is under its inv at the step's end, not its post.
+      const Expr* last = part.ends ? part.motion->post.get() : part.motion->inv.get();
+      if (const auto f = formula(last, part.name, part.start_bindings, StartReads::MotionStart))
+        posts.push_back(substitute(*ctx_, *f, part.motion_start));
     }
     const std::string post_error = first_of(frame_error, errors_since(post_mark));
     const FormulaId hyp_inv = substitute(*ctx_, ctx_->conj(invs), unmodified);
@@ -868,7 +927,7 @@ class Generator {
                            const std::vector<Part>& parts, FormulaId hyp_post, const std::string& why,
                            const std::map<int, TermId>& frame) {
     for (const Part& part : parts) {
-      if (!part.moving || !part.process->program) continue;
+      if (!part.moving || !part.ends || !part.process->program) continue;  // only where the motion ends
       const checker::ComboEntry* entry = nullptr;
       for (const checker::ComboEntry& e : combo) {
         if (e.process == part.name) entry = &e;

@@ -97,6 +97,26 @@ class Recheck {
       for (const frontend::Name* in : p.type->inputs) add(in->text, true);
     }
     if (phase_ == Phase::Pre) start_ = current_;  // the round starts at the pre state
+    // SEMANTICS §3 "Durations": a motion that started in an earlier step reads start(v) at its own
+    // start, the copies "P.v@mstart(P)" of the VC generator.
+    if (combination_) {
+      for (const checker::ComboEntry& e : *combination_) {
+        const ResolvedProcess* p = info_.process(e.process);
+        if (!p || !e.motion || e.starts) continue;
+        StateValues& ms = motion_start_[e.process];
+        ms = start_;
+        for (const frontend::StateDecl* st : p->type->states) {
+          const std::string key = e.process + "." + st->name.text;
+          ms[key] = value(key + "@mstart(" + e.process + ")");
+        }
+      }
+    }
+  }
+
+  // Where start(v) reads for `process`'s motion: its own start when it started in an earlier step.
+  const StateValues& start_of(const std::string& process) const {
+    const auto it = motion_start_.find(process);
+    return it == motion_start_.end() ? start_ : it->second;
   }
 
   void fail(std::string what) {
@@ -108,7 +128,7 @@ class Recheck {
                                 const Eigen::Isometry3d& root = Eigen::Isometry3d::Identity()) {
     ModelEvaluator ev(info_, current_);
     ev.set_equality_tolerance(tolerance);
-    if (with_start) ev.set_start_state(start_);
+    if (with_start) ev.set_start_state(start_of(process));
     std::string err;
     auto v = ev.evaluate(e, process, &err, bindings, root);
     if (!v) skipped_->insert("an expression the evaluator cannot compute (" + err + ")");
@@ -205,12 +225,15 @@ class Recheck {
         if (e.loc.line != 0) skipped_->insert("the post of " + e.process + "'s last motion (parked)");
         continue;
       }
-      if (const Expr* a = annotation(*p, e.label)) {
+      if (!e.starts) {
+        skipped_->insert("the state of " + e.process + "'s motion in progress at the step's start (its annotation and inv then)");
+      } else if (const Expr* a = annotation(*p, e.label)) {
         if (holds(*a, e.process, true, false) == false) fail("the annotation of " + *e.label + " is false at the round's start");
       }
       if (phase_ == Phase::Pre) continue;
       const MotionDecl& m = *p->type->motions.at(*e.motion);
-      const Expr* f = phase_ == Phase::Inv ? m.inv.get() : m.post.get();
+      // A motion that goes on after the step is under its inv at the step's end.
+      const Expr* f = phase_ == Phase::Inv || !e.ends ? m.inv.get() : m.post.get();
       if (!f) continue;
       const auto b = bindings(*p, m, e);
       if (!b) {
@@ -299,13 +322,15 @@ class Recheck {
         expr = p->type->own ? p->type->own->shape.get() : nullptr;  // a parked process: its own footprint
       } else {
         const MotionDecl& m = *p->type->motions.at(*e->motion);
-        const FootprintRole role = phase_ == Phase::Pre ? FootprintRole::Pre : phase_ == Phase::Inv ? FootprintRole::Inv : FootprintRole::Post;
+        FootprintRole role = phase_ == Phase::Pre ? FootprintRole::Pre : phase_ == Phase::Inv ? FootprintRole::Inv : FootprintRole::Post;
+        // A motion in progress at a step's boundary occupies its inv footprint there (vc_generation.cpp).
+        if ((role == FootprintRole::Pre && !e->starts) || (role == FootprintRole::Post && !e->ends)) role = FootprintRole::Inv;
         expr = frontend::motion_footprint(m, role);
         if (!expr) expr = p->type->abstract ? p->type->abstract->shape.get() : p->type->own->shape.get();
         const auto bound = bindings(*p, m, *e);
         if (!bound) return std::nullopt;
         b = *bound;
-        with_start = phase_ != Phase::Pre;
+        with_start = phase_ != Phase::Pre || !e->starts;
       }
     }
     if (!expr) return std::nullopt;
@@ -368,6 +393,7 @@ class Recheck {
   const checker::Combination* combination_ = nullptr;
   std::map<std::string, double> values_;
   StateValues current_, start_;
+  std::map<std::string, StateValues> motion_start_;  // per process whose motion started in an earlier step
   std::set<std::string>* skipped_ = nullptr;
   std::string failure_;
 };

@@ -193,13 +193,44 @@ process A : T on world program { t = -1; A0: Wait(t); }
   EXPECT_NE(r.j["reason"].get<std::string>().find("duration of motion 'Wait'"), std::string::npos) << r.j.dump();
 }
 
-// --collisions does not read a step of motions in progress as whole rounds: its VCs are unknown.
-TEST(Durations, CollisionsSayUnknownForStepsOfMotionsInProgress) {
-  const Result r = check("collisions", R"(
-process C : T on world program { C0: Wait3; }
-process A : T on world program { A0: Step; A1: Step; A2: Step; }
-)", "--collisions");
-  EXPECT_EQ(r.status, 3) << r.err << r.j.dump();
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// --collisions with durations: models/durations (a cart drives for 3 units while the arm on it makes
+// three 1-unit turns) is proved.
+TEST(Durations, TheBundledModelIsProved) {
+  std::ostringstream out, err;
+  const int status = pgcd::cli::run({"--collisions", std::string(PGCD_SOURCE_ROOT) + "/models/durations/model.pgcdm", "--json", "--quiet"},
+                                    out, err, false);
+  EXPECT_EQ(status, 0) << out.str() << err.str();
+  const json j = json::parse(out.str());
+  EXPECT_EQ(j["verdict"], "proved") << j.dump();
+}
+
+// A wall that only the arm can reach while the cart is half-way: the steps in which the drive
+// continues must not assume the cart still where it started (its annotation) nor already where it
+// ends (its post). Read as whole rounds, this model was proved.
+TEST(Durations, AMotionInProgressIsOnlyUnderItsInv) {
+  std::string model = slurp(std::string(PGCD_SOURCE_ROOT) + "/models/durations/model.pgcdm");
+  const std::string wall = "obstacle wall = box(world, point(2, 1.2, 0.5), vector(3, 0.1, 0.5));";
+  ASSERT_NE(model.find(wall), std::string::npos);
+  model.replace(model.find(wall), wall.size(), "obstacle wall = box(world, point(2, 0.42, 0.36), vector(0.5, 0.02, 0.05));");
+  namespace fs = std::filesystem;
+  const fs::path path = fs::temp_directory_path() / ("pgcd-durations-midway-" + std::to_string(::getpid()) + ".pgcdm");
+  std::ofstream(path) << model;
+  std::ostringstream out, err;
+  const int status = pgcd::cli::run({"--collisions", path.string(), "--json", "--quiet"}, out, err, false);
+  fs::remove(path);
+  EXPECT_EQ(status, 1) << out.str() << err.str();
+  const json j = json::parse(out.str());
+  bool refuted = false;
+  for (const auto& vc : j["vcs"])
+    if (vc["id"] == "c2/inv-collision/A/wall") refuted = vc["verdict"] == "refuted";
+  EXPECT_TRUE(refuted) << j.dump();
 }
 
 }  // namespace
