@@ -815,6 +815,12 @@ class Generator {
       }
       part.starts = !part.moving || e.starts;
       part.ends = !part.moving || e.ends;
+      // With durations a waiting motion runs for whatever the step lasts and may be cut short when its
+      // receive fires: its post at the step's end is only sound when it moves nothing.
+      if (comm_.timed && e.waiting && part.motion && !part.modifies.empty())
+        error(e.process + ": the waiting motion " + *e.motion +
+              " modifies the state, in a model with durations: a step may cut it short or stretch it, so its post "
+              "need not hold at the step's end; the VCs of such steps are not built yet");
       // An argument point in some process's frame was shifted at the motion's start: a motion that
       // started in an earlier step would need that frame then (not tracked): unknown.
       if (!part.starts)

@@ -193,6 +193,29 @@ process A : T on world program { t = -1; A0: Wait(t); }
   EXPECT_NE(r.j["reason"].get<std::string>().find("duration of motion 'Wait'"), std::string::npos) << r.j.dump();
 }
 
+// With durations a step may cut a waiting motion short (here at 0.5) or stretch it: its post need not
+// hold at the step's end. A waiting motion that moves makes those steps' VCs unknown; Idle (it moves
+// nothing) is fine.
+TEST(Durations, AWaitingMotionThatMovesIsNotReadAsWhole) {
+  const Result r = check("waiting-moves", R"(
+type M {
+  state y between -10 and 10;
+  footprint own = box(root * translate(0, y, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Hover() { modifies y; inv y >= 4 && y <= 6; post y == 5; }
+  motion Step() { modifies; }
+}
+process A : T on world program { A0: Wait(0.5); send(B, go, 1); A1: Step; }
+process B : M on world program { B0: receive(Hover) { case go(v) => skip; } B1: Step; }
+initial A { x = 0; }
+initial B { y = 5; }
+annotate B { B0: y == 5; B1: y == 5; }
+)", "--collisions");
+  EXPECT_EQ(r.status, 3) << r.err << r.j.dump();
+  bool said = false;
+  for (const auto& w : r.j["warnings"]) said = said || w.dump().find("waiting motion Hover") != std::string::npos;
+  EXPECT_TRUE(said) << r.j.dump();
+}
+
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream s;
