@@ -14,6 +14,9 @@
 #include <set>
 #include <sstream>
 #include <variant>
+#include <charconv>
+
+#include <boost/rational.hpp>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -121,12 +124,44 @@ double floored_mod(double a, double b) {
   return r;
 }
 
+// Exact time (SEMANTICS §3 "Durations"): a duration enters as the rational of its shortest decimal.
+using Time = boost::rational<long long>;
+
+std::optional<Time> time_of(double d) {
+  if (!std::isfinite(d) || d <= 0) return std::nullopt;
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, d, std::chars_format::scientific);
+  const std::string t(buf, res.ptr);
+  const std::size_t e = t.find('e');
+  long long digits = 0;
+  int exponent = std::stoi(t.substr(e + 1));
+  bool fraction = false;
+  for (std::size_t i = 0; i < e; ++i) {
+    if (t[i] == '.') {
+      fraction = true;
+      continue;
+    }
+    digits = digits * 10 + (t[i] - '0');
+    if (fraction) --exponent;
+  }
+  long long num = digits, den = 1;
+  for (; exponent > 0; --exponent) num *= 10;
+  for (; exponent < 0; ++exponent) den *= 10;
+  return Time(num, den);
+}
+
 struct Proc {
   std::string name;
   const ResolvedProcess* rp = nullptr;
   std::vector<const Stmt*> stack;   // the continuation; back() is the next statement
   std::map<std::string, PVal> locals;
   bool terminated = false;
+  // A motion that started in an earlier step and runs on (durations): its statement, the time it still
+  // runs, its arguments and the state at its start (what its start(v) reads).
+  const Stmt* running = nullptr;
+  Time left{0};
+  std::map<std::string, Value> bindings;
+  StateValues motion_start;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -1182,7 +1217,16 @@ struct Oracle::Impl {
     const Stmt* stmt;
     const MotionDecl* motion;
     std::map<std::string, Value> bindings;
+    bool starts = true;  // the motion starts in this step (pre, annotation, pre footprint)
+    bool ends = true;    // and ends at its end (post, post footprint); otherwise inv and inv footprint
+    Time left{1};        // a plain motion: the time it still runs at the step's start
   };
+
+  static frontend::FootprintRole role_of(const Moving& m, frontend::FootprintRole role) {
+    if ((role == frontend::FootprintRole::Pre && !m.starts) || (role == frontend::FootprintRole::Post && !m.ends))
+      return frontend::FootprintRole::Inv;
+    return role;
+  }
 
   const Expr* motion_fp(const Moving& m, frontend::FootprintRole role) const {
     if (const Expr* e = frontend::motion_footprint(*m.motion, role)) return e;
@@ -1247,7 +1291,7 @@ struct Oracle::Impl {
     ev_start.set_equality_tolerance(opt->eps);
     if (start) ev_start.set_start_state(*start);
     for (const Moving& m : moving) {
-      const Expr* fp = motion_fp(m, *role);
+      const Expr* fp = motion_fp(m, role_of(m, *role));
       if (!fp) continue;
       std::string err;
       const auto v = ev_start.evaluate(*fp, m.proc->name, &err, m.bindings);
@@ -1256,7 +1300,7 @@ struct Oracle::Impl {
       if (!outer || !o) continue;
       if (const auto c = escaping_point(*o, *outer)) {
         if (violation("containment",
-                      m.proc->name + "'s own footprint outside its " + frontend::footprint_role_name(*role) +
+                      m.proc->name + "'s own footprint outside its " + frontend::footprint_role_name(role_of(m, *role)) +
                           " footprint of " + m.motion->name.text,
                       c->first, c->second))
           return true;
@@ -1439,9 +1483,16 @@ struct Oracle::Impl {
         const auto it = p.rp->type->motions.find(top->name);
         if (it == p.rp->type->motions.end()) return end(ExecutionResult::End::Unsupported, "no motion " + top->name);
         const MotionDecl* m = it->second;
-        if (m->duration_min && !(m->duration_min->kind == ExprKind::Number && m->duration_min->number == 1.0 && !m->duration_max))
-          return end(ExecutionResult::End::Unsupported, "a motion with a duration other than 1");
+        if (m->duration_max) return end(ExecutionResult::End::Unsupported, "a duration interval");
         Moving mv{&p, top, m, {}};
+        if (p.running == top) {
+          // In progress since an earlier step: same arguments, start(v) at its own start.
+          mv.bindings = p.bindings;
+          mv.starts = false;
+          mv.left = p.left;
+          moving.push_back(std::move(mv));
+          continue;
+        }
         if (top->args.size() != m->params.size()) return end(ExecutionResult::End::Unsupported, "arity of " + top->name);
         for (std::size_t i = 0; i < m->params.size(); ++i) {
           std::string why;
@@ -1449,19 +1500,54 @@ struct Oracle::Impl {
           if (!v) return end(ExecutionResult::End::Unsupported, p.name + ": " + why);
           mv.bindings[m->params[i].name.text] = std::move(*v);
         }
+        if (top->kind == StmtKind::Motion && m->duration_min) {
+          ModelEvaluator ev(info, s);
+          std::string err;
+          const auto d = ev.evaluate(*m->duration_min, p.name, &err, mv.bindings);
+          const double* n = d ? std::get_if<double>(&*d) : nullptr;
+          const auto t = n ? time_of(*n) : std::nullopt;
+          if (!t) return end(ExecutionResult::End::Unsupported, p.name + ": the duration of " + m->name.text + " is no positive number");
+          mv.left = *t;
+        }
         moving.push_back(std::move(mv));
       }
       if (moving.empty()) return end(ExecutionResult::End::Terminated);
+      // The step lasts until the earliest end of a plain motion (one unit with only waiting motions);
+      // a waiting motion runs for the step, starting and ending with it (SEMANTICS §3 "Durations").
+      std::optional<Time> length;
+      bool timed = false;
+      for (const Moving& m : moving) {
+        if (m.stmt->kind != StmtKind::Motion) continue;
+        if (!length || m.left < *length) length = m.left;
+      }
+      if (!length) length = Time(1);
+      for (Moving& m : moving) {
+        if (m.stmt->kind == StmtKind::Motion) m.ends = m.left == *length;
+        timed = timed || !m.starts || !m.ends || *length != Time(1);
+      }
+      if (timed) {
+        for (const Moving& m : moving) {
+          if (m.stmt->kind == StmtKind::Receive && (!m.motion->modifies || !m.motion->modifies->empty()))
+            return end(ExecutionResult::End::Unsupported, "a waiting motion that moves, in a step of another length than 1");
+        }
+      }
+      // What start(v) reads: each motion's own start (the step's start for those that start now).
+      StateValues motion_start = s;
+      for (const Moving& m : moving)
+        if (!m.starts)
+          for (const auto& [k, v] : m.proc->motion_start)
+            if (k.rfind(m.proc->name + ".", 0) == 0) motion_start[k] = v;
 
       // At the round's start: the annotation of every motion point, every pre, the geometry.
       std::string combo = "round " + std::to_string(round) + ":";
       for (const Moving& m : moving) {
         combo += " " + m.proc->name + "@" + (m.stmt->label ? *m.stmt->label : "line " + std::to_string(m.stmt->range.begin.line)) +
-                 " " + m.motion->name.text;
+                 " " + m.motion->name.text + (m.starts ? "" : " (continues)") + (m.ends ? "" : " (goes on)");
       }
+      if (timed) combo += " for " + std::to_string(length->numerator()) + "/" + std::to_string(length->denominator());
       out.trace.push_back(combo);
       for (const Moving& m : moving) {
-        if (!m.stmt->label || !m.proc->rp->annotations) continue;
+        if (!m.starts || !m.stmt->label || !m.proc->rp->annotations) continue;
         for (const auto& a : m.proc->rp->annotations->annotations) {
           for (const auto& l : a.labels) {
             if (l.text != *m.stmt->label) continue;
@@ -1473,16 +1559,17 @@ struct Oracle::Impl {
       }
       if (round > opt->max_rounds) return end(ExecutionResult::End::RoundLimit);
       for (const Moving& m : moving) {
-        if (!m.motion->pre) continue;
+        if (!m.starts || !m.motion->pre) continue;
         if (check_formula(*m.motion->pre, m.proc->name, m.bindings, s, "pre",
                           "pre of " + m.motion->name.text + " (" + m.proc->name + ")", round))
           return end(ExecutionResult::End::Violation);
       }
-      if (check_geometry(s, &s, moving, frontend::FootprintRole::Pre, round, "start"))
+      if (check_geometry(s, &motion_start, moving, frontend::FootprintRole::Pre, round, "start"))
         return end(ExecutionResult::End::Violation);
 
       // The end state: each moving process's modified variables and every unconnected input are free;
-      // the posts (start(v) = the value now) and every invariant hold.
+      // the posts (start(v) = the value at the motion's start) and every invariant hold; a motion that
+      // goes on after the step is under its inv there.
       const StateValues start = s;
       std::vector<std::string> free = free_inputs;
       for (const Moving& m : moving) {
@@ -1496,7 +1583,8 @@ struct Oracle::Impl {
       std::vector<Goal> post_goals = invariants;
       std::vector<Goal> inv_goals = invariants;
       for (const Moving& m : moving) {
-        for (auto [e, goals, what] : {std::tuple{m.motion->post.get(), &post_goals, "post"},
+        for (auto [e, goals, what] : {std::tuple{m.ends ? m.motion->post.get() : m.motion->inv.get(), &post_goals,
+                                                 m.ends ? "post" : "inv"},
                                       std::tuple{m.motion->inv.get(), &inv_goals, "inv"}}) {
           if (!e) continue;
           Goal g;
@@ -1507,7 +1595,7 @@ struct Oracle::Impl {
           goals->push_back(std::move(g));
         }
       }
-      auto end_state = find_state(post_goals, start, free, &start, {}, opt->search_restarts);
+      auto end_state = find_state(post_goals, start, free, &motion_start, {}, opt->search_restarts);
       if (!end_state) return end(ExecutionResult::End::Stuck, "no state satisfies the posts of " + combo);
 
       // Intermediate states: under every inv, seeded between the start and the end.
@@ -1530,28 +1618,35 @@ struct Oracle::Impl {
           }
           seeds.push_back(std::move(seed));
         }
-        auto mid = find_state(inv_goals, start, free, &start, seeds, 8);
+        auto mid = find_state(inv_goals, start, free, &motion_start, seeds, 8);
         if (!mid) {
           ++out.inv_samples_missed;
           std::string failed;
-          goals_hold(inv_goals, seeds[0], &start, 1e-12, &failed);
+          goals_hold(inv_goals, seeds[0], &motion_start, 1e-12, &failed);
           out.trace.push_back("  inv sample " + std::to_string(k + 1) + " not found (seed fails " + failed + ")");
           continue;
         }
         out.trace.push_back("  inv sample " + std::to_string(k + 1) + ": " + format_state(*mid));
-        if (check_geometry(*mid, &start, moving, frontend::FootprintRole::Inv, round, "inv sample " + std::to_string(k + 1)))
+        if (check_geometry(*mid, &motion_start, moving, frontend::FootprintRole::Inv, round, "inv sample " + std::to_string(k + 1)))
           return end(ExecutionResult::End::Violation);
       }
       s = *end_state;
       out.trace.push_back("  end: " + format_state(s));
-      if (check_geometry(s, &start, moving, frontend::FootprintRole::Post, round, "end"))
+      if (check_geometry(s, &motion_start, moving, frontend::FootprintRole::Post, round, "end"))
         return end(ExecutionResult::End::Violation);
       out.rounds = round;
-      // A motion statement completes; a receive stays where it is.
+      // A motion statement that ends completes; one that goes on keeps its start; a receive stays.
       for (Moving& m : moving) {
-        if (m.stmt->kind == StmtKind::Motion) {
+        if (m.stmt->kind != StmtKind::Motion) continue;
+        if (m.ends) {
+          m.proc->running = nullptr;
           m.proc->stack.pop_back();
           normalize(*m.proc);
+        } else {
+          if (m.starts) m.proc->motion_start = start;
+          m.proc->running = m.stmt;
+          m.proc->left = m.left - *length;
+          m.proc->bindings = m.bindings;
         }
       }
     }

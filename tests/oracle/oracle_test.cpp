@@ -157,6 +157,41 @@ annotate B { B2: abs(x - 0) <= 1e-9 && abs(y + 1) <= 1e-9; }
   EXPECT_TRUE(robust_kinds("shift", m, 2).empty());
 }
 
+// Durations (SEMANTICS §3): B's 3-unit drive spans three 1-unit moves of A; only while B is half-way
+// does it stand where A's lane crosses it. An oracle that saw B at its start or at its end in every
+// step would find nothing.
+TEST(Oracle, AMotionInProgressIsSeenMidWay) {
+  const std::string m = std::string(kMover) + R"(
+type Slow extends Mover { motion Drive(tx: scalar) { modifies x; duration 3; inv min(start(x), tx) <= x && x <= max(start(x), tx); post x == tx; } }
+process A : Mover on world program { A0: Go(0, 0); A1: Go(0, 2); A2: Go(0, 0); }
+process B : Slow on world program { B0: Drive(4); }
+initial A { x = 0; y = 0.3; }
+initial B { x = -4; y = 1; }
+)";
+  const auto k = robust_kinds("durations", m, 12);
+  ASSERT_FALSE(k.empty());
+  EXPECT_EQ(k[0], "collision");
+}
+
+// And the timeline itself: with a 3-unit drive and three 1-unit moves the execution has three steps.
+TEST(Oracle, DurationsMakeTheSteps) {
+  std::string error;
+  const std::string m = std::string(kMover) + R"(
+type Slow extends Mover { motion Drive(tx: scalar) { modifies x; duration 3; inv min(start(x), tx) <= x && x <= max(start(x), tx); post x == tx; } }
+process A : Mover on world program { A0: Go(0, 4); A1: Go(0, 5); A2: Go(0, 4); }
+process B : Slow on world program { B0: Drive(4); }
+initial A { x = 0; y = 3; }
+initial B { x = -4; y = -3; }
+)";
+  auto o = Oracle::load(write_model("durations-steps", m), &error);
+  ASSERT_TRUE(o) << error;
+  std::mt19937_64 rng(3);
+  const ExecutionResult r = o->execute(rng, OracleOptions{});
+  EXPECT_EQ(r.end, ExecutionResult::End::Terminated) << r.end_reason;
+  EXPECT_EQ(r.rounds, 3);
+  EXPECT_TRUE(r.violations.empty());
+}
+
 TEST(Oracle, RandomModelsLoad) {
   int rejected = 0;
   for (std::uint64_t seed = 1; seed <= 150; ++seed) {
