@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -214,6 +215,47 @@ annotate B { B0: y == 5; B1: y == 5; }
   bool said = false;
   for (const auto& w : r.j["warnings"]) said = said || w.dump().find("waiting motion Hover") != std::string::npos;
   EXPECT_TRUE(said) << r.j.dump();
+}
+
+// With every duration written as 1 the paper's four experiments give today's results: the same
+// verdict, states, transitions, rounds, combinations (every entry starts and ends) and trace.
+TEST(Durations, UnitDurationsLeaveThePaperModelsUnchanged) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(PGCD_SOURCE_ROOT) / "models";
+  const fs::path tmp = fs::temp_directory_path() / ("pgcd-durations-unit-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  fs::copy(root / "robots", tmp / "robots");
+  std::size_t written = 0;
+  for (const auto& f : fs::directory_iterator(tmp / "robots")) {
+    if (f.path().extension() != ".pgcdm") continue;
+    std::ifstream in(f.path());
+    std::ostringstream text;
+    text << in.rdbuf();
+    in.close();
+    // "modifies ...;" starts every motion's items: put `duration 1;` after it.
+    const std::string timed = std::regex_replace(text.str(), std::regex("(modifies[^;#\\n]*;)"), "$1 duration 1;");
+    written += timed != text.str();
+    std::ofstream(f.path()) << timed;
+  }
+  ASSERT_GT(written, 0u);
+  auto strip = [](json j) {
+    for (auto& c : j["combinations"])
+      for (auto& e : c) e.erase("file");
+    for (auto& t : j["trace"]) t.erase("file");
+    return j;
+  };
+  for (const std::string experiment : {"fetch", "handover", "twist-and-turn", "underpass"}) {
+    fs::copy(root / experiment, tmp / experiment);
+    std::ostringstream a, b, err;
+    ASSERT_EQ(pgcd::cli::run({"--deadlock", (root / experiment / "as-intended.pgcdm").string(), "--json"}, a, err, false), 0);
+    ASSERT_EQ(pgcd::cli::run({"--deadlock", (tmp / experiment / "as-intended.pgcdm").string(), "--json"}, b, err, false), 0)
+        << err.str();
+    const json before = strip(json::parse(a.str())), after = strip(json::parse(b.str()));
+    for (const char* key : {"verdict", "states", "transitions", "rounds", "combinations", "trace", "timed"})
+      EXPECT_EQ(before[key], after[key]) << experiment << ": " << key;
+  }
+  fs::remove_all(tmp);
 }
 
 std::string slurp(const std::string& path) {
