@@ -25,7 +25,8 @@ class Builder {
         return next;
       }
       case StmtKind::Skip:
-      case StmtKind::Print: {
+      case StmtKind::Print:
+      case StmtKind::Checkpoint: {  // a zero-time no-op (SEMANTICS §2), shown in traces as written
         const auto id = make(s, LocKind::Local);
         loc(id).next = next;
         return id;

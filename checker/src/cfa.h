@@ -1,8 +1,8 @@
 // The control-flow automaton of one process (SEMANTICS.md §2-3), built from its AST.
 //
-// One location per statement that takes a step: a local step (assignment, skip, print), a branch (the
-// condition of an if or while), a send, a receive, a motion, an exit, and one End location for falling
-// off the end of the program. Blocks and labels produce no location of their own. The edges are
+// One location per statement that takes a step: a local step (assignment, skip, print, checkpoint), a
+// branch (the condition of an if or while), a send, a receive, a motion, an exit, and one End location
+// for falling off the end of the program. Blocks and labels produce no location of their own. The edges are
 // implicit in the fields: a local step, a send and a motion go to `next`; a branch to `next` (true)
 // or `next_false`; a receive case to its `target`; the waiting motion of a receive is a time self-loop
 // and exit/End lead to termination (not a location).

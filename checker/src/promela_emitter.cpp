@@ -839,6 +839,7 @@ void Emitter::emit_stmt(std::ostringstream& out, std::size_t p, const Stmt& s, i
   switch (s.kind) {
     case StmtKind::Skip:
     case StmtKind::Print:
+    case StmtKind::Checkpoint:  // a zero-time no-op, as in the checker
       out << in << "skip\n";
       return;
     case StmtKind::Assign: {

@@ -38,7 +38,7 @@ bool ast_equal(const Expr& a, const Expr& b) {
 
 bool ast_equal(const Stmt& a, const Stmt& b) {
   if (a.kind != b.kind || a.label != b.label || a.name != b.name || a.message != b.message ||
-      a.sender != b.sender || !equal_list(a.args, b.args) || a.cases.size() != b.cases.size()) {
+      a.sender != b.sender || a.ids != b.ids || !equal_list(a.args, b.args) || a.cases.size() != b.cases.size()) {
     return false;
   }
   for (std::size_t i = 0; i < a.cases.size(); ++i) {

@@ -913,7 +913,9 @@ class Checker {
   }
 
   // Every motion and waiting motion of a program is a primitive of its process's type, with the
-  // right number of arguments.
+  // right number of arguments. A `checkpoint(...)` statement in the program of a type that declares a
+  // motion primitive `checkpoint` is ambiguous: an error, so that the program means the same with and
+  // without the model (`m_checkpoint(...)` runs the motion).
   void check_programs() {
     for (const ResolvedProcess& p : info_.processes) {
       if (p.program) check_motions(p, p.program->body);
@@ -934,6 +936,12 @@ class Checker {
                                        plural(it->second->params.size(), "argument") + ", got " +
                                        std::to_string(s.args.size()));
       }
+    }
+    if (s.kind == StmtKind::Checkpoint && p.type->motions.count("checkpoint") > 0) {
+      error(p.program->file, s.range.begin,
+            "'checkpoint(...)' is the zero-time checkpoint statement, but type '" + p.type->decl->name.text +
+                "' of process '" + p.decl->name.text +
+                "' also has a motion primitive 'checkpoint': write 'm_checkpoint(...)' to run the motion");
     }
     if (s.body) check_motions(p, *s.body);
     if (s.else_body) check_motions(p, *s.else_body);

@@ -163,6 +163,7 @@ class Parser : public TokenParser {
     if (word == "else") fail("'else' without a matching 'if'");
     if (word == "case") fail("'case' outside a receive");
     if (peek(1).kind == TokenKind::Assign || peek(1).kind == TokenKind::Dot) return parse_assignment();
+    if (word == "checkpoint") return parse_checkpoint();
     return parse_motion();
   }
 
@@ -226,22 +227,22 @@ class Parser : public TokenParser {
     }
   }
 
-  // The arguments after an opening parenthesis, through the closing one.
+  // The arguments after an opening parenthesis, through the closing one. A trailing comma is allowed,
+  // as in the original parsers (`Idle(1,)`, `print(a,)`).
   std::vector<ExprPtr> parse_arguments() {
     std::vector<ExprPtr> args;
-    if (!at(TokenKind::RParen)) {
-      do {
-        args.push_back(parse_expression().expr);
-      } while (accept(TokenKind::Comma));
+    while (!at(TokenKind::RParen)) {
+      args.push_back(parse_expression().expr);
+      if (!accept(TokenKind::Comma)) break;
     }
     expect(TokenKind::RParen, "after the arguments");
     return args;
   }
 
-  // receive(Motion) { cases } (v0, v1) and receive(Sender, Motion) { cases } (v2).
+  // receive(Motion) { cases } (v0, v1) and receive(Sender, Motion) { cases } (v2). The cases may be
+  // none, as in the original parsers: such a receive runs its waiting motion forever.
   StmtPtr parse_receive() {
     StmtPtr stmt = make_stmt(StmtKind::Receive, advance().begin);
-    const SourcePos keyword = stmt->range.begin;
     expect(TokenKind::LParen, "after 'receive'");
     if (at(TokenKind::Ident) && peek(1).kind == TokenKind::Comma) {
       stmt->sender = syntax::strip_prefix(advance().text, syntax::kProcessPrefix);
@@ -250,20 +251,17 @@ class Parser : public TokenParser {
     parse_motion_call(stmt->name, stmt->args);
     expect(TokenKind::RParen, "after the waiting motion");
     expect(TokenKind::LBrace, "to open the receive cases");
-    bool case_failed = false;
     while (!at(TokenKind::RBrace) && !at(TokenKind::End)) {
       const std::size_t start = index_;
       try {
         stmt->cases.push_back(parse_case());
         accept(TokenKind::Comma);  // the older dialects separate cases with `,`
       } catch (const SyntaxError&) {
-        case_failed = true;
         if (index_ == start) advance();
         synchronize_case();
       }
     }
     expect(TokenKind::RBrace, "at the end of the receive");
-    if (stmt->cases.empty() && !case_failed) error(keyword, "receive has no cases");
     return finish(std::move(stmt));
   }
 
@@ -274,10 +272,9 @@ class Parser : public TokenParser {
       advance();
       c.message = syntax::strip_prefix(expect_ident("a message label").text, syntax::kMessagePrefix);
       if (accept(TokenKind::LParen)) {
-        if (!at(TokenKind::RParen)) {
-          do {
-            c.params.push_back(expect_ident("a parameter name").text);
-          } while (accept(TokenKind::Comma));
+        while (!at(TokenKind::RParen)) {  // a trailing comma is allowed: `case c(x,) =>`
+          c.params.push_back(expect_ident("a parameter name").text);
+          if (!accept(TokenKind::Comma)) break;
         }
         expect(TokenKind::RParen, "after the parameters");
       }
@@ -319,6 +316,25 @@ class Parser : public TokenParser {
     if (accept(TokenKind::LParen)) {
       if (!at(TokenKind::RParen)) stmt->value = parse_expression().expr;
       expect(TokenKind::RParen, "after the exit value");
+    }
+    mark_end(*stmt);
+    end_simple_statement();
+    return stmt;
+  }
+
+  // checkpoint(ids) of the failure-recovery dialect: names or numbers, kept as written; `checkpoint`
+  // alone is `checkpoint()`. A zero-time no-op for the checker (SEMANTICS §2).
+  StmtPtr parse_checkpoint() {
+    StmtPtr stmt = make_stmt(StmtKind::Checkpoint, advance().begin);
+    if (accept(TokenKind::LParen)) {
+      while (!at(TokenKind::RParen)) {
+        if (!at(TokenKind::Ident) && !at(TokenKind::Number)) {
+          fail("expected a checkpoint id (a name or a number), found " + describe(peek()));
+        }
+        stmt->ids.push_back(advance().text);
+        if (!accept(TokenKind::Comma)) break;
+      }
+      expect(TokenKind::RParen, "after the checkpoint ids");
     }
     mark_end(*stmt);
     end_simple_statement();

@@ -135,6 +135,15 @@ std::string send_text(const Stmt& s) {
   return out + ")";
 }
 
+std::string checkpoint_text(const Stmt& s) {
+  std::string out = "checkpoint(";
+  for (std::size_t i = 0; i < s.ids.size(); ++i) {
+    if (i > 0) out += ", ";
+    out += s.ids[i];
+  }
+  return out + ")";
+}
+
 std::string label_prefix(const Stmt& s) { return s.label ? *s.label + ": " : ""; }
 
 // The statement without its label and without leading indentation; `indent` applies to the lines
@@ -159,6 +168,7 @@ std::string print_body(const Stmt& s, int indent) {
     case StmtKind::Motion: return motion_call(s) + ";\n";
     case StmtKind::Exit: return s.value ? "exit(" + print_expr(*s.value) + ");\n" : "exit;\n";
     case StmtKind::Print: return "print(" + print_list(s.args) + ");\n";
+    case StmtKind::Checkpoint: return checkpoint_text(s) + ";\n";
     case StmtKind::Block: {
       if (s.stmts.empty()) return "{}\n";
       std::string out = "{\n";
@@ -166,6 +176,7 @@ std::string print_body(const Stmt& s, int indent) {
       return out + pad + "}\n";
     }
     case StmtKind::Receive: {
+      if (s.cases.empty()) return receive_header(s) + " {}\n";
       std::string out = receive_header(s) + " {\n";
       for (const ReceiveCase& c : s.cases) {
         out += indentation(indent + 1) + "case " + c.message + "(";
@@ -226,6 +237,7 @@ std::string statement_summary(const Stmt& s) {
     case StmtKind::While: return "while (" + print_expr(*s.cond) + ")";
     case StmtKind::Exit: return s.value ? "exit(" + print_expr(*s.value) + ")" : "exit";
     case StmtKind::Print: return "print(" + print_list(s.args) + ")";
+    case StmtKind::Checkpoint: return checkpoint_text(s);
     case StmtKind::Block: return "{ ... }";
   }
   return "?";

@@ -8,9 +8,11 @@ namespace pgcd::frontend::syntax {
 
 // Words that start a statement. They are reserved only at the head of a statement (a motion or a
 // variable cannot be called `if`), and are plain identifiers elsewhere (`case skip() =>` is fine).
+// `checkpoint` (the failure-recovery dialect) is reserved only for motions: `checkpoint = 1;` is still
+// an assignment, and a motion primitive named `checkpoint` is called `m_checkpoint(...)`.
 inline bool is_statement_keyword(std::string_view word) {
   return word == "if" || word == "else" || word == "while" || word == "receive" || word == "send" ||
-         word == "skip" || word == "exit" || word == "print" || word == "case";
+         word == "skip" || word == "exit" || word == "print" || word == "case" || word == "checkpoint";
 }
 
 // The kind prefixes of the v0 dialect and of Fetch (`m_Fold`, `id_cart`, `msg_OK`).

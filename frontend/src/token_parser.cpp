@@ -257,12 +257,11 @@ TokenParser::Parsed TokenParser::parse_primary() {
   ExprPtr call = make_expr(ExprKind::Call, begin);
   call->text = token.text;
   int height = 1;
-  if (!at(TokenKind::RParen)) {
-    do {
-      Parsed arg = parse_expression();
-      height = std::max(height, arg.height + 1);
-      call->args.push_back(std::move(arg.expr));
-    } while (accept(TokenKind::Comma));
+  while (!at(TokenKind::RParen)) {  // a trailing comma is allowed, as in the original parsers: `Pnt(1, 2, 3,)`
+    Parsed arg = parse_expression();
+    height = std::max(height, arg.height + 1);
+    call->args.push_back(std::move(arg.expr));
+    if (!accept(TokenKind::Comma)) break;
   }
   expect(TokenKind::RParen, "after the arguments");
   call->range.end = last_end_;

@@ -137,6 +137,26 @@ std::vector<HandCase> hand_cases() {
        {text_program("A", "L1: Move(1);\n"), text_program("B", "Move(1);\nMove(2);\n")},
        false,
        2},
+      // The original's syntax (issue 13): checkpoint is a zero-time no-op, a receive without cases and a
+      // receive from the process itself never fire, trailing commas change nothing.
+      {"a checkpoint is no motion, so the sender meets the receive",
+       {text_program("A", "checkpoint(1);\nreceive(B, Idle) { case m() => skip; }\nMove(1);\ncheckpoint(2, b);\n"),
+        text_program("B", "send(A, m);\ncheckpoint(1);\nMove(2);\n")},
+       false,
+       1},
+      {"a receive without cases waits for ever",
+       {text_program("A", "receive(B, Idle) { }\n"), text_program("B", "Move(1);\n")}, false, 2},
+      {"a send to a receive without cases deadlocks",
+       {text_program("A", "receive(Idle) {}\n"), text_program("B", "send(A, m);\n")}, true, 0},
+      {"a receive from the process itself never fires",
+       {text_program("A", "receive(A, Idle) { case m() => skip; }\n"), text_program("B", "Move(1);\nsend(A, m);\n")},
+       true,
+       1},
+      {"trailing commas",
+       {text_program("A", "Move(1, 2,);\nsend(B, m, 3,);\n"),
+        text_program("B", "receive(A, Wait(1,)) { case m(x,) => Step(x,); }\n")},
+       false,
+       2},
   };
 }
 

@@ -5,6 +5,7 @@ add_executable(frontend_tests
   paper_programs_test.cpp
   diagnostics_test.cpp
   printer_test.cpp
+  original_syntax_test.cpp
 )
 # The lexer test reaches the private lexer header on purpose: tokens are not public API.
 target_include_directories(frontend_tests PRIVATE ${PGCD_SOURCE_ROOT}/frontend/src)

@@ -107,10 +107,7 @@ TEST(ParseErrors, TwoLabelsOnOneStatement) {
   EXPECT_EQ(parse_errors("A: B: skip;"), "test.pgcd:1:4: error: a statement can have only one label\nA: B: skip;\n   ^\n");
 }
 
-TEST(ParseErrors, EmptyReceive) {
-  EXPECT_EQ(parse_errors("  receive(Idle) {}"),
-            "test.pgcd:1:3: error: receive has no cases\n  receive(Idle) {}\n  ^\n");
-}
+// A receive without cases is no error (the original parsers accept it): original_syntax_test.cpp.
 
 TEST(ParseErrors, RecoveryReportsSeveralErrors) {
   const std::string text = "x = @ ;\n\ty = 1 +;\nsend(A);\nreceive(Idle) { case => skip; case b() => skip; }\nz = ;";

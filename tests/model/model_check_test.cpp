@@ -145,6 +145,25 @@ TEST(ModelCheck, MotionCallWithNoSuchPrimitive) {
             "                               ^\n");
 }
 
+// `checkpoint(...)` is the zero-time statement of the failure-recovery dialect (SEMANTICS §2); with a
+// motion primitive of that name in the type it would mean something else with and without the model.
+TEST(ModelCheck, CheckpointStatementAgainstAMotionNamedCheckpoint) {
+  const std::string type = "type T {\n  state x;\n  footprint own = sphere(root, 1);\n  motion checkpoint(n: scalar) { modifies; }\n}\n";
+  EXPECT_EQ(check_errors(type + "process P : T on world program { checkpoint(1); }\n"),
+            "test.pgcdm:6:34: error: 'checkpoint(...)' is the zero-time checkpoint statement, but type 'T' of "
+            "process 'P' also has a motion primitive 'checkpoint': write 'm_checkpoint(...)' to run the motion\n"
+            "process P : T on world program { checkpoint(1); }\n"
+            "                                 ^\n");
+  const auto motion = check_text(type + "process P : T on world program { m_checkpoint(1); }\n");
+  EXPECT_TRUE(motion->info) << all_diagnostics(motion->diags);
+}
+
+TEST(ModelCheck, CheckpointStatementNeedsNoMotion) {
+  const auto checked = check_text(with_robot("process P : Bot on world program { checkpoint(1, a); Idle; receive(Idle) {} }\n"));
+  EXPECT_TRUE(checked->info) << all_diagnostics(checked->diags);
+  EXPECT_TRUE(checked->diags.all().empty()) << all_diagnostics(checked->diags);
+}
+
 TEST(ModelCheck, DuplicateDefinitions) {
   EXPECT_EQ(check_errors("type T { state x; param x = 1; }\ntype T { }\n"),
             "test.pgcdm:2:6: error: duplicate definition of type 'T'\n"

@@ -1042,7 +1042,8 @@ struct Oracle::Impl {
       case StmtKind::If:
       case StmtKind::While:
       case StmtKind::Exit:
-      case StmtKind::Print: return true;
+      case StmtKind::Print:
+      case StmtKind::Checkpoint: return true;
       default: return false;
     }
   }
@@ -1059,6 +1060,7 @@ struct Oracle::Impl {
     switch (st->kind) {
       case StmtKind::Skip: p.stack.pop_back(); text += "skip"; break;
       case StmtKind::Print: p.stack.pop_back(); text += "print"; break;
+      case StmtKind::Checkpoint: p.stack.pop_back(); text += "checkpoint"; break;
       case StmtKind::Assign: {
         p.stack.pop_back();
         const PVal v = peval(*st->value, p, s);

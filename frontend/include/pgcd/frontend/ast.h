@@ -64,6 +64,7 @@ enum class StmtKind {
   Exit,     // value (may be null: `exit` with no argument)
   Print,    // args (strings and expressions)
   Block,    // stmts
+  Checkpoint,  // ids: `checkpoint(1, a)` of the failure-recovery dialect, a zero-time no-op (SEMANTICS §2)
 };
 
 struct Stmt;
@@ -94,6 +95,7 @@ struct Stmt {
   StmtPtr body;                       // If (then), While
   StmtPtr else_body;                  // If (may be null)
   std::vector<StmtPtr> stmts;         // Block
+  std::vector<std::string> ids;       // Checkpoint: the ids as written (names, or numbers as spelled)
 };
 
 // A whole program: the statements of one process, in order. Reaching the end terminates the process.
