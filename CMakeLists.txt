@@ -47,10 +47,12 @@ endif()
 include(CTest)
 include(GoogleTest)
 
-# The pipeline: frontend -> checker -> geometry. Each folder is one library; each uses only those before it.
+# The pipeline: frontend -> checker -> geometry, and the command line on top. Each library uses only
+# those before it (docs/architecture.md; tests/architecture checks the includes).
 add_subdirectory(frontend)
 add_subdirectory(checker)
 add_subdirectory(geometry)
+add_subdirectory(cli)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -22,6 +22,3 @@ add_library(pgcd_checker
 )
 target_include_directories(pgcd_checker PUBLIC include PRIVATE src)
 target_link_libraries(pgcd_checker PUBLIC pgcd_frontend PRIVATE TBB::tbb Threads::Threads)
-
-# The command line: option parsing and result formatting (text / JSON). It links all three libraries.
-add_subdirectory(cli)

@@ -1,8 +1,13 @@
-# Models and combinations -> frames, footprints and verification conditions (issues 6 and 7).
-# Eigen evaluates frames at one state; symbolic.cpp builds solver terms; CGAL is confined to the one
-# translation unit of pgcd_separation, Ceres to the solver's witness search.
+# Models and combinations -> frames, footprints and verification conditions. Three libraries besides
+# this one: kinematics (the model at one concrete state: frontend and Eigen only), the solver (nothing
+# of ours) and separation (the one CGAL translation unit). pgcd_geometry builds and discharges the VCs:
+# it uses the frontend, the checker's combinations, kinematics, the solver and separation. Ceres is
+# confined to the solver's witness search.
 
-# The verification-condition solver (issue 6), a library of its own.
+# The model evaluated at one state, and --show.
+add_subdirectory(kinematics)
+
+# The verification-condition solver, a library of its own.
 add_subdirectory(solver)
 
 # The only CGAL translation unit: exact separation of convex point sets (separation.h).
@@ -15,10 +20,6 @@ target_link_libraries(pgcd_separation PRIVATE CGAL::CGAL)
 target_compile_options(pgcd_separation PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
 
 add_library(pgcd_geometry
-  src/evaluator.cpp
-  src/shape_membership.cpp
-  src/model_state.cpp
-  src/show.cpp
   src/symbolic.cpp
   src/enclosure.cpp
   src/substitution.cpp
@@ -32,5 +33,5 @@ add_library(pgcd_geometry
   src/world_pictures.cpp
 )
 target_include_directories(pgcd_geometry PUBLIC include PRIVATE src)
-target_link_libraries(pgcd_geometry PUBLIC pgcd_frontend pgcd_checker pgcd_solver pgcd_separation Eigen3::Eigen
+target_link_libraries(pgcd_geometry PUBLIC pgcd_frontend pgcd_checker pgcd_kinematics pgcd_solver pgcd_separation Eigen3::Eigen
   PRIVATE TBB::tbb)

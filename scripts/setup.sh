@@ -6,9 +6,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh" release
 echo
-echo "\$ build/checker/cli/pgcd-mc --deadlock A=models/fetch/arm.pgcd C=models/fetch/cart.pgcd"
+echo "\$ build/cli/pgcd-mc --deadlock A=models/fetch/arm.pgcd C=models/fetch/cart.pgcd"
 cd "$root"
 status=0
-build/checker/cli/pgcd-mc --deadlock A=models/fetch/arm.pgcd C=models/fetch/cart.pgcd || status=$?
+build/cli/pgcd-mc --deadlock A=models/fetch/arm.pgcd C=models/fetch/cart.pgcd || status=$?
 echo "(exit code $status: 0 = no deadlock)"
 exit "$status"

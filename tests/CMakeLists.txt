@@ -6,3 +6,6 @@ foreach(suite frontend checker model differential fuzz solver geometry)
   endif()
 endforeach()
 add_subdirectory(oracle)
+
+# The libraries' direction: no file includes a header of a library it must not use.
+add_test(NAME include_direction COMMAND bash ${PROJECT_SOURCE_DIR}/tests/architecture/include_direction.sh ${PROJECT_SOURCE_DIR})

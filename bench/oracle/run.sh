@@ -19,7 +19,7 @@ pids=()
 for ((j = 0; j < jobs; ++j)); do
   start=$(( first + j * per ))
   count=$(( j == jobs - 1 ? n - j * per : per ))
-  "$build/tests/oracle/pgcd-oracle" --cli "$build/checker/cli/pgcd-mc" --random "$count" --first-seed "$start" \
+  "$build/tests/oracle/pgcd-oracle" --cli "$build/cli/pgcd-mc" --random "$count" --first-seed "$start" \
     --executions "${EXECUTIONS:-4}" --timeout "${TIMEOUT:-10}" --out "$out/w$j" --found "$out/found" \
     --known "$root/tests/oracle/known_bugs.txt" > "$out/worker$j.log" 2>&1 &
   pids+=($!)

@@ -4,14 +4,14 @@
 # needs >= SPIN_STOP_S seconds end to end, fails (timeout, memory) or the ladder ends.
 #
 # usage: bench/spin_comparison/run.sh [PGCD_MC] [OUT_CSV]
-#   PGCD_MC  the pgcd-mc binary (default: build/checker/cli/pgcd-mc under the source root)
+#   PGCD_MC  the pgcd-mc binary (default: build/cli/pgcd-mc under the source root)
 #   OUT_CSV  default bench/results/spin-comparison.csv; bench/spin_comparison/report.py turns it
 #            into bench/results/spin-comparison.md and .png (run.sh calls it at the end).
 # Environment: FAMILIES (space-separated subset), TIMEOUT_S (per run, default 120), SPIN_STOP_S (30),
 #   MEM_MB (8192: pgcd-mc --max-memory and pan -DMEMLIM), WORK (scratch dir, default a mktemp dir).
 set -u
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
-PGCD="${1:-$ROOT/build/checker/cli/pgcd-mc}"
+PGCD="${1:-$ROOT/build/cli/pgcd-mc}"
 CSV="${2:-$ROOT/bench/results/spin-comparison.csv}"
 GEN="$ROOT/bench/families/generate_family.py"
 TIMEOUT_S="${TIMEOUT_S:-120}"

@@ -1,4 +1,4 @@
-# Tests of the communication checker (checker/) and of the pgcd-mc command line (checker/cli/).
+# Tests of the communication checker (checker/) and of the pgcd-mc command line (cli/).
 add_executable(checker_tests
   value_test.cpp
   payload_frames_test.cpp

@@ -1,8 +1,8 @@
 # The semantic oracle of issue 12 (oracle.h): an independent judge of `pgcd-mc --collisions`.
-#   pgcd_oracle    - the oracle and the random model generator. It compiles the numeric evaluator and
-#                    point membership itself instead of linking pgcd_geometry, so that it shares no code
-#                    with the VC generation, the symbolic model, the solver or the discharge, and keeps
-#                    building while those are being changed.
+#   pgcd_oracle    - the oracle and the random model generator. It links pgcd_kinematics (the numeric
+#                    evaluator and point membership: frontend and Eigen only), not pgcd_geometry, so that
+#                    it shares no code with the VC generation, the symbolic model, the solver or the
+#                    discharge.
 #   pgcd-oracle    - the driver: pgcd-mc's verdict against random executions (bench/oracle/run.sh).
 #   oracle_tests   - unit tests of the oracle itself (it finds what it must, and nothing on safe models).
 #   oracle_short   - ctest, label `oracle`: every model in models/ and 20 random models; fails on any
@@ -10,12 +10,9 @@
 add_library(pgcd_oracle STATIC
   oracle.cpp
   model_generator.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/src/evaluator.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/src/shape_membership.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/src/model_state.cpp
 )
-target_include_directories(pgcd_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/geometry/include)
-target_link_libraries(pgcd_oracle PUBLIC pgcd_frontend Eigen3::Eigen)
+target_include_directories(pgcd_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pgcd_oracle PUBLIC pgcd_kinematics)
 
 add_executable(pgcd-oracle oracle_main.cpp)
 target_link_libraries(pgcd-oracle PRIVATE pgcd_oracle nlohmann_json::nlohmann_json)
