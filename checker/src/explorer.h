@@ -10,7 +10,7 @@
 // non-terminated process is at a motion point). A state with neither, where some process has not
 // terminated, is a deadlock.
 //
-// Partial-order reduction (issue 5, por.h): with ExploreLimits::partial_order_reduction the "all
+// Partial-order reduction (por.h): with ExploreLimits::partial_order_reduction the "all
 // zero-time steps" call is replaced by an ample set (PartialOrder::ample_steps); rounds stay global and
 // are unaffected, so the combination set is preserved (the argument is in por.h). With POR, traces stay
 // valid but need not be the shortest.
@@ -25,7 +25,7 @@
 // limit, or a search with the cycle proviso (which reads the store between two expansions), runs the
 // sequential insertion instead.
 //
-// Storage (issue 5): the store keeps bit-packed state bytes (state.h) or, with hash compaction, only
+// Storage: the store keeps bit-packed state bytes (state.h) or, with hash compaction, only
 // a 64-bit hash per state plus the frontier's bytes; parent links cost about a byte per state
 // (parent_index.h) and traces replay the steps (trace.cpp). Memory limits count the store, the
 // links, the combinations and the chunk buffers.

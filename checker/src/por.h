@@ -1,4 +1,4 @@
-// Partial-order reduction over zero-time steps (issue 5): at each state the explorer expands an ample
+// Partial-order reduction over zero-time steps: at each state the explorer expands an ample
 // (stubborn) subset of the enabled zero-time steps instead of all of them. Rounds are never reduced.
 //
 // Why this preserves everything the checker reports (SEMANTICS.md §3-4)

@@ -2,7 +2,7 @@
 // exit / end, rendezvous) and time rounds.
 //
 // Zero-time steps are generated per process so that a partial-order reduction can later pick a
-// subset of them (issue 5); a round is global and only enabled when no zero-time step is.
+// subset of them; a round is global and only enabled when no zero-time step is.
 #pragma once
 
 #include <cstdint>

@@ -885,13 +885,18 @@ class Checker {
       const ResolvedProcess* p = process_named(decl.process, main.file);
       if (!p) continue;
       mutable_process(decl.process.text)->annotations = &decl;
-      std::set<std::string> labels;
-      if (p->program) collect_labels(p->program->body, labels);
+      std::set<std::string> labels, motion_points;
+      if (p->program) collect_labels(p->program->body, labels, motion_points);
       std::map<std::string, const Name*> seen;
       for (const Annotation& a : decl.annotations) {
         for (const Name& label : a.labels) {
           if (p->program && labels.count(label.text) == 0) {
             error(main.file, label.range.begin, "the program of '" + decl.process.text + "' has no label '" + label.text + "'");
+          } else if (p->program && motion_points.count(label.text) == 0) {
+            // Annotations hold where a motion starts (SEMANTICS §5): elsewhere nothing would check one.
+            error(main.file, label.range.begin,
+                  "the label '" + label.text + "' of '" + decl.process.text +
+                      "' is not at a motion or a receive: an annotation there would never be checked");
           } else if (!seen.emplace(label.text, &label).second) {
             duplicate(main.file, label, main.file, *seen[label.text], "annotation at");
           }
@@ -901,15 +906,20 @@ class Checker {
     }
   }
 
-  static void collect_labels(const std::vector<StmtPtr>& stmts, std::set<std::string>& labels) {
-    for (const StmtPtr& s : stmts) collect_labels(*s, labels);
+  // Every label of the program, and those of motion points (a motion or a receive statement).
+  static void collect_labels(const std::vector<StmtPtr>& stmts, std::set<std::string>& labels,
+                             std::set<std::string>& motion_points) {
+    for (const StmtPtr& s : stmts) collect_labels(*s, labels, motion_points);
   }
-  static void collect_labels(const Stmt& s, std::set<std::string>& labels) {
-    if (s.label) labels.insert(*s.label);
-    if (s.body) collect_labels(*s.body, labels);
-    if (s.else_body) collect_labels(*s.else_body, labels);
-    collect_labels(s.stmts, labels);
-    for (const ReceiveCase& c : s.cases) collect_labels(*c.body, labels);
+  static void collect_labels(const Stmt& s, std::set<std::string>& labels, std::set<std::string>& motion_points) {
+    if (s.label) {
+      labels.insert(*s.label);
+      if (s.kind == StmtKind::Motion || s.kind == StmtKind::Receive) motion_points.insert(*s.label);
+    }
+    if (s.body) collect_labels(*s.body, labels, motion_points);
+    if (s.else_body) collect_labels(*s.else_body, labels, motion_points);
+    collect_labels(s.stmts, labels, motion_points);
+    for (const ReceiveCase& c : s.cases) collect_labels(*c.body, labels, motion_points);
   }
 
   // Every motion and waiting motion of a program is a primitive of its process's type, with the

@@ -1,4 +1,4 @@
-# The sound solver of the verification conditions (issue 6): formula DAG, outward-rounded intervals,
+# The sound solver of the verification conditions: formula DAG, outward-rounded intervals,
 # branch-and-prune, and a Ceres local search for witness candidates (only in src/ceres_search.cpp: no
 # Ceres header reaches a public header). Interval code needs -frounding-math.
 find_package(Ceres REQUIRED)

@@ -1,4 +1,4 @@
-// Sound polytope enclosures of symbolic shapes over a box of states (issue 7); see enclosure.h.
+// Sound polytope enclosures of symbolic shapes over a box of states; see enclosure.h.
 //
 // Outer enclosure, the argument in full. For a kind, `local_pieces` gives convex pieces as lists of
 // interval boxes V_k in the shape's frame such that, for EVERY value of the arguments within their
@@ -632,7 +632,7 @@ class Inner {
     const double r_in = std::max(0.0, r1.hi);
     auto outside_hole = [&](double nx, double ny) {
       // n . v >= r1 |n| shows |v| >= r1 only for n != 0: a shape centred on the axis has centroid
-      // direction (0, 0), where every dot product is 0 >= 0 (issue 12, item 12).
+      // direction (0, 0), where every dot product is 0 >= 0.
       if (!std::isfinite(nx) || !std::isfinite(ny) || (nx == 0 && ny == 0)) return false;
       const Interval norm = solver::sqrt(solver::sqr(P(nx)) + solver::sqr(P(ny)));
       if (!(norm.lo > 0) || !std::isfinite(norm.hi)) return false;

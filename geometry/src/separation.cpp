@@ -1,4 +1,4 @@
-// Exact separation of convex point sets (issue 7): the only CGAL translation unit.
+// Exact separation of convex point sets: the only CGAL translation unit.
 //
 // separate() first tries cheap floating-point separating-axis tests with a rigorous rounding margin along
 // a few directions (centroid difference, axes, then Frank-Wolfe iterations towards the closest points of

@@ -1,4 +1,4 @@
-// Symbolic evaluation of model expressions (issue 7): the twin of evaluator.cpp over solver terms. The
+// Symbolic evaluation of model expressions: the twin of evaluator.cpp over solver terms. The
 // name resolution, the frame products and the shape arguments follow evaluator.cpp line by line, so that
 // at a degenerate box the terms enclose the numeric values; membership follows shape_membership.cpp.
 // The two are kept as separate implementations on purpose: the tests re-check every witness and sample

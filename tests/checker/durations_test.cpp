@@ -1,4 +1,4 @@
-// Motion durations (SEMANTICS §3 "Durations", issue 13 item 1): exact rational time, motions in
+// Motion durations (SEMANTICS §3 "Durations"): exact rational time, motions in
 // progress across steps, waiting motions interrupted, start/end flags per combination entry, the time
 // of every trace step. Each model is checked through the command line (`--deadlock MODEL --json`).
 #include <gtest/gtest.h>

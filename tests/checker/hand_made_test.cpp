@@ -196,7 +196,7 @@ TEST(HandMade, UnboundedCounterEndsUnknownWithAHint) {
   EXPECT_EQ(check(l, DataSemantics::Abstract, 2000).verdict, Verdict::Ok);
 }
 
-// Issue 13 item 5: `b == 1` with b true was a free choice, and its else branch a deadlock the program
+// `b == 1` with b true was a free choice, and its else branch a deadlock the program
 // does not have. A boolean that meets a number is 1 or 0.
 TEST(HandMade, ABooleanMeetsANumberAsOne) {
   const auto r = check(pair("bool-meets-number"), DataSemantics::Tracked);
@@ -208,7 +208,7 @@ TEST(HandMade, ABooleanMeetsANumberAsOne) {
   EXPECT_TRUE(move2);
 }
 
-// Issue 13 item 3: a counter that reaches only motion arguments and payloads made the state space
+// A counter that reaches only motion arguments and payloads made the state space
 // infinite and the run endless. Past the bound of distinct values (32 by default) it is untracked, the
 // search starts again, and the arguments it reaches are unknown.
 TEST(HandMade, ACounterThatDecidesNothingIsUntrackedPastTheBound) {

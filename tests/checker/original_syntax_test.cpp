@@ -1,4 +1,4 @@
-// How the communication check treats what the original PGCD parsers accept (issue 13 items 2 and 4):
+// How the communication check treats what the original PGCD parsers accept:
 // `checkpoint(ids)` is a zero-time no-op (SEMANTICS §2), a receive without cases can never fire, and a
 // receive that accepts only messages from its own process gets a warning of its own.
 #include <gtest/gtest.h>

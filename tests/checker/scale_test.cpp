@@ -1,4 +1,4 @@
-// The explorer's scale features (issue 5): the concurrent visited set (claim / commit), the compact
+// The explorer's scale features: the concurrent visited set (claim / commit), the compact
 // parent links, hash compaction (same answers on small models, and labelled as not exhaustive), and
 // the memory budget (exit 3, never an out-of-memory crash). -j 1 against -j N on the random corpus is
 // in por_test.cpp (ParallelSearch).

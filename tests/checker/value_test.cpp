@@ -43,7 +43,7 @@ TEST(Value, UnknownPropagatesExceptWhereTheResultIsDecided) {
   EXPECT_TRUE(eval_text("foo(1)").is_unknown());  // uninterpreted call
 }
 
-// Issue 13 item 5: a boolean that meets a number is 1 or 0, as in the original's Python; before, `b == 1`
+// A boolean that meets a number is 1 or 0, as in the original's Python; before, `b == 1`
 // with b true was unknown, a free choice whose else branch could deadlock.
 TEST(Value, BooleansMeetNumbersAsOneAndZero) {
   EXPECT_EQ(eval_text("true == 1"), Value::from_bool(true));

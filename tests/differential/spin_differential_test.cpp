@@ -1,4 +1,4 @@
-// The differential oracle of issue 3: check_communication and SPIN (on emit_promela's independent
+// The differential oracle: check_communication and SPIN (on emit_promela's independent
 // encoding) must give the same deadlock verdict and the same set of motion-primitive combinations.
 //
 // SPIN is required: without it these tests fail (CI installs it), they never skip.
@@ -137,7 +137,7 @@ std::vector<HandCase> hand_cases() {
        {text_program("A", "L1: Move(1);\n"), text_program("B", "Move(1);\nMove(2);\n")},
        false,
        2},
-      // The original's syntax (issue 13): checkpoint is a zero-time no-op, a receive without cases and a
+      // The original's syntax: checkpoint is a zero-time no-op, a receive without cases and a
       // receive from the process itself never fire, trailing commas change nothing.
       {"a checkpoint is no motion, so the sender meets the receive",
        {text_program("A", "checkpoint(1);\nreceive(B, Idle) { case m() => skip; }\nMove(1);\ncheckpoint(2, b);\n"),

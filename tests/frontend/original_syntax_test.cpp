@@ -1,4 +1,4 @@
-// What the original PGCD parsers accept and we used to reject (issue 13 items 2 and 4): the
+// What the original PGCD parsers accept and we used to reject: the
 // `checkpoint(ids)` statement of the failure-recovery dialect, receives without cases, and trailing
 // commas in argument and parameter lists. Each form parses, prints canonically and reads back equal.
 #include <gtest/gtest.h>

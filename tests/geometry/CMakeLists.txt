@@ -1,5 +1,5 @@
 # Tests of the symbolic model, the polytope enclosures and separation, the verification conditions and
-# `pgcd-mc --collisions` (issues 6 and 7).
+# `pgcd-mc --collisions`.
 #   geometry_tests   - every *_test.cpp here except the two below: fast, also run under the sanitizers;
 #   collisions_tests - collisions_test.cpp and sampling_test.cpp: every experiment end to end and the
 #                      sampling cross-check of every proved VC; ctest label `collisions` (minutes in

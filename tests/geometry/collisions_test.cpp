@@ -1,4 +1,4 @@
-// pgcd-mc --collisions on the paper's experiments (issue 7): every as-intended model is proved in full;
+// pgcd-mc --collisions on the paper's experiments: every as-intended model is proved in full;
 // every as-published model is refuted where the fact sheet (§6) shows a real violation, and each witness
 // is re-checked here with the numeric evaluator (Eigen, geometry/evaluator.h), independently of the
 // solver and of the enclosures; mutants of the as-intended models are refuted.

@@ -1,4 +1,4 @@
-// Soundness of the footprint discharge at the edges the audit of issue 12 found (items 7, 9, 12, 13):
+// Soundness of the footprint discharge at the edges the soundness audit found:
 // unbounded domains (no invented bounds, a witness anywhere), touching as a property of the footprints
 // (not of their convex pieces), containment in a ring of a shape centred on its axis, and floating-point
 // filters at every magnitude. Each test fails on the code before the fix.

@@ -1,4 +1,4 @@
-// Polytope enclosures of symbolic shapes over boxes of states (issue 7): soundness by sampling against
+// Polytope enclosures of symbolic shapes over boxes of states: soundness by sampling against
 // the exact membership of shape_membership.h, tightness, the inner test, and shape_variables.
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,4 @@
-// A fast double-precision evaluator of solver formulas for the sampling soundness test (issue 7): the
+// A fast double-precision evaluator of solver formulas for the sampling soundness test: the
 // sub-DAG of the terms a few formulas read, in topological (creation) order, with the slots of the terms
 // that read the footprint point separated from those that read only the state, so a state is evaluated
 // once and every point of it costs only the point-dependent terms.

@@ -1,4 +1,4 @@
-// Soundness of `pgcd-mc --collisions` by random sampling (issue 7): for every VC of the paper's models
+// Soundness of `pgcd-mc --collisions` by random sampling: for every VC of the paper's models
 // that the tool proves, random states satisfying its hypotheses never violate it.
 //   footprint (disjoint) VCs: a point sampled in one footprint is never in the other (touching pairs:
 //     never in both together with its six neighbours at distance kTouchDelta along the axes);

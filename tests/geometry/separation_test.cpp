@@ -1,4 +1,4 @@
-// Exact separation of convex point sets (issue 7): verdicts on touching, nearly touching, overlapping and
+// Exact separation of convex point sets: verdicts on touching, nearly touching, overlapping and
 // rotated polytopes, and the timing of separate() on enclosure-sized point sets.
 #include <algorithm>
 #include <chrono>

@@ -129,6 +129,21 @@ TEST(ModelCheck, AnnotationOnAMissingLabel) {
             "                             ^\n");
 }
 
+// Annotations hold where a motion starts: one at a skip or a checkpoint would never be checked, and a
+// user would believe it verified.
+TEST(ModelCheck, AnnotationOffAMotionPoint) {
+  EXPECT_EQ(check_errors(with_robot("process P : Bot on world program { L0: skip; L1: checkpoint(1); L2: Idle; }\n"
+                                    "annotate P { L0: x == 0; L1: x == 0; L2: x == 0; }\n")),
+            "test.pgcdm:12:14: error: the label 'L0' of 'P' is not at a motion or a receive: an annotation there "
+            "would never be checked\n"
+            "annotate P { L0: x == 0; L1: x == 0; L2: x == 0; }\n"
+            "             ^\n"
+            "test.pgcdm:12:26: error: the label 'L1' of 'P' is not at a motion or a receive: an annotation there "
+            "would never be checked\n"
+            "annotate P { L0: x == 0; L1: x == 0; L2: x == 0; }\n"
+            "                         ^\n");
+}
+
 TEST(ModelCheck, MotionCallWithNoSuchPrimitive) {
   EXPECT_EQ(check_errors(with_robot("process P : Bot on world program {\n"
                                     "  Jump(2);\n"

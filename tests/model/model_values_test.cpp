@@ -1,6 +1,6 @@
 // The checks of a model's numbers (docs/model-language.md §7 "Input errors about values"): ranges,
 // initial values, parameters and shape dimensions, durations. Each model here was accepted before
-// (issue 12 items 6, 8 and 13, and the durations that no command honours) and is an input error now.
+// (ranges, initial values and dimensions, and the durations that no command honours) and is an input error now.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -40,7 +40,7 @@ std::string model(const std::string& members, const std::string& rest = "") {
          " }\nprocess P : Bot on world program { Idle; }\n" + rest;
 }
 
-// ------------------------------------------------------------ ranges (issue 12 item 6)
+// ------------------------------------------------------------ ranges
 
 TEST(ModelValues, RangeReadingAStateIsAnInputError) {
   EXPECT_EQ(errors_of(model("state L; state x between 0 and L;")),
@@ -78,7 +78,7 @@ TEST(ModelValues, RangeUnderAProcessesParameters) {
             "the parameters of process 'P')\n");
 }
 
-// ------------------------------------------------------------ initial values (issue 12 item 8)
+// ------------------------------------------------------------ initial values
 
 TEST(ModelValues, InitialValueOutsideItsRangeIsAnInputError) {
   EXPECT_EQ(errors_of(model("param L = 2; state x between -L and L; state y between 0 and 1;",
@@ -115,7 +115,7 @@ TEST(ModelValues, InvariantDecidedByTheGivenValuesOnly) {
             "test.pgcdm:1:122: note: the invariant is here\n");
 }
 
-// ------------------------------------------------------------ parameters and dimensions (issue 12 item 13)
+// ------------------------------------------------------------ parameters and dimensions
 
 TEST(ModelValues, NonFiniteParameterIsAnInputError) {
   EXPECT_EQ(errors_of(model("param k = 0.1 / 0;")),

@@ -1,4 +1,4 @@
-// A program bound to a process may not write a physical variable (SEMANTICS §2, issue 12 item 4):
+// A program bound to a process may not write a physical variable (SEMANTICS §2):
 // `P_v` names process P's state variable or input v, for every process of the model.
 #include <gtest/gtest.h>
 

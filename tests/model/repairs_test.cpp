@@ -1,6 +1,6 @@
 // The as-published models exhibit the fact sheet's violations (§6) at single states, and the repairs of
 // the as-intended models remove them there. These are point checks, not proofs: the proofs are the VCs
-// of issue 7.
+// of `pgcd-mc --collisions`.
 #include <gtest/gtest.h>
 
 #include <cmath>

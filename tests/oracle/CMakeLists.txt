@@ -1,4 +1,4 @@
-# The semantic oracle of issue 12 (oracle.h): an independent judge of `pgcd-mc --collisions`.
+# The semantic oracle (oracle.h): an independent judge of `pgcd-mc --collisions`.
 #   pgcd_oracle    - the oracle and the random model generator. It links pgcd_kinematics (the numeric
 #                    evaluator and point membership: frontend and Eigen only), not pgcd_geometry, so that
 #                    it shares no code with the VC generation, the symbolic model, the solver or the

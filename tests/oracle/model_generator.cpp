@@ -384,7 +384,7 @@ class Gen {
       }
       case 3: return "hexprism(pose, " + num(r3(uni(0.1, 0.25))) + w + ", " + num(r3(uni(0.2, 0.35))) + ", " + num(h) + ")";
       case 4: {
-        // Two halves of one block: touching is a property of the whole footprint (issue 12 item 9).
+        // Two halves of one block: touching is a property of the whole footprint.
         const double sx = r3(uni(0.1, 0.3)), sy = r3(uni(0.1, 0.3));
         return "union(box(pose, point(" + num(-sx / 2) + ", 0, " + num(h / 2) + "), vector(" + num(sx / 2) + w + ", " + num(sy) +
                ", " + num(h / 2) + ")), box(pose, point(" + num(sx / 2) + ", 0, " + num(h / 2) + "), vector(" + num(sx / 2) + ", " +

@@ -1,4 +1,4 @@
-// Random small .pgcdm models for the semantic oracle (issue 12): 2-3 processes on the world, on world
+// Random small .pgcdm models for the semantic oracle: 2-3 processes on the world, on world
 // mounts or on another process's mount; states with and without ranges; box, sphere, cylinder, capsule,
 // prism, hexprism and union footprints, sometimes an abstract footprint; 0-2 obstacles (on the world, a
 // world mount or a process); handshake programs with sends, receives and 1-4 motions; followers that

@@ -1,4 +1,4 @@
-// The semantic oracle of issue 12: random concrete executions of a model, judged point by point.
+// The semantic oracle: random concrete executions of a model, judged point by point.
 //
 // It is a second, independent judge of `pgcd-mc --collisions`: it shares no code with the VC generation,
 // the symbolic model, the solver or the discharge. It reads the model through the frontend, evaluates

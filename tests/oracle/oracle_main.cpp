@@ -1,5 +1,5 @@
-// pgcd-oracle: runs `pgcd-mc --collisions` and the semantic oracle on models and compares them
-// (issue 12). A model that pgcd-mc proves (exit 0) must show no robust violation in any execution; each
+// pgcd-oracle: runs `pgcd-mc --collisions` and the semantic oracle on models and compares them.
+// A model that pgcd-mc proves (exit 0) must show no robust violation in any execution; each
 // one is a DISAGREEMENT, printed with the model's path, the execution's trace and the violation.
 //
 //   pgcd-oracle --cli PATH/pgcd-mc [options] [MODEL.pgcdm ...]

@@ -1,4 +1,4 @@
-# Tests of the verification-condition solver (issue 6): outward rounding, MPFR-checked enclosures of the
+# Tests of the verification-condition solver: outward rounding, MPFR-checked enclosures of the
 # elementary functions, and branch-and-prune verdicts cross-checked by sampling.
 find_library(PGCD_MPFR_LIBRARY mpfr REQUIRED)
 find_library(PGCD_GMP_LIBRARY gmp REQUIRED)

@@ -1,4 +1,4 @@
-// The contractor (issue 6): inverse images of sin, cos, tan and atan2 never remove a solution (random small
+// The contractor: inverse images of sin, cos, tan and atan2 never remove a solution (random small
 // boxes, sampled points certified by check_witness must stay in the contracted box), they narrow as much
 // as the inverse functions say, and the public contract() / pave() APIs; the Ceres local search finds
 // witnesses of equalities that bisection alone does not hit.

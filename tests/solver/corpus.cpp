@@ -1,4 +1,4 @@
-// The solver's test corpus (issue 6) and a plain double evaluator of formulas, shared by the verdict
+// The solver's test corpus and a plain double evaluator of formulas, shared by the verdict
 // test and the sampling cross-check.
 #include "corpus.h"
 

@@ -1,4 +1,4 @@
-// The solver's test corpus (issue 6): named formulas with their expected verdicts, shared by the verdict
+// The solver's test corpus: named formulas with their expected verdicts, shared by the verdict
 // test (solver_test.cpp) and the sampling cross-check (sampling_test.cpp), and a plain double evaluator.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Every enclosure contains MPFR's correctly rounded value (issue 6): >= 10^6 random intervals with points
+// Every enclosure contains MPFR's correctly rounded value: >= 10^6 random intervals with points
 // inside them, including huge arguments and the doubles nearest multiples of pi/2.
 //
 // MPFR computes f(x) at 53 bits in round-to-nearest with its ternary value, which says on which side of the

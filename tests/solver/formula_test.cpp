@@ -1,4 +1,4 @@
-// The formula IR: sharing, constant folding, negation normal form, equality relaxation (issue 6).
+// The formula IR: sharing, constant folding, negation normal form, equality relaxation.
 #include <gtest/gtest.h>
 
 #include "pgcd/solver/formula.h"

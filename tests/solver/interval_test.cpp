@@ -1,4 +1,4 @@
-// Outward rounding of the field operations and basic enclosures (issue 6).
+// Outward rounding of the field operations and basic enclosures.
 #include <gtest/gtest.h>
 
 #include <cfenv>

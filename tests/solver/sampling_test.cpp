@@ -1,4 +1,4 @@
-// Sampling cross-check of every unsat answer in the corpus (issue 6): 10^5 uniform points of the domain,
+// Sampling cross-check of every unsat answer in the corpus: 10^5 uniform points of the domain,
 // plus its corners and centre, never satisfy the formula, neither in plain double arithmetic (robustly,
 // tolerance 1e-12) nor by the interval re-check of check_witness. A hit means an unsound "unsat".
 #include <gtest/gtest.h>

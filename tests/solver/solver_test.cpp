@@ -1,4 +1,4 @@
-// Branch-and-prune verdicts (issue 6): known unsat and sat formulas with trig, boundary cases, equalities
+// Branch-and-prune verdicts: known unsat and sat formulas with trig, boundary cases, equalities
 // in hypotheses and goals, the budget (the sampling cross-check of the unsat answers: sampling_test.cpp).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Agreement with Z3 on random polynomial formulas (issue 6): our unsat must not be Z3's sat, our sat must
+// Agreement with Z3 on random polynomial formulas: our unsat must not be Z3's sat, our sat must
 // not be Z3's unsat, and every witness of ours, substituted exactly (as a rational) into Z3, must satisfy
 // the formula. Unknowns (ours: budget; Z3: timeout) are counted and reported.
 #include <gtest/gtest.h>

@@ -32,7 +32,8 @@ struct CheckOptions {
   bool partial_order_reduction = true;
   // Threads expanding the frontier and inserting into the concurrent visited set (oneTBB); new states
   // still get the ids of the sequential order, so every result (states, verdict, trace, combinations)
-  // is identical for every value. The CLI's default is the number of hardware threads.
+  // is identical for every value. The CLI's default is 1 (-j N); --collisions decides its VCs on every
+  // core unless -j is given.
   unsigned jobs = 1;
   // Hash compaction: store a 64-bit hash per state instead of its bytes. Not exhaustive: two states
   // with equal hashes are taken for one; the result says so (CheckResult::exhaustive) and bounds the

@@ -81,7 +81,9 @@ struct TraceStep {
 };
 
 struct Warning {
-  std::string kind;     // "idle-forever", "cycle-without-motion", "unreceivable-label", "state-widened", ...
+  // "idle-forever", "cycle-without-motion", "unreceivable-label", "unknown-sender", "receive-from-self",
+  // "empty-receive", "state-widened", "incomplete", "not-exhaustive"
+  std::string kind;
   std::string message;  // one line
   StmtLocation loc;     // line 0 when not tied to a statement
 };

@@ -1,4 +1,4 @@
-// `pgcd-mc --collisions` as a library call (issue 7): the VCs of a model generated from the combinations of
+// `pgcd-mc --collisions` as a library call: the VCs of a model generated from the combinations of
 // its communication check, decided, and summed up. The CLI only formats the report.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Sound polytope enclosures of a symbolic shape over a box of states (issue 7).
+// Sound polytope enclosures of a symbolic shape over a box of states.
 //
 // Outer enclosure: convex pieces whose union contains the shape at every state of the box. Each piece is
 // a point set whose convex hull is the piece (world coordinates, doubles). Curved shapes are replaced by

@@ -1,4 +1,4 @@
-// Exact separation of convex polytopes given as point sets (issue 7). This interface is the only door to
+// Exact separation of convex polytopes given as point sets. This interface is the only door to
 // CGAL: separation.cpp is the one translation unit that includes it (Polytope_distance_d with an exact
 // number type), so a change to the checker or the VCs never recompiles CGAL.
 #pragma once

@@ -1,4 +1,4 @@
-// Pictures of the world for `pgcd-mc --svg` (issue 7): a top view (x right, y up) and a side view
+// Pictures of the world for `pgcd-mc --svg`: a top view (x right, y up) and a side view
 // (x right, z up) side by side, on one scale in metres, every footprint drawn as the outline of its
 // polytope enclosure at one state, obstacles hatched grey, the witness point marked, and a caption that
 // says what is shown, so the picture can be read without the model at hand.

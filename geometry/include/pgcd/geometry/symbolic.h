@@ -1,4 +1,4 @@
-// Model expressions as solver terms (issues 6 and 7): the symbolic twin of evaluator.h. Every frame is
+// Model expressions as solver terms: the symbolic twin of evaluator.h. Every frame is
 // composed into the world frame, so a point is three terms of world coordinates over the state variables
 // of the processes; a formula is a solver formula; a shape is its kind, its world frame and its arguments
 // as terms. The verification conditions are built from these values; the numeric evaluator and this one

@@ -1,5 +1,5 @@
 // The verification conditions of SEMANTICS §5, generated from a model and the motion-primitive
-// combinations of the communication check (issue 7). Every VC is a question to one solver context: a
+// combinations of the communication check. Every VC is a question to one solver context: a
 // logical one ("the hypothesis implies the goal", "the hypothesis is satisfiable") or a footprint one
 // ("under the hypothesis, shapes a and b are disjoint", "a lies inside b").
 //

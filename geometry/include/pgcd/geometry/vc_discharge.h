@@ -1,4 +1,4 @@
-// Deciding the VCs (issue 7): three-valued and honest (SEMANTICS §5).
+// Deciding the VCs: three-valued and honest (SEMANTICS §5).
 //   proved  - a sound argument: the solver refuted the negation (outward-rounded interval arithmetic), or
 //             every box of states satisfying the hypothesis has polytope enclosures that are exactly
 //             separated (collisions) or inside the other footprint's inscribed polytopes (containment);

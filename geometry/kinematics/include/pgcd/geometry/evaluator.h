@@ -1,7 +1,7 @@
 // Numeric evaluation of model expressions at one state (docs/model-language.md §2-§4): frames to world
 // transforms (Eigen::Isometry3d), points and vectors to world coordinates, shapes to placed shapes.
 // This is the exact-state view used by `--show` and by tests; the VCs reason over sets of states and
-// enclose these same formulas with interval arithmetic (issues 6 and 7).
+// enclose these same formulas with interval arithmetic.
 #pragma once
 
 #include <map>

@@ -10,7 +10,7 @@
 
 namespace pgcd::geometry {
 
-// nullopt for a hull, whose membership needs a convex-hull computation (issue 7's polytopes).
+// nullopt for a hull, whose membership needs a convex-hull computation (the polytope enclosures).
 std::optional<bool> contains(const PlacedShape& shape, const Eigen::Vector3d& world_point);
 
 }  // namespace pgcd::geometry

@@ -1,4 +1,4 @@
-// Formula IR of the verification conditions (issue 6): real terms in a DAG with common-subexpression
+// Formula IR of the verification conditions: real terms in a DAG with common-subexpression
 // sharing (hash-consing) and constant folding, and formulas in negation normal form over atoms t ~ 0.
 //
 // Semantics. Variables range over the reals within their domains. sqrt of a negative number, division by

@@ -1,5 +1,5 @@
 // Closed real intervals [lo, hi] of doubles with outward rounding, and rigorous enclosures of the
-// elementary functions (issue 6). Soundness contract: for every real x in X, f(x) lies in F(X).
+// elementary functions. Soundness contract: for every real x in X, f(x) lies in F(X).
 //
 // Field operations compute the round-to-nearest result and then the exact sign of its error with an
 // error-free transformation (TwoSum for + and -, fma for *, / and sqrt); the bound on the side of the

@@ -1,4 +1,4 @@
-// SMT-LIB2 text of a satisfiability query (issue 6's --emit-smt2), for cross-checking with other solvers.
+// SMT-LIB2 text of a satisfiability query (--emit-smt2), for cross-checking with other solvers.
 // Constants are written as exact decimals of their doubles; every shared term is one define-fun (the DAG
 // stays linear in size). Polynomial formulas are in QF_NRA (Z3 reads them); sqrt, sin, cos, tan, atan2,
 // abs, min and max are written as dReal spells them. Caveat: SMT-LIB's division by zero is an unspecified

@@ -1,4 +1,4 @@
-// Branch-and-prune over the formula DAG (issue 6): HC4-revise contraction to a fixpoint, bisection of the
+// Branch-and-prune over the formula DAG: HC4-revise contraction to a fixpoint, bisection of the
 // widest variable, a box budget, and a bounded least-squares search (Ceres) for witness candidates on
 // boxes that survive contraction. Three-valued and honest:
 //   unsat   - proved: every box of the domain was refuted by interval arithmetic with outward rounding;
