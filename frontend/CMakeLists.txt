@@ -15,6 +15,7 @@ add_library(pgcd_frontend
   src/model_check.cpp
   src/model_constants.cpp
   src/motion_duration.cpp
+  src/internal_error.cpp
   src/model_value_check.cpp
   src/program_binding_check.cpp
 )

@@ -1,6 +1,6 @@
 #include "cfa.h"
+#include "pgcd/frontend/internal_error.h"
 
-#include <cassert>
 
 #include "pgcd/frontend/printer.h"
 
@@ -90,7 +90,7 @@ class Builder {
         return id;
       }
     }
-    assert(false && "unknown statement kind");
+    internal_error("a statement kind the control-flow automaton does not know", __FILE__, __LINE__);
     return next;
   }
 

@@ -1,7 +1,7 @@
 #include "parent_index.h"
+#include "pgcd/frontend/internal_error.h"
 
 #include <algorithm>
-#include <cassert>
 
 namespace pgcd::checker {
 
@@ -19,7 +19,7 @@ std::uint32_t ParentIndex::count(StateId p) const {
 }
 
 StateId ParentIndex::parent_of(StateId child) const {
-  assert(child > 0 && child < next_child_);
+  PGCD_CHECK(child > 0 && child < next_child_, "a parent link to a state that was not stored");
   // The last checkpoint whose first child is <= child.
   std::size_t lo = 0, hi = first_.size();
   while (hi - lo > 1) {

@@ -1,7 +1,7 @@
 #include "state.h"
+#include "pgcd/frontend/internal_error.h"
 
 #include <bit>
-#include <cassert>
 #include <cstring>
 
 #include "model.h"
@@ -139,7 +139,7 @@ std::size_t decode_value(std::string_view b, std::size_t pos, Value& out) {
         }
       }
       break;
-    default: assert(false && "corrupt state encoding");
+    default: internal_error("a corrupt state encoding (unknown value tag)", __FILE__, __LINE__);
   }
   return pos;
 }
@@ -224,7 +224,7 @@ void decode_state(const Model& m, std::string_view b, State& out) {
     for (std::size_t i = 0; i < live.size(); ++i)
       if (live[i]) pos = decode_value(b, pos, out.slots[pm.slot_base + i]);
   }
-  assert(pos == b.size());
+  PGCD_CHECK(pos == b.size(), "a corrupt state encoding (its length)");
 }
 
 }  // namespace pgcd::checker

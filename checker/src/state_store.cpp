@@ -1,4 +1,5 @@
 #include "state_store.h"
+#include "pgcd/frontend/internal_error.h"
 
 #include <algorithm>
 #include <bit>
@@ -106,7 +107,7 @@ std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h)
     if (v == 0) break;
     if (tag_field(v) == tag && equal(id_field(v) - 1, b, h)) return {id_field(v) - 1, false};
   }
-  if (size_ + 2 >= (std::size_t{1} << id_bits_)) throw std::length_error("state store: too many states");
+  PGCD_CHECK(size_ + 2 < (std::size_t{1} << id_bits_), "state store: more states than its ids can number");
   const StateId id = append(b, h);
   table_[i].store(tag | (id + 1), std::memory_order_relaxed);
   if (over_load(size_, capacity_)) grow_to(grown(capacity_));

@@ -1,4 +1,5 @@
 #include "trace.h"
+#include "pgcd/frontend/internal_error.h"
 
 #include <algorithm>
 #include <optional>
@@ -79,7 +80,7 @@ void step_to(const Model& m, const Exploration& x, const PartialOrder* por, cons
     succs.push_back({Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, from)});
     if (pick(false)) return;
   }
-  throw std::logic_error("trace replay: no successor matches the stored state");
+  internal_error("trace replay: no successor matches the stored state", __FILE__, __LINE__);
 }
 
 }  // namespace

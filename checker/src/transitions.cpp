@@ -1,6 +1,6 @@
 #include "transitions.h"
+#include "pgcd/frontend/internal_error.h"
 
-#include <cassert>
 #include <optional>
 
 #include "pgcd/frontend/motion_duration.h"
@@ -153,7 +153,7 @@ std::optional<ExactTime> duration_at(const Model& m, const State& s, std::size_t
 }  // namespace
 
 RoundPlan plan_round(const Model& m, const State& s) {
-  assert(round_ready(m, s));
+  PGCD_CHECK(round_ready(m, s), "a time step from a state that is not ready for one");
   const std::size_t n = m.procs.size();
   RoundPlan plan;
   plan.starts.assign(n, 0);

@@ -227,6 +227,11 @@ int run(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::cerr << "pgcd-mc: out of memory (try a smaller --max-memory or --max-states)\n";
     return kExitUnknown;
+  } catch (const std::exception& e) {
+    // A broken invariant (PGCD_CHECK) or an unexpected failure: never a verdict.
+    std::cerr << "pgcd-mc: internal error: " << e.what() << "\n"
+              << "pgcd-mc: this is a bug of pgcd-mc, not of the input; no verdict was reached\n";
+    return kExitInternalError;
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <sstream>
 
+#include "pgcd/frontend/internal_error.h"
 #include "test_support.h"
 
 namespace pgcd::frontend {
@@ -201,4 +202,18 @@ TEST(Robustness, ArbitraryBytesNeverCrash) {
 }
 
 }  // namespace
+// Internal invariants are checked in every build (Release too) and say what failed and where; they
+// are never user errors (those are the Diagnostics above).
+TEST(InternalError, ACheckThatFailsThrowsWithWhatAndWhere) {
+  EXPECT_NO_THROW(PGCD_CHECK(1 + 1 == 2, "arithmetic"));
+  try {
+    PGCD_CHECK(1 + 1 == 3, "arithmetic is broken");
+    ADD_FAILURE() << "no throw";
+  } catch (const pgcd::InternalError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("arithmetic is broken"), std::string::npos) << what;
+    EXPECT_NE(what.find("diagnostics_test.cpp:"), std::string::npos) << what;
+  }
+}
+
 }  // namespace pgcd::frontend

@@ -1,6 +1,7 @@
 // The pgcd-mc command line. Every failure reaches the user as a message and an exit code:
 //   0 the property holds, 1 a violation (deadlock, Zeno cycle, refuted VC), 2 usage or input error,
-//   3 inconclusive (a limit was hit, or a VC is unknown).
+//   3 inconclusive (a limit was hit, or a VC is unknown), 4 internal error (a bug of pgcd-mc: a broken
+//   invariant, printed as "pgcd-mc: internal error: ...").
 #pragma once
 
 #include <ostream>
@@ -13,6 +14,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolation = 1;
 inline constexpr int kExitInputError = 2;
 inline constexpr int kExitUnknown = 3;
+inline constexpr int kExitInternalError = 4;
 
 // Runs pgcd-mc with `args` (without the program name), writing to `out` and `err`. `err_is_terminal`
 // enables the progress line (unless --quiet).
