@@ -49,6 +49,7 @@ struct Proc {
   std::map<std::string, std::string> annotations;  // label -> formula
   std::vector<std::string> motion_extra;  // extra motion declarations
   bool world_fp_trap = false, ring_trap = false, creep = false, far = false, start_annot = false;
+  bool timed = false;         // its moving motions take 2, 3 or 0.5 time units (SEMANTICS §3 Durations)
   double world_fp_x = 0, world_fp_y = 0, world_fp_z = 0;
   std::string annot_style;  // exact, interval, none
 };
@@ -351,6 +352,7 @@ class Gen {
         if (p.creep) f << " creep";
         if (p.far) f << " far";
         if (p.start_annot) f << " start-annotation";
+        if (p.timed) f << " durations";
       }
       if (embedded) f << "; embedded";
       f << "; " << obstacles << " obstacles";
@@ -402,6 +404,11 @@ class Gen {
     Proc& p = ps[i];
     std::ostringstream o;
     o << "type T" << p.name << " {\n";
+    p.timed = chance(0.3);
+    const char* const durations[] = {"2", "3", "0.5"};
+    auto duration = [&]() {
+      if (p.timed) o << "    duration " << durations[pick(3)] << ";\n";
+    };
     if (p.arm) {
       o << "  state a between -1.5 and 1.5;\n";
       o << "  frame link = root * rotz(a);\n";
@@ -415,6 +422,7 @@ class Gen {
       if (chance(0.25)) o << "  footprint abstract = cylinder(root, " << num(r3(L * (chance(0.85) ? 1.2 : 0.6))) << ", " << num(2 * t + 0.01) << ");\n";
       o << "  motion Idle() { modifies; }\n";
       o << "  motion Swing(phi: scalar) {\n    modifies a;\n";
+      duration();
       if (chance(0.85)) o << "    inv min(start(a), phi) <= a && a <= max(start(a), phi);\n";
       o << "    post a == phi;\n";
       if (p.world_fp_trap)
@@ -448,6 +456,7 @@ class Gen {
     o << "  }\n";
     auto go = [&](const std::string& name, const std::string& tx, const std::string& ty) {
       o << "  motion " << name << " {\n    modifies x, y;\n";
+      duration();
       std::string pre;
       if (chance(0.3)) pre = "abs(y - " + ty + ") <= 0.2";
       if (chance(0.2)) pre += (pre.empty() ? "" : " && ") + std::string("-3.5 <= ") + tx + " && " + tx + " <= 3.5";
