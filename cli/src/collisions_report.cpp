@@ -48,7 +48,8 @@ const char* tag_of(const VcResult& r) {
 }  // namespace
 
 void print_collisions_text(const checker::CheckResult& communication, const geometry::CollisionReport& report,
-                           double eps, std::ostream& out) {
+                           std::ostream& out) {
+  const double eps = report.options.eps;
   out << "communication: ok (" << communication.stats.states << " states, " << communication.combinations.size()
       << " motion-primitive combinations)\n";
   for (const std::string& w : report.summary.warnings) out << "warning: " << w << "\n";
@@ -81,8 +82,8 @@ void print_collisions_text(const checker::CheckResult& communication, const geom
   out << "\n";
 }
 
-std::string collisions_json(const checker::CheckResult& communication, const geometry::CollisionReport& report,
-                            double eps) {
+std::string collisions_json(const checker::CheckResult& communication, const geometry::CollisionReport& report) {
+  const double eps = report.options.eps;
   using nlohmann::json;
   json j;
   j["command"] = "collisions";

@@ -11,9 +11,8 @@
 namespace pgcd::cli {
 
 void print_collisions_text(const checker::CheckResult& communication, const geometry::CollisionReport& report,
-                           double eps, std::ostream& out);
+                           std::ostream& out);
 
-std::string collisions_json(const checker::CheckResult& communication, const geometry::CollisionReport& report,
-                            double eps);
+std::string collisions_json(const checker::CheckResult& communication, const geometry::CollisionReport& report);
 
 }  // namespace pgcd::cli

@@ -140,7 +140,7 @@ int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool 
     };
   }
   geometry::CollisionReport report = geometry::check_collisions(*model.info, r, dopt);
-  if (o.smt2_dir && !geometry::write_smt2(report, *o.smt2_dir, o.eps, &error)) {
+  if (o.smt2_dir && !geometry::write_smt2(report, *o.smt2_dir, &error)) {
     err << "pgcd-mc: --emit-smt2: " << error << "\n";
     return kExitInputError;
   }
@@ -152,8 +152,8 @@ int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool 
     }
     if (!o.quiet) err << "pgcd-mc: wrote " << n << " picture" << (n == 1 ? "" : "s") << " to " << *o.svg_dir << "\n";
   }
-  if (o.json) out << collisions_json(r, report, o.eps) << "\n";
-  else print_collisions_text(r, report, o.eps, out);
+  if (o.json) out << collisions_json(r, report) << "\n";
+  else print_collisions_text(r, report, out);
   if (report.summary.refuted > 0) return kExitViolation;
   if (report.summary.unknown > 0) return kExitUnknown;
   return kExitOk;

@@ -14,6 +14,7 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
                                  const DischargeOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   CollisionReport report;
+  report.options = options;
   report.set = generate_vcs(info, communication, options.eps);
   report.results = discharge(report.set, options);
   recheck_witnesses(info, report.set, report.results, options.eps);
@@ -35,7 +36,8 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
   return report;
 }
 
-bool write_smt2(CollisionReport& report, const std::string& dir, double eps, std::string* error) {
+bool write_smt2(CollisionReport& report, const std::string& dir, std::string* error) {
+  const double eps = report.options.eps;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {

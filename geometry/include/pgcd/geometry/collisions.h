@@ -29,6 +29,7 @@ struct CollisionReport {
   VcSet set;
   std::vector<VcResult> results;  // parallel to set.vcs
   CollisionSummary summary;
+  DischargeOptions options;       // what the VCs were generated and decided with (eps among them)
 };
 
 // `communication` must be complete and ok (the caller stops on a deadlock or an incomplete search).
@@ -39,10 +40,10 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
 // a witness or without the shapes. show.h's shape_text prints them.
 std::optional<std::array<PlacedShape, 2>> witness_footprints(const CollisionReport& report, std::size_t vc);
 
-// Writes every VC's query as SMT-LIB2 to DIR/<id with '/' as '_'>.smt2 (unsat means proved for
+// Writes every VC's query (with the report's eps) as SMT-LIB2 to DIR/<id with '/' as '_'>.smt2 (unsat means proved for
 // implications and footprint VCs; sat means proved for the satisfiability VCs, which the file's header
 // comment says). Returns false and sets `error` when the directory cannot be written.
-bool write_smt2(CollisionReport& report, const std::string& dir, double eps, std::string* error);
+bool write_smt2(CollisionReport& report, const std::string& dir, std::string* error);
 
 // Writes DIR/<id>.svg for every refuted VC with a witness state (svg.h): for a footprint VC its two
 // footprints, otherwise every process's own footprint, at the witness state, with the obstacles. With
