@@ -27,6 +27,14 @@ const char* to_string(StepKind k) {
   return "local";
 }
 
+const char* step_flags_text(const ComboEntry& e) {
+  if (e.waiting) return " (waiting)";
+  if (e.starts && !e.ends) return " (starts)";
+  if (!e.starts && !e.ends) return " (continues)";
+  if (!e.starts && e.ends) return " (ends)";
+  return "";
+}
+
 std::string describe_args(const ComboEntry& e) {
   std::string out;
   std::size_t k = 0;

@@ -91,10 +91,7 @@ std::string describe_combination(const Combination& c) {
       out += describe_args(e);
       out += ')';
     }
-    if (e.waiting) out += " (waiting)";
-    else if (e.starts && !e.ends) out += " (starts)";
-    else if (!e.starts && !e.ends) out += " (continues)";
-    else if (!e.starts && e.ends) out += " (ends)";
+    out += step_flags_text(e);
   }
   return out;
 }

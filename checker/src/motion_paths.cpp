@@ -67,12 +67,7 @@ class PathWalker {
       case LocKind::Local: {
         if (l.assign_var) {
           // The conditions taken so far may read the variable assigned here: forget them.
-          std::vector<PathCondition> kept;
-          for (const PathCondition& c : conds) {
-            std::vector<std::string> reads;
-            collect_reads(*c.cond, reads);
-            if (std::find(reads.begin(), reads.end(), *l.assign_var) == reads.end()) kept.push_back(c);
-          }
+          std::vector<PathCondition> kept = not_reading(conds, {*l.assign_var});
           walk(l.next, kept, receives, on_path, out);
         } else {
           walk(l.next, conds, receives, on_path, out);
@@ -82,6 +77,21 @@ class PathWalker {
       default: walk(l.next, conds, receives, on_path, out); break;  // Send
     }
     on_path.erase(at);
+  }
+
+  // The conditions of `conds` that read none of `vars` (those a step overwrites).
+  static std::vector<PathCondition> not_reading(const std::vector<PathCondition>& conds,
+                                                const std::vector<std::string>& vars) {
+    std::vector<PathCondition> kept;
+    for (const PathCondition& c : conds) {
+      std::vector<std::string> reads;
+      collect_reads(*c.cond, reads);
+      const bool overwritten = std::any_of(vars.begin(), vars.end(), [&](const std::string& v) {
+        return std::find(reads.begin(), reads.end(), v) != reads.end();
+      });
+      if (!overwritten) kept.push_back(c);
+    }
+    return kept;
   }
 
   // The cases of the receive at `at` that may fire before any round, each with the conditions that do
@@ -97,14 +107,7 @@ class PathWalker {
     through_.push_back(l.where);
     for (std::uint32_t c = 0; c < l.cases.size(); ++c) {
       if (!before_round_.count({l.where.line, l.where.col, c})) continue;
-      std::vector<PathCondition> kept;
-      for (const PathCondition& pc : conds) {
-        std::vector<std::string> reads;
-        collect_reads(*pc.cond, reads);
-        bool binds = false;
-        for (const std::string& v : l.cases[c].params) binds = binds || std::find(reads.begin(), reads.end(), v) != reads.end();
-        if (!binds) kept.push_back(pc);
-      }
+      std::vector<PathCondition> kept = not_reading(conds, l.cases[c].params);
       walk(l.cases[c].target, kept, receives, on_path, out);
     }
     through_.pop_back();

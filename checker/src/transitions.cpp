@@ -132,10 +132,11 @@ std::optional<ExactTime> duration_at(const Model& m, const State& s, std::size_t
     else if (v.kind == Value::Kind::Bool) args[i] = v.boolean ? 1.0 : 0.0;
   }
   const CfaLoc& cl = pm.cfa.locs[at];
-  const std::string where = cl.where.file + ":" + std::to_string(cl.where.line) + ":" + std::to_string(cl.where.col);
+  // Only for the error messages: not built on the path of every timed step.
+  auto where = [&] { return cl.where.file + ":" + std::to_string(cl.where.line) + ":" + std::to_string(cl.where.col); };
   for (const std::size_t i : l.duration_params) {
     if (i < args.size() && !args[i]) {
-      error = "the duration of motion '" + cl.motion + "' at " + where + " reads its parameter '" +
+      error = "the duration of motion '" + cl.motion + "' at " + where() + " reads its parameter '" +
               l.timed->params[i].name.text + "', whose argument is not known in a reachable state";
       return std::nullopt;
     }
@@ -143,7 +144,7 @@ std::optional<ExactTime> duration_at(const Model& m, const State& s, std::size_t
   const auto d = frontend::evaluate_duration(*pm.info, *pm.resolved, *l.timed, args);
   const auto exact = d ? exact_time_of(*d) : std::nullopt;
   if (!exact || exact->is_zero()) {
-    error = "the duration of motion '" + cl.motion + "' at " + where + " is no positive number" +
+    error = "the duration of motion '" + cl.motion + "' at " + where() + " is no positive number" +
             (d ? " with at most 18 digits (" + std::to_string(*d) + ")" : std::string(" here"));
     return std::nullopt;
   }

@@ -55,10 +55,7 @@ std::string entry_text(const checker::ComboEntry& e) {
     s += describe_args(e);
     s += ')';
   }
-  if (e.waiting) s += " (waiting)";
-  else if (e.starts && !e.ends) s += " (starts)";
-  else if (!e.starts && !e.ends) s += " (continues)";
-  else if (!e.starts && e.ends) s += " (ends)";
+  s += checker::step_flags_text(e);
   return s + " [" + where(e.loc) + "]";
 }
 

@@ -63,6 +63,10 @@ struct ComboEntry {
 // The argument values of an entry as text: "2, 0, Pnt(2.2, 0, 0) from C", "?" where not known.
 std::string describe_args(const ComboEntry& e);
 
+// How the entry's motion stands in its step: " (waiting)", " (starts)", " (continues)", " (ends)", or ""
+// for a motion that starts and ends in it (every motion with unit durations).
+const char* step_flags_text(const ComboEntry& e);
+
 // One entry per process, in SystemSpec order.
 using Combination = std::vector<ComboEntry>;
 
