@@ -108,7 +108,7 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
         const auto exact = exact_time_of(*d.constant);
         if (!exact || exact->is_zero()) {
           diags.error(system[p].program->file, pos_of(l),
-                      "the duration of motion '" + l.motion + "' is no positive number with at most 18 digits");
+                      "the duration of motion '" + l.motion + "' is not a positive number that exact time can hold (a fraction of 64-bit integers)");
           continue;
         }
         t.constant = *exact;

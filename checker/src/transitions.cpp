@@ -144,8 +144,8 @@ std::optional<ExactTime> duration_at(const Model& m, const State& s, std::size_t
   const auto d = frontend::evaluate_duration(*pm.info, *pm.resolved, *l.timed, args);
   const auto exact = d ? exact_time_of(*d) : std::nullopt;
   if (!exact || exact->is_zero()) {
-    error = "the duration of motion '" + cl.motion + "' at " + where() + " is no positive number" +
-            (d ? " with at most 18 digits (" + std::to_string(*d) + ")" : std::string(" here"));
+    error = "the duration of motion '" + cl.motion + "' at " + where() + " is not a positive number that exact time can hold (a fraction of 64-bit integers)" +
+            (d ? " (" + std::to_string(*d) + ")" : std::string(" here"));
     return std::nullopt;
   }
   return exact;

@@ -142,6 +142,39 @@ process B : T on world program { B0: Wait(0.3); send(A, go, 1); }
   EXPECT_EQ(combinations(r.j), (std::vector<std::string>{"A0:Wait:se | B0:Wait:s", "A1:Wait:se | B0:Wait:e"}));
 }
 
+// Three thirds end exactly when 1 does, and two half turns when a whole one does: a duration without
+// a finite decimal is the simplest fraction near its double, or the double's exact value when it has
+// none (the shortest decimal of 1/3 summed three times was 0.9999999999999999, and B's send found A
+// still moving: a false deadlock).
+TEST(Durations, ThirdsAndHalfTurnsAddUpExactly) {
+  const Result thirds = check("three-thirds", R"(
+process A : T on world program { A0: Wait(1/3); A1: Wait(1/3); A2: Wait(1/3); send(B, go, 1); }
+process B : T on world program { B0: Wait(1); B1: receive(Idle) { case go(v) => skip; } }
+)");
+  EXPECT_EQ(thirds.status, 0) << thirds.err;
+  EXPECT_EQ(thirds.j["verdict"], "ok");
+  const Result sevenths = check("sevenths", R"(
+process A : T on world program { A0: Wait(2/7); A1: Wait(2/7); A2: receive(Idle) { case go(v) => skip; } }
+process B : T on world program { B0: Wait(4/7); send(A, go, 1); }
+)");
+  EXPECT_EQ(sevenths.status, 0) << sevenths.err;
+  EXPECT_EQ(sevenths.j["verdict"], "ok");
+  // Durations of pi, from the motions' own declarations (a program does not know pi).
+  const Result turns = check("half-turns", R"(
+type R {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Idle() { modifies; }
+  motion HalfTurn() { modifies; duration pi / 2; }
+  motion Turn() { modifies; duration pi; }
+}
+process A : R on world program { A0: HalfTurn; A1: HalfTurn; A2: receive(Idle) { case go(v) => skip; } }
+process B : R on world program { B0: Turn; send(A, go, 1); }
+)");
+  EXPECT_EQ(turns.status, 0) << turns.err;
+  EXPECT_EQ(turns.j["verdict"], "ok");
+}
+
 // Unit durations written out are today's rounds: no flags, no time, the same combinations.
 TEST(Durations, DurationOneIsARound) {
   const Result r = check("unit", R"(

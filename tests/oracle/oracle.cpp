@@ -14,8 +14,8 @@
 #include <set>
 #include <sstream>
 #include <variant>
-#include <charconv>
 
+#include <boost/multiprecision/cpp_int.hpp>
 #include <boost/rational.hpp>
 
 #include <Eigen/Dense>
@@ -124,30 +124,51 @@ double floored_mod(double a, double b) {
   return r;
 }
 
-// Exact time (SEMANTICS §3 "Durations"): a duration enters as the rational of its shortest decimal.
+// Exact time (SEMANTICS §3 "Durations"): a duration computed in doubles enters as the simplest
+// rational (smallest denominator) within 4 ulps of the double where that is a decimal or has a
+// denominator up to 10^6, else as the double's exact value. The simplest rational is found here by a walk down the
+// Stern-Brocot tree in arbitrary precision, independently of the checker's continued fractions.
 using Time = boost::rational<long long>;
 
 std::optional<Time> time_of(double d) {
+  using boost::multiprecision::cpp_int;
+  using boost::multiprecision::cpp_rational;
   if (!std::isfinite(d) || d <= 0) return std::nullopt;
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, d, std::chars_format::scientific);
-  const std::string t(buf, res.ptr);
-  const std::size_t e = t.find('e');
-  long long digits = 0;
-  int exponent = std::stoi(t.substr(e + 1));
-  bool fraction = false;
-  for (std::size_t i = 0; i < e; ++i) {
-    if (t[i] == '.') {
-      fraction = true;
-      continue;
-    }
-    digits = digits * 10 + (t[i] - '0');
-    if (fraction) --exponent;
+  double lo_d = d, hi_d = d;
+  for (int i = 0; i < 4; ++i) {
+    lo_d = std::nextafter(lo_d, 0.0);
+    hi_d = std::nextafter(hi_d, INFINITY);
   }
-  long long num = digits, den = 1;
-  for (; exponent > 0; --exponent) num *= 10;
-  for (; exponent < 0; ++exponent) den *= 10;
-  return Time(num, den);
+  const cpp_rational lo(lo_d), hi(hi_d);  // exact: a double is a dyadic fraction
+  const cpp_int a = numerator(lo), b = denominator(lo), c = numerator(hi), e = denominator(hi);
+  cpp_int lp = 0, lq = 1, rp = 1, rq = 0;  // the walk's bounds lp/lq < x < rp/rq
+  for (;;) {
+    const cpp_int mp = lp + rp, mq = lq + rq;
+    if (mp * b < a * mq) {
+      // Right as far as the mediant stays below lo: lp/lq += k * rp/rq.
+      const cpp_int k = (a * lq - b * lp - 1) / (b * rp - a * rq);
+      lp += k * rp;
+      lq += k * rq;
+    } else if (mp * e > c * mq) {
+      const cpp_int k = (e * rp - c * rq - 1) / (c * lq - e * lp);
+      rp += k * lp;
+      rq += k * lq;
+    } else {
+      // A decimal, or a fraction of denominator up to 10^6, is meant; otherwise (pi / 2) the double.
+      cpp_int rest = mq;
+      while (rest % 2 == 0) rest /= 2;
+      while (rest % 5 == 0) rest /= 5;
+      cpp_int num = mp, den = mq;
+      if (rest != 1 && mq > 1'000'000) {
+        const cpp_rational exact(d);
+        num = numerator(exact);
+        den = denominator(exact);
+      }
+      constexpr long long kMax = std::numeric_limits<long long>::max();
+      if (num > kMax || den > kMax) return std::nullopt;
+      return Time(static_cast<long long>(num), static_cast<long long>(den));
+    }
+  }
 }
 
 struct Proc {
