@@ -16,6 +16,7 @@ add_library(pgcd_checker
   src/properties.cpp
   src/trace.cpp
   src/check.cpp
+  src/check_options.cpp
   src/promela_emitter.cpp
   src/motion_paths.cpp
   src/system.cpp

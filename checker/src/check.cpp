@@ -24,12 +24,15 @@
 #include "model.h"
 #include "properties.h"
 #include "trace.h"
+#include "pgcd/frontend/internal_error.h"
 
 namespace pgcd::checker {
 
 CheckResult check_communication(const SystemSpec& system, const CheckOptions& options,
                                 frontend::Diagnostics& diags) {
+  PGCD_CHECK(options.is_valid(), "check_communication called with invalid options");
   CheckResult r;
+  r.options = options;
   for (const auto& p : system) {
     if (!p.program) {
       diags.error(nullptr, {}, "process '" + p.name + "' has no program");
@@ -148,15 +151,19 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
 
   if (!x.complete) {
     r.reason = x.stop_reason + " after " + std::to_string(r.stats.states) + " states";
+    r.stopped_by = x.stopped_by;
     if (r.verdict == Verdict::Unknown && x.stop_reason.rfind("the duration", 0) == 0) {
       // Not a limit: a duration that the tracked data does not determine.
     } else if (r.verdict == Verdict::Unknown) {
+      r.abstract_data_may_help = options.data == DataSemantics::Tracked;
       if (auto g = growing_variable(m, x)) {
         r.reason += "; the tracked variable '" + g->first + "' took " + std::to_string(g->second) +
-                    " distinct values and may grow without bound: try --abstract-data (every "
-                    "condition nondeterministic, a finite state space) or raise the limit";
+                    " distinct values and may grow without bound: raise the limit, or use the abstract "
+                    "data semantics (every condition nondeterministic, a finite state space)";
       } else {
-        r.reason += "; raise the limit, or try --abstract-data for a smaller state space";
+        r.reason += r.abstract_data_may_help
+                        ? "; raise the limit, or use the abstract data semantics for a smaller state space"
+                        : "; raise the limit";
       }
     } else {
       r.reason += "; the verdict holds, but the combination set may be incomplete";

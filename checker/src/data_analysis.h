@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "cfa.h"
-#include "pgcd/checker/check.h"
+#include "pgcd/checker/check_options.h"
 
 namespace pgcd::checker {
 

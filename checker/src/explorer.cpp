@@ -131,9 +131,10 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
   std::vector<std::unordered_set<std::string>> distinct(bounded.size());
   std::string value_bytes;
 
-  auto stop = [&](std::string why) {
+  auto stop = [&](std::string why, Limit limit = Limit::None) {
     x.complete = false;
     x.stop_reason = std::move(why);
+    x.stopped_by = limit;
   };
 
   // More threads than oneTBB's default concurrency (the cores available) would only be refused with a
@@ -155,13 +156,13 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
     const std::size_t mem = x.memory_bytes();
     if (mem > x.peak_memory_bytes) x.peak_memory_bytes = mem;
     if (mem > limits.max_memory_bytes) {
-      stop("memory limit reached (--max-memory " + std::to_string(limits.max_memory_bytes >> 20) + " MiB)");
+      stop("memory limit reached (" + std::to_string(limits.max_memory_bytes >> 20) + " MiB)", Limit::Memory);
       return false;
     }
     if (limits.time_limit_seconds > 0 && since(t0) > limits.time_limit_seconds) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%g", limits.time_limit_seconds);
-      stop(std::string("time limit reached (--time-limit ") + buf + " s)");
+      stop(std::string("time limit reached (") + buf + " s)", Limit::Time);
       return false;
     }
     if (limits.progress && since(last_progress) >= limits.progress_interval_seconds) {
@@ -345,7 +346,7 @@ Exploration explore(const Model& m, const ExploreLimits& limits) {
         break;
       }
       if (over) {
-        stop("state limit reached (--max-states " + std::to_string(limits.max_states) + ")");
+        stop("state limit reached (" + std::to_string(limits.max_states) + " states)", Limit::States);
         ++next;
         ++done;
         stopped = true;

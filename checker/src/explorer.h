@@ -37,6 +37,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <limits>
 #include <vector>
 
 #include "frontier_queue.h"
@@ -50,9 +51,11 @@
 
 namespace pgcd::checker {
 
+// The search's own limits, built from CheckOptions by check.cpp (where the defaults are). Left at
+// these values a search has no limit and no reduction: what the unit tests of the explorer want.
 struct ExploreLimits {
-  std::uint64_t max_states = 10'000'000;
-  std::uint64_t max_memory_bytes = 8192ull << 20;
+  std::uint64_t max_states = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t max_memory_bytes = std::numeric_limits<std::uint64_t>::max();
   double time_limit_seconds = 0.0;  // 0: none
   bool progress = false;
   double progress_interval_seconds = 1.0;
@@ -105,6 +108,7 @@ struct Exploration {
   std::set<std::tuple<std::uint16_t, std::uint16_t, std::uint16_t>> receives_before_round;
   bool complete = true;                       // false: a limit stopped the search
   std::string stop_reason;                    // which limit, when !complete
+  Limit stopped_by = Limit::None;             // the limit among CheckOptions' that stopped it, if one did
   // The global slot of the bounded variable that passed ExploreLimits::max_distinct_values (then
   // !complete): the caller starts again with it untracked.
   std::optional<std::size_t> widen_slot;

@@ -142,7 +142,7 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
                           "', and its argument here reads '" + v +
                           "', which the checker does not track (a physical state, an input, a variable never "
                           "assigned or an untracked payload" +
-                          (semantics == DataSemantics::Abstract ? std::string(", or any variable under --abstract-data")
+                          (semantics == DataSemantics::Abstract ? std::string(", or any variable under the abstract data semantics")
                                                                 : std::string()) +
                           "): a duration must be known");
         }

@@ -26,9 +26,14 @@
 //   warnings     list of {kind, message, file, line, col} (file/line/col null when not tied to a place)
 //   stats        {states, transitions, rounds, seconds, peak_memory_bytes, bytes_per_state,
 //                 states_per_second}
+//   options      what the check was asked to do: {data ("tracked" | "abstract"), max_states,
+//                 max_memory_mib, time_limit_seconds (0: none), max_distinct_values (0: never),
+//                 partial_order_reduction, jobs, hash_compact}
 #include "json_report.h"
 
 #include <nlohmann/json.hpp>
+
+#include "options.h"
 
 namespace pgcd::cli {
 
@@ -85,7 +90,7 @@ void put_location(json& j, const checker::StmtLocation& l) {
 std::string json_report(const CheckResult& r) {
   json j;
   j["verdict"] = checker::to_string(r.verdict);
-  j["reason"] = r.reason.empty() ? json(nullptr) : json(r.reason);
+  j["reason"] = r.reason.empty() ? json(nullptr) : json(reason_with_flags(r));
   j["complete"] = r.complete;
   j["exhaustive"] = r.exhaustive;
   j["timed"] = r.timed;
@@ -151,6 +156,15 @@ std::string json_report(const CheckResult& r) {
                 {"peak_memory_bytes", r.stats.peak_memory_bytes},
                 {"bytes_per_state", r.stats.bytes_per_state},
                 {"states_per_second", r.stats.states_per_second}};
+  const checker::CheckOptions& o = r.options;
+  j["options"] = {{"data", o.data == checker::DataSemantics::Tracked ? "tracked" : "abstract"},
+                  {"max_states", o.max_states},
+                  {"max_memory_mib", o.max_memory_mib},
+                  {"time_limit_seconds", o.time_limit_seconds},
+                  {"max_distinct_values", o.max_distinct_values},
+                  {"partial_order_reduction", o.partial_order_reduction},
+                  {"jobs", o.jobs},
+                  {"hash_compact", o.hash_compact}};
   return j.dump();
 }
 

@@ -10,6 +10,15 @@ namespace po = boost::program_options;
 
 namespace {
 
+const checker::CheckOptions kCheck;           // the defaults the help text shows
+const geometry::DischargeOptions kDischarge;
+
+std::string shortest(double d) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, d);
+  return std::string(buf, r.ptr);
+}
+
 po::options_description visible_options() {
   po::options_description commands("Commands (exactly one)");
   commands.add_options()
@@ -26,20 +35,24 @@ po::options_description visible_options() {
   opts.add_options()
       ("abstract-data", "every condition except literal true/false is nondeterministic (the paper's abstraction)")
       ("json", "print exactly one JSON object on stdout")
-      ("max-states", po::value<std::string>()->value_name("N"), "stop with verdict unknown after N states (default 10000000)")
-      ("max-memory", po::value<std::string>()->value_name("MiB"), "stop with verdict unknown above this memory (default 8192)")
+      ("max-states", po::value<std::string>()->value_name("N"),
+       ("stop with verdict unknown after N states (default " + std::to_string(kCheck.max_states) + ")").c_str())
+      ("max-memory", po::value<std::string>()->value_name("MiB"),
+       ("stop with verdict unknown above this memory (default " + std::to_string(kCheck.max_memory_mib) + ")").c_str())
       ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none)")
-      ("max-values", po::value<std::string>()->value_name("N"), "a variable that decides no condition (a counter that only "
-                                                               "reaches motion arguments or payloads) is untracked after "
-                                                               "N distinct values, with a warning (default 32; 0: never)")
+      ("max-values", po::value<std::string>()->value_name("N"),
+       ("a variable that decides no condition (a counter that only reaches motion arguments or payloads) is "
+        "untracked after N distinct values, with a warning (default " + std::to_string(kCheck.max_distinct_values) +
+        "; 0: never)").c_str())
       ("quiet,q", "no progress lines on stderr (by default one a second on a terminal, one every 5 s otherwise)")
       ("no-por", "no partial-order reduction: explore every interleaving of zero-time steps")
       ("jobs,j", po::value<std::string>()->value_name("N"), "threads for the search (default 1: on the 2-vCPU test machine "
                                                           "-j 2 measured slower; the result is the same for every N)")
       ("hash-compact", "store a 64-bit hash per state instead of the state: less memory, but not exhaustive "
                        "(the output gives the omission probability; exit 0 only says no violation was found)")
-      ("eps", po::value<double>()->value_name("E"), "with --collisions: tolerance of equalities in goals, and depth "
-                                                    "below which touching footprints do not collide (default 1e-9)")
+      ("eps", po::value<double>()->value_name("E"),
+       ("with --collisions: tolerance of equalities in goals, and depth below which touching footprints do "
+        "not collide (default " + shortest(kDischarge.eps) + ")").c_str())
       ("svg", po::value<std::string>()->value_name("DIR"), "with --collisions: a picture (top and side view) per refuted VC in DIR")
       ("svg-all", "with --svg: also a picture per combination")
       ("emit-smt2", po::value<std::string>()->value_name("DIR"), "with --collisions: every VC as an SMT-LIB2 file in DIR")
@@ -121,11 +134,7 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     error = "--show takes exactly one MODEL";
     return std::nullopt;
   }
-  if (vm.count("eps")) o.eps = vm["eps"].as<double>();
-  if (!(o.eps >= 0 && o.eps <= 1e-2)) {
-    error = "--eps must be between 0 and 0.01";
-    return std::nullopt;
-  }
+  if (vm.count("eps")) o.discharge.eps = vm["eps"].as<double>();
   if (vm.count("svg")) o.svg_dir = vm["svg"].as<std::string>();
   o.svg_all = vm.count("svg-all") > 0;
   if (vm.count("emit-smt2")) o.smt2_dir = vm["emit-smt2"].as<std::string>();
@@ -141,12 +150,13 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     error = "--collisions takes exactly one MODEL";
     return std::nullopt;
   }
-  o.abstract_data = vm.count("abstract-data") > 0;
+  if (vm.count("abstract-data")) o.check.data = checker::DataSemantics::Abstract;
   o.json = vm.count("json") > 0;
   o.quiet = vm.count("quiet") > 0;
-  o.no_por = vm.count("no-por") > 0;
+  if (vm.count("no-por")) o.check.partial_order_reduction = false;
+  if (vm.count("hash-compact")) o.check.hash_compact = true;
   // Parsed by hand: lexical_cast would accept "-1" for an unsigned type and wrap it around.
-  auto count = [&](const char* name, std::uint64_t& dst) {
+  auto count = [&]<typename T>(const char* name, T& dst) {
     if (!vm.count(name)) return true;
     const std::string& t = vm[name].as<std::string>();
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), dst);
@@ -156,22 +166,30 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     }
     return true;
   };
-  if (!count("max-states", o.max_states) || !count("max-memory", o.max_memory_mib) || !count("jobs", o.jobs) ||
-      !count("max-values", o.max_values))
+  if (!count("max-states", o.check.max_states) || !count("max-memory", o.check.max_memory_mib) ||
+      !count("jobs", o.check.jobs) || !count("max-values", o.check.max_distinct_values))
     return std::nullopt;
-  o.jobs_given = vm.count("jobs") > 0;
-  if (o.jobs == 0 || o.jobs > 256) {
-    error = "--jobs must be between 1 and 256";
-    return std::nullopt;
-  }
-  o.hash_compact = vm.count("hash-compact") > 0;
-  if (vm.count("time-limit")) o.time_limit_seconds = vm["time-limit"].as<double>();
-  if (o.time_limit_seconds < 0) {
-    error = "--time-limit must not be negative";
-    return std::nullopt;
-  }
-  if (o.max_states == 0) {
-    error = "--max-states must be at least 1";
+  // The VCs are independent: without -j they are decided on every core.
+  o.discharge.jobs = vm.count("jobs") ? o.check.jobs : 0;
+  if (vm.count("time-limit")) o.check.time_limit_seconds = vm["time-limit"].as<double>();
+  // The library says what is wrong in its own terms; the flag is named here: the first given flag
+  // whose value alone makes the default options invalid.
+  std::string why;
+  if (!o.check.is_valid(&why) || !o.discharge.is_valid(&why)) {
+    std::string flag;
+    auto alone = [&](const char* name, auto set) {
+      if (!flag.empty() || !vm.count(name)) return;
+      checker::CheckOptions c;
+      geometry::DischargeOptions d;
+      set(c, d);
+      if (!c.is_valid() || !d.is_valid()) flag = name;
+    };
+    alone("max-states", [&](auto& c, auto&) { c.max_states = o.check.max_states; });
+    alone("max-memory", [&](auto& c, auto&) { c.max_memory_mib = o.check.max_memory_mib; });
+    alone("time-limit", [&](auto& c, auto&) { c.time_limit_seconds = o.check.time_limit_seconds; });
+    alone("jobs", [&](auto& c, auto&) { c.jobs = o.check.jobs; });
+    alone("eps", [&](auto&, auto& d) { d.eps = o.discharge.eps; });
+    error = (flag.empty() ? std::string("invalid options") : "--" + flag) + ": " + why;
     return std::nullopt;
   }
   if (o.command == Command::None && o.inputs.empty()) {
@@ -183,6 +201,21 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
     return std::nullopt;
   }
   return o;
+}
+
+std::string reason_with_flags(const checker::CheckResult& r) {
+  std::string s = r.reason;
+  std::vector<std::string> hints;
+  switch (r.stopped_by) {
+    case checker::Limit::None: break;
+    case checker::Limit::States: hints.push_back("--max-states N raises the state limit"); break;
+    case checker::Limit::Memory: hints.push_back("--max-memory MiB raises the memory limit"); break;
+    case checker::Limit::Time: hints.push_back("--time-limit S raises the time limit"); break;
+  }
+  if (r.abstract_data_may_help) hints.push_back("--abstract-data selects the abstract data semantics");
+  for (std::size_t i = 0; i < hints.size(); ++i) s += (i == 0 ? " (" : "; ") + hints[i];
+  if (!hints.empty()) s += ")";
+  return s;
 }
 
 }  // namespace pgcd::cli

@@ -49,18 +49,10 @@ int run_parse(const Options& o, std::ostream& out, std::ostream& err) {
 }
 
 checker::CheckOptions communication_options(const Options& o, bool err_is_terminal) {
-  checker::CheckOptions co;
-  co.data = o.abstract_data ? checker::DataSemantics::Abstract : checker::DataSemantics::Tracked;
-  co.max_states = o.max_states;
-  co.max_memory_mib = o.max_memory_mib;
-  co.time_limit_seconds = o.time_limit_seconds;
+  checker::CheckOptions co = o.check;
   // Progress goes to stderr also when it is not a terminal (a log, CI), less often.
   co.progress = !o.quiet;
   co.progress_interval_seconds = err_is_terminal ? 1.0 : 5.0;
-  co.max_distinct_values = static_cast<std::size_t>(o.max_values);
-  co.partial_order_reduction = !o.no_por;
-  co.jobs = static_cast<unsigned>(o.jobs);
-  co.hash_compact = o.hash_compact;
   return co;
 }
 
@@ -125,9 +117,7 @@ int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool 
         << "\n";
     return r.verdict == checker::Verdict::Deadlock || r.verdict == checker::Verdict::Zeno ? kExitViolation : kExitUnknown;
   }
-  geometry::DischargeOptions dopt;
-  dopt.eps = o.eps;
-  dopt.jobs = o.jobs_given ? static_cast<unsigned>(o.jobs) : 0;  // independent VCs: all cores by default
+  geometry::DischargeOptions dopt = o.discharge;
   if (!o.quiet) {
     // Progress on stderr: every VC that takes a while, and a count now and then.
     dopt.on_done = [&err](const geometry::Vc& vc, const geometry::VcResult& res, std::size_t done, std::size_t total) {
@@ -169,8 +159,7 @@ int run_emit_promela(const Options& o, std::ostream& out, std::ostream& err) {
     diags.print(err);
     return kExitInputError;
   }
-  const auto model = checker::emit_promela(
-      loaded.system, o.abstract_data ? checker::DataSemantics::Abstract : checker::DataSemantics::Tracked, diags);
+  const auto model = checker::emit_promela(loaded.system, o.check.data, diags);
   diags.print(err);
   if (!model) return kExitInputError;
   out << *model;

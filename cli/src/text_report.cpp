@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "options.h"
 #include "pgcd/frontend/printer.h"
 
 namespace pgcd::cli {
@@ -36,7 +37,7 @@ std::string verdict_line(const CheckResult& r) {
       return "verdict: deadlock (" + std::to_string(r.deadlock_states) +
              " deadlocked state(s) reachable; a shortest trace follows)";
     case Verdict::Zeno: return "verdict: Zeno cycle: a reachable cycle of zero-time steps (zeno)";
-    case Verdict::Unknown: return "verdict: unknown: " + r.reason;
+    case Verdict::Unknown: return "verdict: unknown: " + reason_with_flags(r);
   }
   return "verdict: unknown";
 }

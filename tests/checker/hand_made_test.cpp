@@ -189,9 +189,13 @@ TEST(HandMade, UnboundedCounterEndsUnknownWithAHint) {
   EXPECT_EQ(r.verdict, Verdict::Unknown);
   EXPECT_FALSE(r.complete);
   EXPECT_EQ(r.stats.states, 2000u);
-  EXPECT_NE(r.reason.find("--max-states 2000"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("state limit reached (2000 states)"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.stopped_by, pgcd::checker::Limit::States);
   EXPECT_NE(r.reason.find("'A.i'"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("--abstract-data"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("abstract data semantics"), std::string::npos) << r.reason;
+  EXPECT_TRUE(r.abstract_data_may_help);
+  // The library's words name no command-line flag; the CLI adds them.
+  EXPECT_EQ(r.reason.find("--"), std::string::npos) << r.reason;
   // The suggested abstraction has a finite state space.
   EXPECT_EQ(check(l, DataSemantics::Abstract, 2000).verdict, Verdict::Ok);
 }

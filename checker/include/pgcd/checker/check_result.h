@@ -9,6 +9,8 @@
 #include <tuple>
 #include <vector>
 
+#include "pgcd/checker/check_options.h"
+
 namespace pgcd::frontend {
 struct Expr;
 }
@@ -113,9 +115,15 @@ struct CheckStats {
   double states_per_second = 0.0;    // states stored / seconds
 };
 
+// The limit of CheckOptions that stopped an incomplete search, if one did.
+enum class Limit { None, States, Memory, Time };
+
 struct CheckResult {
+  CheckOptions options;                    // what the check was asked to do
   Verdict verdict = Verdict::Unknown;
   std::string reason;                      // for Unknown: which limit was hit, with a hint
+  Limit stopped_by = Limit::None;
+  bool abstract_data_may_help = false;     // the reason suggests DataSemantics::Abstract
   CheckStats stats;
   std::vector<Combination> combinations;   // distinct, sorted
   std::vector<std::size_t> discovery_order;  // combinations[discovery_order[k]] is the k-th one the

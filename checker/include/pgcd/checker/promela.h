@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "pgcd/checker/check.h"
+#include "pgcd/checker/check_options.h"
 #include "pgcd/checker/system.h"
 #include "pgcd/frontend/diagnostics.h"
 

@@ -51,9 +51,21 @@ struct DischargeOptions {
     o.reduce_above = static_cast<std::size_t>(-1);  // separate() is linear in the points; reducing costs more
     return o;
   }();
+  static constexpr double kMaxEps = 1e-2;  // beyond a centimetre an "equality" says little
+
+  // True when the options can be used; otherwise false, with the reason in `why` (if given).
+  bool is_valid(std::string* why = nullptr) const {
+    auto fail = [&](const char* reason) {
+      if (why) *why = reason;
+      return false;
+    };
+    if (!(eps >= 0 && eps <= kMaxEps)) return fail("the equality tolerance must be between 0 and 0.01");
+    if (enclosure_boxes == 0 || solver_boxes == 0) return fail("the box budgets must be at least 1");
+    return true;
+  }
 };
 
-// Decides every VC of `set` (results in the order of set.vcs). Adds the queries it needs to set.ctx
+// Decides every VC of `set` (results in the order of set.vcs); requires options.is_valid(). Adds the queries it needs to set.ctx
 // first (single-threaded), then decides the VCs in parallel.
 std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options);
 
