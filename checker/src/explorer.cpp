@@ -94,273 +94,304 @@ void expand(const Model& m, const PartialOrder* por, std::string_view stored, Ex
   }
 }
 
-}  // namespace
+// The breadth-first search, one chunk of states at a time in three phases: expand (the successors of
+// every state of the chunk, in parallel with -j), claim (with -j, the successors inserted into the
+// concurrent store, then numbered in sequential order) and judge (each state in id order: its
+// transitions counted, its round's combination recorded, a deadlock noted, the limits checked).
+class Search {
+ public:
+  Search(const Model& m, const ExploreLimits& limits)
+      : m_(m),
+        limits_(limits),
+        max_states_(std::min<std::uint64_t>(limits.max_states, 0x7FFFFFF0ull)),
+        x_(limits.hash_compact ? StateStore::Mode::HashCompact : StateStore::Mode::Lossless, max_states_),
+        lossless_(x_.store.lossless()),
+        t0_(Clock::now()),
+        last_progress_(t0_) {
+    x_.reduced = limits.partial_order_reduction;
+    if (limits.partial_order_reduction) por_.emplace(m);
+    x_.branch_outcomes.resize(m.procs.size());
+    for (std::size_t p = 0; p < m.procs.size(); ++p) x_.branch_outcomes[p].assign(m.procs[p].locs.size(), 0);
+    if (limits.max_distinct_values > 0)
+      for (const auto& pm : m.procs)
+        for (std::size_t i = 0; i < pm.data.bounded.size(); ++i)
+          if (pm.data.bounded[i]) bounded_.push_back(pm.slot_base + i);
+    distinct_.resize(bounded_.size());
+    // More threads than oneTBB's default concurrency (the cores available) would only be refused with
+    // a warning on stderr: clamp. The cycle proviso reads the store between two expansions: sequential.
+    jobs_ = std::clamp<std::size_t>(limits.jobs, 1,
+                                    static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency())));
+    if (limits.cycle_proviso) jobs_ = 1;
+    // The chunk is bounded so that the buffered successors stay small next to the store.
+    chunk_max_ = jobs_ > 1 ? 4096 : 1;
+    chunk_.resize(chunk_max_);
+    if (jobs_ > 1) arena_.emplace(static_cast<int>(jobs_));
+  }
 
-Exploration explore(const Model& m, const ExploreLimits& limits) {
-  // State ids are below 2^31 (the store's slots keep a bit for marks); a larger budget could not be
-  // stored anyway.
-  const std::uint64_t max_states = std::min<std::uint64_t>(limits.max_states, 0x7FFFFFF0ull);
-  Exploration x(limits.hash_compact ? StateStore::Mode::HashCompact : StateStore::Mode::Lossless, max_states);
-  x.reduced = limits.partial_order_reduction;
-  const bool lossless = x.store.lossless();
-  const bool record = limits.record_zero_edges;
-  const auto t0 = Clock::now();
-  auto last_progress = t0;
-  std::uint64_t last_progress_states = 0;
+  Exploration run() {
+    std::string bytes;
+    encode_state(m_, initial_state(m_), bytes);
+    x_.store.insert(bytes);
+    if (!lossless_) x_.frontier.push(bytes);
+    StateId next = 0;
+    bool stopped = false;
+    while (next < x_.store.size() && !stopped) {
+      if ((chunk_max_ > 1 || (next & 1023) == 0) && !within_limits(next)) break;
+      const StateId begin = next;
+      const std::size_t count = std::min<std::size_t>(x_.store.size() - next, chunk_max_);
+      expand_chunk(begin, count);
+      const bool batched = claim_chunk(begin, count);
+      const std::size_t judged = judge_chunk(begin, count, batched, stopped);
+      next += static_cast<StateId>(judged);
+      if (!lossless_) x_.frontier.pop(judged);
+    }
+    // States never expanded (the frontier at a stop) are not judged: no deadlock is claimed for them.
+    const std::size_t mem = x_.memory_bytes();
+    if (mem > x_.peak_memory_bytes) x_.peak_memory_bytes = mem;
+    x_.seconds = since(t0_);
+    return std::move(x_);
+  }
 
-  std::string bytes;
-  encode_state(m, initial_state(m), bytes);
-  x.store.insert(bytes);
-  if (!lossless) x.frontier.push(bytes);
+ private:
+  std::string_view stored(StateId begin, std::size_t i) const {
+    return lossless_ ? x_.store.bytes(static_cast<StateId>(begin + i)) : x_.frontier.at(i);
+  }
 
-  std::optional<PartialOrder> por;
-  if (limits.partial_order_reduction) por.emplace(m);
-  const PartialOrder* po = por ? &*por : nullptr;
+  void stop(std::string why, Limit limit = Limit::None) {
+    x_.complete = false;
+    x_.stop_reason = std::move(why);
+    x_.stopped_by = limit;
+  }
 
-  std::set<std::vector<std::uint16_t>> idle_seen;
-  std::vector<Successor> succs;
-  x.branch_outcomes.resize(m.procs.size());
-  for (std::size_t p = 0; p < m.procs.size(); ++p) x.branch_outcomes[p].assign(m.procs[p].locs.size(), 0);
-
-  // The bounded slots and the distinct values (encoded) each has taken so far.
-  std::vector<std::size_t> bounded;
-  if (limits.max_distinct_values > 0)
-    for (const auto& pm : m.procs)
-      for (std::size_t i = 0; i < pm.data.bounded.size(); ++i)
-        if (pm.data.bounded[i]) bounded.push_back(pm.slot_base + i);
-  std::vector<std::unordered_set<std::string>> distinct(bounded.size());
-  std::string value_bytes;
-
-  auto stop = [&](std::string why, Limit limit = Limit::None) {
-    x.complete = false;
-    x.stop_reason = std::move(why);
-    x.stopped_by = limit;
-  };
-
-  // More threads than oneTBB's default concurrency (the cores available) would only be refused with a
-  // warning on stderr: clamp. The cycle proviso reads the store between two expansions: sequential.
-  std::size_t jobs = std::clamp<std::size_t>(
-      limits.jobs, 1, static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency())));
-  if (limits.cycle_proviso) jobs = 1;
-  // The chunk is bounded so that the buffered successors stay small next to the store.
-  const std::size_t chunk_max = jobs > 1 ? 4096 : 1;
-  std::vector<Expansion> chunk(chunk_max);
-  std::optional<tbb::task_arena> arena;
-  if (jobs > 1) arena.emplace(static_cast<int>(jobs));
-  std::vector<const Candidate*> cands;  // a chunk's successors in sequential insertion order
-  std::vector<std::uint32_t> owner;     // the chunk index of each candidate's source state
-  std::vector<StateStore::Claim> claims;
-
-  // Returns false when a limit stops the search (checked between chunks, or every 1024 states).
-  auto within_limits = [&](StateId next) {
-    const std::size_t mem = x.memory_bytes();
-    if (mem > x.peak_memory_bytes) x.peak_memory_bytes = mem;
-    if (mem > limits.max_memory_bytes) {
-      stop("memory limit reached (" + std::to_string(limits.max_memory_bytes >> 20) + " MiB)", Limit::Memory);
+  // False when a limit stops the search (checked between chunks, or every 1024 states).
+  bool within_limits(StateId next) {
+    const std::size_t mem = x_.memory_bytes();
+    if (mem > x_.peak_memory_bytes) x_.peak_memory_bytes = mem;
+    if (mem > limits_.max_memory_bytes) {
+      stop("memory limit reached (" + std::to_string(limits_.max_memory_bytes >> 20) + " MiB)", Limit::Memory);
       return false;
     }
-    if (limits.time_limit_seconds > 0 && since(t0) > limits.time_limit_seconds) {
+    if (limits_.time_limit_seconds > 0 && since(t0_) > limits_.time_limit_seconds) {
       char buf[64];
-      std::snprintf(buf, sizeof buf, "%g", limits.time_limit_seconds);
+      std::snprintf(buf, sizeof buf, "%g", limits_.time_limit_seconds);
       stop(std::string("time limit reached (") + buf + " s)", Limit::Time);
       return false;
     }
-    if (limits.progress && since(last_progress) >= limits.progress_interval_seconds) {
-      const double dt = since(last_progress);
-      std::fprintf(stderr, "pgcd-mc: %zu states, %.0f states/s, frontier %zu, %.1f MiB\n", x.store.size(),
-                   static_cast<double>(x.store.size() - last_progress_states) / dt,
-                   static_cast<std::size_t>(x.store.size() - next), static_cast<double>(mem) / 1048576.0);
-      last_progress = Clock::now();
-      last_progress_states = x.store.size();
+    if (limits_.progress && since(last_progress_) >= limits_.progress_interval_seconds) {
+      const double dt = since(last_progress_);
+      std::fprintf(stderr, "pgcd-mc: %zu states, %.0f states/s, frontier %zu, %.1f MiB\n", x_.store.size(),
+                   static_cast<double>(x_.store.size() - last_progress_states_) / dt,
+                   static_cast<std::size_t>(x_.store.size() - next), static_cast<double>(mem) / 1048576.0);
+      last_progress_ = Clock::now();
+      last_progress_states_ = x_.store.size();
     }
     return true;
-  };
+  }
 
-  StateId next = 0;
-  bool stopped = false;
-  while (next < x.store.size() && !stopped) {
-    if ((chunk_max > 1 || (next & 1023) == 0) && !within_limits(next)) break;
-
-    // 1. Expand the chunk [chunk_begin, chunk_begin + count).
-    const StateId chunk_begin = next;
-    const std::size_t count = std::min<std::size_t>(x.store.size() - next, chunk_max);
-    auto stored = [&](std::size_t i) {
-      return lossless ? x.store.bytes(static_cast<StateId>(chunk_begin + i)) : x.frontier.at(i);
-    };
-    if (jobs > 1 && count > 1) {
-      arena->execute([&] {
+  // Phase 1: the successors of the states [begin, begin + count), from their stored bytes alone.
+  void expand_chunk(StateId begin, std::size_t count) {
+    const PartialOrder* po = por_ ? &*por_ : nullptr;
+    if (jobs_ > 1 && count > 1) {
+      arena_->execute([&] {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                             std::vector<Successor> scratch;
                             for (std::size_t i = r.begin(); i != r.end(); ++i)
-                              expand(m, po, stored(i), chunk[i], scratch);
+                              expand(m_, po, stored(begin, i), chunk_[i], scratch);
                           });
       });
     } else {
-      for (std::size_t i = 0; i < count; ++i) expand(m, po, stored(i), chunk[i], succs);
+      for (std::size_t i = 0; i < count; ++i) expand(m_, po, stored(begin, i), chunk_[i], succs_);
     }
-
-    if (limits.cycle_proviso) {  // chunk_max == 1
-      Expansion& e = chunk[0];
+    if (limits_.cycle_proviso) {  // chunk_max_ == 1
+      Expansion& e = chunk_[0];
       bool any_stored = false;
       for (std::size_t k = 0; k < e.count && !any_stored; ++k)
-        any_stored = x.store.find(e.succ[k].bytes, e.succ[k].hash).has_value();
+        any_stored = x_.store.find(e.succ[k].bytes, e.succ[k].hash).has_value();
       if (e.reduced && any_stored) {
-        succs.clear();
-        zero_time_steps(m, e.s, succs);
+        succs_.clear();
+        zero_time_steps(m_, e.s, succs_);
         e.count = 0;
-        for (const auto& sc : succs) e.push(m, sc.step, sc.state);
+        for (const auto& sc : succs_) e.push(m_, sc.step, sc.state);
       }
     }
+  }
 
-    auto stored_new = [&](std::size_t i, StateId id, bool fresh, const Candidate& c) {
-      if (fresh) {
-        ++chunk[i].children;
-        if (!lossless) x.frontier.push(c.bytes);
+  // A successor of chunk state i is stored (or was already, as `id`).
+  void stored_successor(StateId begin, std::size_t i, StateId id, bool fresh, const Candidate& c) {
+    if (fresh) {
+      ++chunk_[i].children;
+      if (!lossless_) x_.frontier.push(c.bytes);
+    }
+    if (limits_.record_zero_edges && !chunk_[i].round)
+      x_.zero_edges.push_back({static_cast<StateId>(begin + i), id});
+  }
+
+  // Phase 2, with jobs > 1: every successor claimed in the concurrent store, then the new ones
+  // numbered in the order a sequential search would give. False when the chunk is left to phase 3
+  // (one thread, or the batch could pass the state limit).
+  bool claim_chunk(StateId begin, std::size_t count) {
+    if (jobs_ <= 1 || count <= 1) return false;
+    cands_.clear();
+    owner_.clear();
+    for (std::size_t i = 0; i < count; ++i)
+      for (std::size_t k = 0; k < chunk_[i].count; ++k) {
+        cands_.push_back(&chunk_[i].succ[k]);
+        owner_.push_back(static_cast<std::uint32_t>(i));
       }
-      if (record && !chunk[i].round) x.zero_edges.push_back({static_cast<StateId>(chunk_begin + i), id});
+    std::size_t buf = cands_.capacity() * (sizeof(void*) + sizeof(std::uint32_t) + sizeof(StateStore::Claim));
+    for (const auto& e : chunk_) buf += e.memory_bytes();
+    x_.buffer_bytes = std::max(x_.buffer_bytes, buf);
+    if (x_.store.size() + cands_.size() > max_states_ || !x_.store.prepare_batch(cands_.size())) return false;
+    claims_.resize(cands_.size());
+    const std::function<std::string_view(std::uint32_t)> cand_bytes = [&](std::uint32_t k) {
+      return std::string_view(cands_[k]->bytes);
     };
-
-    // 2. With jobs > 1: claim every successor in the concurrent store, then number the new ones.
-    bool batched = false;
-    if (jobs > 1 && count > 1) {
-      cands.clear();
-      owner.clear();
-      for (std::size_t i = 0; i < count; ++i)
-        for (std::size_t k = 0; k < chunk[i].count; ++k) {
-          cands.push_back(&chunk[i].succ[k]);
-          owner.push_back(static_cast<std::uint32_t>(i));
-        }
-      std::size_t buf = cands.capacity() * (sizeof(void*) + sizeof(std::uint32_t) + sizeof(StateStore::Claim));
-      for (const auto& e : chunk) buf += e.memory_bytes();
-      x.buffer_bytes = std::max(x.buffer_bytes, buf);
-      if (x.store.size() + cands.size() <= max_states && x.store.prepare_batch(cands.size())) {
-        claims.resize(cands.size());
-        const std::function<std::string_view(std::uint32_t)> cand_bytes = [&](std::uint32_t k) {
-          return std::string_view(cands[k]->bytes);
-        };
-        const std::function<std::uint64_t(std::uint32_t)> cand_hash = [&](std::uint32_t k) { return cands[k]->hash; };
-        arena->execute([&] {
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cands.size(), 256),
-                            [&](const tbb::blocked_range<std::size_t>& r) {
-                              for (std::size_t k = r.begin(); k != r.end(); ++k)
-                                claims[k] = x.store.claim(cands[k]->bytes, cands[k]->hash,
-                                                          static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
-                            });
-        });
-        for (std::size_t k = 0; k < cands.size(); ++k) {
-          const Candidate& c = *cands[k];
-          if (claims[k].kind == StateStore::Claim::Found) {
-            stored_new(owner[k], claims[k].value, false, c);
-          } else {
-            const auto [id, fresh] = x.store.commit(claims[k].value, static_cast<std::uint32_t>(k), c.bytes, c.hash);
-            stored_new(owner[k], id, fresh, c);
-          }
-        }
-        batched = true;
+    const std::function<std::uint64_t(std::uint32_t)> cand_hash = [&](std::uint32_t k) { return cands_[k]->hash; };
+    arena_->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cands_.size(), 256),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t k = r.begin(); k != r.end(); ++k)
+                            claims_[k] = x_.store.claim(cands_[k]->bytes, cands_[k]->hash,
+                                                        static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
+                        });
+    });
+    for (std::size_t k = 0; k < cands_.size(); ++k) {
+      const Candidate& c = *cands_[k];
+      if (claims_[k].kind == StateStore::Claim::Found) {
+        stored_successor(begin, owner_[k], claims_[k].value, false, c);
+      } else {
+        const auto [id, fresh] = x_.store.commit(claims_[k].value, static_cast<std::uint32_t>(k), c.bytes, c.hash);
+        stored_successor(begin, owner_[k], id, fresh, c);
       }
     }
+    return true;
+  }
 
-    // 3. Judge the chunk's states in id order (and insert sequentially when not batched).
-    std::size_t done = 0;
-    for (; done < count; ++done, ++next) {
-      Expansion& e = chunk[done];
+  // A round from a state where every process still running waits in a receive: remembered once per
+  // set of receive locations (the idle-forever check).
+  void note_idle(StateId id, const State& s) {
+    std::vector<std::uint16_t> receivers, locs;
+    for (std::size_t p = 0; p < m_.procs.size(); ++p) {
+      if (s.loc[p] == kTerminated) continue;
+      if (m_.procs[p].locs[s.loc[p]].kind != LocKind::Receive) return;
+      receivers.push_back(static_cast<std::uint16_t>(p));
+      locs.push_back(s.loc[p]);
+    }
+    std::vector<std::uint16_t> sig;
+    for (std::size_t k = 0; k < receivers.size(); ++k) {
+      sig.push_back(receivers[k]);
+      sig.push_back(locs[k]);
+    }
+    if (idle_seen_.insert(sig).second) x_.idle_forever.push_back({id, receivers, locs});
+  }
+
+  // True when state s makes a bounded variable pass its bound on distinct values.
+  bool passes_value_bound(const State& s) {
+    for (std::size_t k = 0; k < bounded_.size(); ++k) {
+      const Value& v = s.slots[bounded_[k]];
+      if (v.is_unknown()) continue;
+      value_bytes_.clear();
+      encode_value(v, value_bytes_);
+      if (distinct_[k].insert(value_bytes_).second && distinct_[k].size() > limits_.max_distinct_values) {
+        x_.widen_slot = bounded_[k];
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Phase 3: the chunk's states judged in id order (and their successors inserted here when phase 2
+  // did not). Returns how many were judged; sets `stopped` when a limit or an error ends the search.
+  std::size_t judge_chunk(StateId begin, std::size_t count, bool batched, bool& stopped) {
+    for (std::size_t done = 0; done < count; ++done) {
+      const StateId id = static_cast<StateId>(begin + done);
+      Expansion& e = chunk_[done];
       const State& s = e.s;
       bool over = false;
       if (!e.round_error.empty()) {
         stop(e.round_error);
         stopped = true;
-        break;
+        return done;
       }
       auto add = [&](const Candidate& c) {
-        ++x.transitions;
+        ++x_.transitions;
         if (batched) return;
-        if (x.store.size() >= max_states) {
+        if (x_.store.size() >= max_states_) {
           // At the limit new states are not stored; an already stored one still counts as an edge.
-          const auto id = x.store.find(c.bytes, c.hash);
-          if (!id) over = true;
-          else stored_new(done, *id, false, c);
+          const auto found = x_.store.find(c.bytes, c.hash);
+          if (!found) over = true;
+          else stored_successor(begin, done, *found, false, c);
           return;
         }
-        const auto [id, fresh] = x.store.insert(c.bytes, c.hash);
-        stored_new(done, id, fresh, c);
+        const auto [to, fresh] = x_.store.insert(c.bytes, c.hash);
+        stored_successor(begin, done, to, fresh, c);
       };
 
       if (!e.round && e.count > 0) {
         for (std::size_t k = 0; k < e.count; ++k) {
           const Step& step = e.succ[k].step;
-          if (step.kind == StepKind::Branch) x.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
+          if (step.kind == StepKind::Branch) x_.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
           if (step.kind == StepKind::Send && !s.waited[step.partner])
-            x.receives_before_round.emplace(step.partner, s.loc[step.partner], step.choice);
+            x_.receives_before_round.emplace(step.partner, s.loc[step.partner], step.choice);
           add(e.succ[k]);
         }
       } else if (e.round) {
-        ++x.rounds;
-        if (!x.combos.count(e.key)) {
-          x.combos.emplace(e.key, make_combination(m, s));
-          x.combo_order.push_back(e.key);
+        ++x_.rounds;
+        if (!x_.combos.count(e.key)) {
+          x_.combos.emplace(e.key, make_combination(m_, s));
+          x_.combo_order.push_back(e.key);
         }
-
-        std::vector<std::uint16_t> receivers, locs;
-        bool only_receives = true;
-        for (std::size_t p = 0; p < m.procs.size(); ++p) {
-          if (s.loc[p] == kTerminated) continue;
-          if (m.procs[p].locs[s.loc[p]].kind != LocKind::Receive) {
-            only_receives = false;
-            break;
-          }
-          receivers.push_back(static_cast<std::uint16_t>(p));
-          locs.push_back(s.loc[p]);
-        }
-        if (only_receives) {
-          std::vector<std::uint16_t> sig;
-          for (std::size_t k = 0; k < receivers.size(); ++k) {
-            sig.push_back(receivers[k]);
-            sig.push_back(locs[k]);
-          }
-          if (idle_seen.insert(sig).second) x.idle_forever.push_back({next, receivers, locs});
-        }
+        note_idle(id, s);
         add(e.succ.front());
       } else if (!all_terminated(s)) {
-        ++x.deadlock_count;
-        if (!x.first_deadlock) {
-          x.first_deadlock = next;
-          x.first_deadlock_bytes = std::string(stored(done));
+        ++x_.deadlock_count;
+        if (!x_.first_deadlock) {
+          x_.first_deadlock = id;
+          x_.first_deadlock_bytes = std::string(stored(begin, done));
         }
       }
-      x.parents.push(e.children);
-      for (std::size_t k = 0; k < bounded.size() && !over && !x.widen_slot; ++k) {
-        const Value& v = s.slots[bounded[k]];
-        if (v.is_unknown()) continue;
-        value_bytes.clear();
-        encode_value(v, value_bytes);
-        if (distinct[k].insert(value_bytes).second && distinct[k].size() > limits.max_distinct_values) {
-          x.widen_slot = bounded[k];
-          stop("a variable passed the bound on distinct values");
-        }
-      }
-      if (x.widen_slot) {
-        ++next;
-        ++done;
+      x_.parents.push(e.children);
+      if (!over && !x_.widen_slot && passes_value_bound(s)) stop("a variable passed the bound on distinct values");
+      if (x_.widen_slot) {
         stopped = true;
-        break;
+        return done + 1;
       }
       if (over) {
-        stop("state limit reached (" + std::to_string(limits.max_states) + " states)", Limit::States);
-        ++next;
-        ++done;
+        stop("state limit reached (" + std::to_string(limits_.max_states) + " states)", Limit::States);
         stopped = true;
-        break;
+        return done + 1;
       }
     }
-    if (!lossless) x.frontier.pop(done);
+    return count;
   }
-  // States never expanded (the frontier at a stop) are not judged: no deadlock is claimed for them.
-  const std::size_t mem = x.memory_bytes();
-  if (mem > x.peak_memory_bytes) x.peak_memory_bytes = mem;
-  x.seconds = since(t0);
-  return x;
-}
+
+  const Model& m_;
+  const ExploreLimits& limits_;
+  const std::uint64_t max_states_;  // state ids are below 2^31 (the store keeps a bit for marks)
+  Exploration x_;
+  const bool lossless_;
+  const Clock::time_point t0_;
+  Clock::time_point last_progress_;
+  std::uint64_t last_progress_states_ = 0;
+  std::optional<PartialOrder> por_;
+  std::set<std::vector<std::uint16_t>> idle_seen_;
+  std::vector<Successor> succs_;
+  std::vector<std::size_t> bounded_;  // the bounded slots, and the distinct values (encoded) of each
+  std::vector<std::unordered_set<std::string>> distinct_;
+  std::string value_bytes_;
+  std::size_t jobs_ = 1;
+  std::size_t chunk_max_ = 1;
+  std::vector<Expansion> chunk_;
+  std::optional<tbb::task_arena> arena_;
+  std::vector<const Candidate*> cands_;  // a chunk's successors in sequential insertion order
+  std::vector<std::uint32_t> owner_;     // the chunk index of each candidate's source state
+  std::vector<StateStore::Claim> claims_;
+};
+
+}  // namespace
+
+Exploration explore(const Model& m, const ExploreLimits& limits) { return Search(m, limits).run(); }
 
 std::optional<std::pair<std::string, std::size_t>> growing_variable(const Model& m, const Exploration& x) {
   // With hash compaction the stored states cannot be decoded.
