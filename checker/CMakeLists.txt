@@ -17,6 +17,7 @@ add_library(pgcd_checker
   src/trace.cpp
   src/check.cpp
   src/check_options.cpp
+  src/semantics.cpp
   src/promela_emitter.cpp
   src/motion_paths.cpp
   src/system.cpp

@@ -12,6 +12,7 @@ add_executable(checker_tests
   original_syntax_test.cpp
   durations_test.cpp
   exact_time_test.cpp
+  semantics_test.cpp
   # The random program sets of the differential oracle (its generator only, not its SPIN runner).
   ${PGCD_SOURCE_ROOT}/tests/differential/program_generator.cpp
 )
