@@ -39,7 +39,8 @@ po::options_description visible_options() {
        ("stop with verdict unknown after N states (default " + std::to_string(kCheck.max_states) + ")").c_str())
       ("max-memory", po::value<std::string>()->value_name("MiB"),
        ("stop with verdict unknown above this memory (default " + std::to_string(kCheck.max_memory_mib) + ")").c_str())
-      ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none)")
+      ("time-limit", po::value<double>()->value_name("S"), "stop with verdict unknown after S seconds (default: none); "
+                                                          "with --collisions the VCs not started by then are unknown")
       ("max-values", po::value<std::string>()->value_name("N"),
        ("a variable that decides no condition (a counter that only reaches motion arguments or payloads) is "
         "untracked after N distinct values, with a warning (default " + std::to_string(kCheck.max_distinct_values) +

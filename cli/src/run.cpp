@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
 #include <optional>
 
@@ -118,6 +119,9 @@ int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool 
     return r.verdict == checker::Verdict::Deadlock || r.verdict == checker::Verdict::Zeno ? kExitViolation : kExitUnknown;
   }
   geometry::DischargeOptions dopt = o.discharge;
+  // --time-limit bounds the whole run: the VCs get what the communication check left.
+  if (o.check.time_limit_seconds > 0)
+    dopt.time_limit_seconds = std::max(1e-3, o.check.time_limit_seconds - r.stats.seconds);
   if (!o.quiet) {
     // Progress on stderr: every VC that takes a while, and a count now and then.
     dopt.on_done = [&err](const geometry::Vc& vc, const geometry::VcResult& res, std::size_t done, std::size_t total) {

@@ -813,10 +813,18 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   const Decider decider(set, options, world_frame(*set.ctx));
   std::mutex progress;
   std::size_t done = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto out_of_time = [&] {
+    return options.time_limit_seconds > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > options.time_limit_seconds;
+  };
   const auto run = [&] {
     tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
       const Vc& vc = set.vcs[i];
-      if (!vc.error.empty()) {
+      if (out_of_time()) {
+        results[i].verdict = VcVerdict::Unknown;
+        results[i].how = "not decided: the time limit was reached before this VC was started";
+      } else if (!vc.error.empty()) {
         results[i].verdict = VcVerdict::Unknown;
         results[i].how = "could not be generated: " + vc.error;
       } else if (vc_shape(vc.kind) == VcShape::Contained && vc.a && vc.b && same_shape(*vc.a, *vc.b)) {

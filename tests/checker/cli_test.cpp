@@ -239,3 +239,18 @@ TEST(Cli, NoPorAndJobsGiveTheSameResult) {
 }
 
 }  // namespace
+
+// --time-limit bounds the VCs too: those not started by then are unknown, and so is the verdict.
+TEST(Cli, TimeLimitBoundsTheVcs) {
+  const auto r = pgcd_mc("--collisions models/twist-and-turn/as-intended.pgcdm --time-limit 0.05 --json --quiet");
+  EXPECT_EQ(r.status, 3) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::size_t late = 0;
+  for (const auto& vc : j.at("vcs"))
+    late += vc.at("how").get<std::string>().find("the time limit was reached") != std::string::npos;
+  EXPECT_GT(late, 0u);
+  EXPECT_EQ(j.at("verdict"), "unknown");
+  const auto bad = pgcd_mc("--collisions --time-limit -1 models/fetch/as-intended.pgcdm");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--time-limit"), std::string::npos) << bad.err;
+}

@@ -44,6 +44,9 @@ struct DischargeOptions {
   std::size_t enclosure_boxes = 20000;  // state boxes per footprint VC
   std::size_t solver_boxes = 100000;   // branch-and-prune budget per solver call
   unsigned jobs = 0;                 // threads (0: all cores)
+  // Wall-clock seconds for the whole discharge (0: none). A VC not started by then is unknown ("the
+  // time limit was reached"); one being decided runs to its own budget.
+  double time_limit_seconds = 0.0;
   // Called after each VC (from the worker threads, serialised): the CLI's progress line.
   std::function<void(const Vc&, const VcResult&, std::size_t done, std::size_t total)> on_done;
   EnclosureOptions enclosure = [] {
@@ -61,6 +64,8 @@ struct DischargeOptions {
     };
     if (!(eps >= 0 && eps <= kMaxEps)) return fail("the equality tolerance must be between 0 and 0.01");
     if (enclosure_boxes == 0 || solver_boxes == 0) return fail("the box budgets must be at least 1");
+    if (!(time_limit_seconds >= 0) || time_limit_seconds > 1e12)
+      return fail("the time limit must be a finite number of seconds, not negative");
     return true;
   }
 };
