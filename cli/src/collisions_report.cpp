@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pgcd/frontend/diagnostics.h"
 #include "pgcd/frontend/printer.h"
 #include "pgcd/geometry/show.h"
 
@@ -52,6 +53,9 @@ void print_collisions_text(const checker::CheckResult& communication, const geom
   const double eps = report.options.eps;
   out << "communication: ok (" << communication.stats.states << " states, " << communication.combinations.size()
       << " motion-primitive combinations)\n";
+  // The VCs that could not be built say why in the model checks' form: FILE:LINE:COL: error: with the
+  // source line and a caret.
+  for (const frontend::Diagnostic& e : report.set.errors) out << frontend::format_diagnostic(e);
   for (const std::string& w : report.summary.warnings) out << "warning: " << w << "\n";
   const auto& vcs = report.set.vcs;
   for (std::size_t i = 0; i < vcs.size(); ++i) {
@@ -95,7 +99,15 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
   j["summary"] = {{"vcs", report.summary.vcs},         {"proved", report.summary.proved},
                   {"refuted", report.summary.refuted}, {"unknown", report.summary.unknown},
                   {"vacuous", report.summary.vacuous}, {"seconds", report.summary.seconds}};
-  j["errors"] = report.set.errors;
+  json errors = json::array();
+  for (const frontend::Diagnostic& e : report.set.errors) {
+    // As the input errors' diagnostics: null where the error has no file or no position.
+    errors.push_back({{"file", e.file ? json(e.file->path) : json(nullptr)},
+                      {"line", e.pos.line ? json(e.pos.line) : json(nullptr)},
+                      {"col", e.pos.line ? json(e.pos.col) : json(nullptr)},
+                      {"message", e.message}});
+  }
+  j["errors"] = std::move(errors);
   j["warnings"] = report.summary.warnings;
   json list = json::array();
   for (std::size_t i = 0; i < report.set.vcs.size(); ++i) {

@@ -12,6 +12,16 @@ const char* severity_name(Severity severity) {
   return "error";
 }
 
+// "FILE:LINE:COL", "FILE", "LINE:COL" or "" for what `d` knows of its place.
+std::string location(const Diagnostic& d) {
+  std::string out = d.file ? d.file->path : std::string();
+  if (d.pos.line != 0) {
+    if (!out.empty()) out += ':';
+    out += std::to_string(d.pos.line) + ':' + std::to_string(d.pos.col);
+  }
+  return out;
+}
+
 }  // namespace
 
 void Diagnostics::error(SourceFilePtr file, SourcePos pos, std::string message) {
@@ -37,14 +47,8 @@ void Diagnostics::print(std::ostream& out) const {
 }
 
 std::string format_diagnostic(const Diagnostic& d) {
-  std::string out;
-  if (d.file) {
-    out += d.file->path;
-    if (d.pos.line != 0) {
-      out += ':' + std::to_string(d.pos.line) + ':' + std::to_string(d.pos.col);
-    }
-    out += ": ";
-  }
+  std::string out = location(d);
+  if (!out.empty()) out += ": ";
   out += severity_name(d.severity);
   out += ": ";
   out += d.message;
@@ -63,5 +67,13 @@ std::string format_diagnostic(const Diagnostic& d) {
   out += "^\n";
   return out;
 }
+
+std::string located_message(const Diagnostic& d) {
+  std::string out = location(d);
+  if (!out.empty()) out += ": ";
+  return out + d.message;
+}
+
+std::ostream& operator<<(std::ostream& out, const Diagnostic& d) { return out << format_diagnostic(d); }
 
 }  // namespace pgcd::frontend

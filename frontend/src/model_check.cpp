@@ -62,6 +62,15 @@ const ResolvedProcess* ModelInfo::process(std::string_view name) const {
   return nullptr;
 }
 
+SourceFilePtr ModelInfo::file_of(const Expr& e) const {
+  const auto it = files.find(&e);
+  return it == files.end() ? nullptr : it->second;
+}
+
+Diagnostic error_at(const ModelInfo& info, const Expr& e, std::string message) {
+  return {Severity::Error, info.file_of(e), e.range.begin, std::move(message)};
+}
+
 namespace {
 
 std::string a_sort(Sort sort) {
@@ -404,7 +413,16 @@ class Checker {
   }
 
   std::optional<Sort> infer(const Expr& e, const Scope& scope, const SourceFilePtr& file) {
+    record_file(e, file);
     return record(e, infer_uncached(e, scope, file));
+  }
+
+  // Gives `e` and every node below it `file`, also the nodes whose sort is never inferred (the process
+  // name of `P.v`, the argument of start()), so that an error found later at any of them has its file.
+  // A node that has its file already heads a subtree done before: the expressions are walked once.
+  void record_file(const Expr& e, const SourceFilePtr& file) {
+    if (!info_.files.emplace(&e, file).second) return;
+    for (const ExprPtr& arg : e.args) record_file(*arg, file);
   }
 
   std::optional<Sort> infer_uncached(const Expr& e, const Scope& scope, const SourceFilePtr& file) {

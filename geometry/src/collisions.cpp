@@ -19,8 +19,9 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
   report.results = discharge(report.set, options);
   recheck_witnesses(info, report.set, report.results, options.eps);
   CollisionSummary& s = report.summary;
+  // The VCs that could not be built are not warnings: their reasons are report.set.errors, diagnostics
+  // at their place in the model, which the reports print as the model checks' errors.
   s.warnings = audit_verdicts(report.set, report.results, options).warnings;
-  for (const std::string& e : report.set.errors) s.warnings.push_back("no symbolic form: " + e);
   s.vcs = report.results.size();
   for (const VcResult& r : report.results) {
     switch (r.verdict) {

@@ -34,22 +34,29 @@ constexpr int kMaxDepth = 400;
 // The domain of inputs and of states without a range: unbounded (SEMANTICS §5, "No invented bounds").
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
-// Thrown inside the symbolic evaluator only; the public functions catch it.
+// Thrown inside the symbolic evaluator only; the public functions catch it and hand its diagnostic on.
 struct SymbolicError {
-  std::string message;
+  frontend::Diagnostic diagnostic;
 };
 
-[[noreturn]] void fail(const Expr& e, const std::string& message) {
-  throw SymbolicError{std::to_string(e.range.begin.line) + ":" + std::to_string(e.range.begin.col) + ": " + message};
+// An error at expression `e` of the model: its file and position (frontend::error_at).
+[[noreturn]] void fail(const frontend::ModelInfo& info, const Expr& e, const std::string& message) {
+  throw SymbolicError{frontend::error_at(info, e, message)};
+}
+
+// An error about a name the caller gave (a process or frame the model does not have), or about a value
+// with no expression of its own: it is at no place of a model file, so it has no file and no position.
+[[noreturn]] void fail_unplaced(const std::string& message) {
+  throw SymbolicError{frontend::Diagnostic{frontend::Severity::Error, nullptr, {}, message}};
 }
 
 // As evaluator.cpp's DepthGuard: counts nested frames, parameters and definitions, restored on every exit.
 class DepthGuard {
  public:
-  DepthGuard(int& depth, const Expr& where) : depth_(depth) {
+  DepthGuard(const frontend::ModelInfo& info, int& depth, const Expr& where) : depth_(depth) {
     if (++depth_ > kMaxDepth) {
       --depth_;
-      fail(where, "definitions nested too deeply");
+      fail(info, where, "definitions nested too deeply");
     }
   }
   ~DepthGuard() { --depth_; }
@@ -162,25 +169,25 @@ struct SymbolicModel::Impl {
   }
 
   // ------------------------------------------------------------------ value accessors
-  static TermId as_scalar(const SymValue& v, const Expr& e) {
+  TermId as_scalar(const SymValue& v, const Expr& e) const {
     if (const SymScalar* s = std::get_if<SymScalar>(&v)) return s->t;
-    fail(e, "expected a scalar");
+    fail(m.info_, e, "expected a scalar");
   }
-  static FormulaId as_bool(const SymValue& v, const Expr& e) {
+  FormulaId as_bool(const SymValue& v, const Expr& e) const {
     if (const SymBool* b = std::get_if<SymBool>(&v)) return b->f;
-    fail(e, "expected a formula");
+    fail(m.info_, e, "expected a formula");
   }
-  static SymPoint as_point(const SymValue& v, const Expr& e) {
+  SymPoint as_point(const SymValue& v, const Expr& e) const {
     if (const SymPoint* p = std::get_if<SymPoint>(&v)) return *p;
-    fail(e, "expected a point");
+    fail(m.info_, e, "expected a point");
   }
-  static SymVector as_vector(const SymValue& v, const Expr& e) {
+  SymVector as_vector(const SymValue& v, const Expr& e) const {
     if (const SymVector* p = std::get_if<SymVector>(&v)) return *p;
-    fail(e, "expected a vector");
+    fail(m.info_, e, "expected a vector");
   }
-  static SymFrame as_frame(const SymValue& v, const Expr& e) {
+  SymFrame as_frame(const SymValue& v, const Expr& e) const {
     if (const SymFrame* f = std::get_if<SymFrame>(&v)) return *f;
-    fail(e, "expected a frame");
+    fail(m.info_, e, "expected a frame");
   }
 
   // ------------------------------------------------------------------ variables, parameters, frames
@@ -207,7 +214,7 @@ struct SymbolicModel::Impl {
     const Interval unbounded(-kUnbounded, kUnbounded);
     if (!s || !s->lower || !s->upper) return unbounded;
     ModelEvaluator numeric(m.info_, {});
-    std::string error;
+    frontend::Diagnostic error;  // unused: a range that cannot be evaluated leaves the variable unbounded
     const auto lo = numeric.evaluate(*s->lower, process, &error);
     const auto hi = numeric.evaluate(*s->upper, process, &error);
     const double* l = lo ? std::get_if<double>(&*lo) : nullptr;
@@ -232,9 +239,9 @@ struct SymbolicModel::Impl {
     const std::string key = "world." + mount;
     if (const auto it = m.frame_cache_.find(key); it != m.frame_cache_.end()) return it->second;
     const auto it = m.info_.world_mounts.find(mount);
-    if (it == m.info_.world_mounts.end()) throw SymbolicError{"the world has no mount '" + mount + "'"};
+    if (it == m.info_.world_mounts.end()) fail_unplaced("the world has no mount '" + mount + "'");
     const Expr& value = *it->second->value;
-    const DepthGuard guard(m.depth_, value);
+    const DepthGuard guard(m.info_, m.depth_, value);
     Ctx top;
     top.root = identity();
     const SymFrame pose = as_frame(eval(value, top), value);
@@ -244,7 +251,7 @@ struct SymbolicModel::Impl {
 
   SymFrame process_root(const std::string& process, Instant instant) {
     const ResolvedProcess* p = m.info_.process(process);
-    if (!p) throw SymbolicError{"unknown process '" + process + "'"};
+    if (!p) fail_unplaced("unknown process '" + process + "'");
     if (m.detached_.count(process)) return identity();
     if (p->parent.empty()) return p->mount.empty() ? identity() : world_mount(p->mount);
     return process_frame(p->parent, p->mount, instant);
@@ -258,10 +265,10 @@ struct SymbolicModel::Impl {
       return it->second;
     }
     const ResolvedProcess* p = m.info_.process(process);
-    if (!p) throw SymbolicError{"unknown process '" + process + "'"};
+    if (!p) fail_unplaced("unknown process '" + process + "'");
     const auto f = p->type->frame_by_name.find(frame);
-    if (f == p->type->frame_by_name.end()) throw SymbolicError{"'" + process + "' has no frame '" + frame + "'"};
-    const DepthGuard guard(m.depth_, *f->second->value);
+    if (f == p->type->frame_by_name.end()) fail_unplaced("'" + process + "' has no frame '" + frame + "'");
+    const DepthGuard guard(m.info_, m.depth_, *f->second->value);
     Ctx inner;
     inner.process = p;
     inner.instant = instant;
@@ -280,7 +287,7 @@ struct SymbolicModel::Impl {
       return it->second.first;
     }
     const Expr* value = p.param_values.at(name);
-    const DepthGuard guard(m.depth_, *value);
+    const DepthGuard guard(m.info_, m.depth_, *value);
     Ctx inner;
     inner.process = &p;
     inner.instant = instant;
@@ -289,10 +296,10 @@ struct SymbolicModel::Impl {
     const bool reads_state = m.reads_ != before;
     if (!reads_state && !is_const(t)) {
       ModelEvaluator numeric(m.info_, {});
-      std::string error;
+      frontend::Diagnostic error;  // unused: the failure is reported at the parameter's value below
       const auto v = numeric.evaluate(*value, process, &error);
       const double* d = v ? std::get_if<double>(&*v) : nullptr;
-      if (!d || !std::isfinite(*d)) fail(*value, "parameter '" + name + "' has no finite value");
+      if (!d || !std::isfinite(*d)) fail(m.info_, *value, "parameter '" + name + "' has no finite value");
       t = c(*d);
     }
     // A state-dependent parameter would read the instant's variables: cache only constant ones.
@@ -313,11 +320,11 @@ struct SymbolicModel::Impl {
   SymValue eval(const Expr& e, const Ctx& cx) {
     switch (e.kind) {
       case ExprKind::Number:
-        if (!std::isfinite(e.number)) fail(e, "a number that is not finite");
+        if (!std::isfinite(e.number)) fail(m.info_, e, "a number that is not finite");
         return SymScalar{c(e.number)};
       case ExprKind::Bool: return SymBool{e.boolean ? ctx.truth() : ctx.falsity()};
-      case ExprKind::String: fail(e, "a string has no value in a model");
-      case ExprKind::Ident: return eval_name(e, cx);
+      case ExprKind::String: fail(m.info_, e, "a string has no value in a model");
+      case ExprKind::Ident: return eval_name(e, e.text, cx);
       case ExprKind::Field: return eval_field(e, cx);
       case ExprKind::Unary: {
         const SymValue v = eval(*e.args[0], cx);
@@ -330,11 +337,11 @@ struct SymbolicModel::Impl {
       case ExprKind::Binary: return eval_binary(e, cx);
       case ExprKind::Call: return eval_call(e, cx);
     }
-    fail(e, "unknown expression");
+    fail(m.info_, e, "unknown expression");
   }
 
-  SymValue eval_name(const Expr& e, const Ctx& cx) {
-    const std::string& name = e.text;
+  // `name` as written at `e` (a field `P.name` reads it in P's context).
+  SymValue eval_name(const Expr& e, const std::string& name, const Ctx& cx) {
     if (const auto it = cx.macro_args.find(name); it != cx.macro_args.end()) return SymScalar{it->second};
     if (cx.bindings) {
       if (const auto it = cx.bindings->find(name); it != cx.bindings->end()) return it->second;
@@ -346,7 +353,7 @@ struct SymbolicModel::Impl {
       if (cx.process->param_values.count(name)) return SymScalar{param(*cx.process, name, cx.instant)};
       if (type.frame_by_name.count(name)) return process_frame(process, name, cx.instant);
       if (const auto it = type.macros.find(name); it != type.macros.end()) {
-        const DepthGuard guard(m.depth_, e);
+        const DepthGuard guard(m.info_, m.depth_, e);
         Ctx inner;
         inner.process = cx.process;
         inner.instant = cx.instant;
@@ -357,33 +364,31 @@ struct SymbolicModel::Impl {
     if (name == frontend::kPi) return SymScalar{c(M_PI)};
     if (name == frontend::kRootFrame) return root_of(cx);
     if (name == frontend::kWorldFrame) return identity();
-    fail(e, "unknown name '" + name + "'");
+    fail(m.info_, e, "unknown name '" + name + "'");
   }
 
   SymValue eval_field(const Expr& e, const Ctx& cx) {
     const Expr& object = *e.args[0];
-    if (object.kind != ExprKind::Ident) fail(e, "expected a process name");
+    if (object.kind != ExprKind::Ident) fail(m.info_, e, "expected a process name");
     if (object.text == frontend::kWorldFrame) return world_mount(e.text);
     const ResolvedProcess* p = m.info_.process(object.text);
-    if (!p) fail(object, "unknown process '" + object.text + "'");
+    if (!p) fail(m.info_, object, "unknown process '" + object.text + "'");
     Ctx inner;
     inner.process = p;
     inner.instant = cx.instant;
     inner.start = cx.start;
-    Expr name;
-    name.kind = ExprKind::Ident;
-    name.text = e.text;
-    name.range = e.range;
-    return eval_name(name, inner);
+    // The field expression itself is the place of an error in the member (a node of the model, with its
+    // file; a copy made here would have none).
+    return eval_name(e, e.text, inner);
   }
 
   // The constant exponent of `**`.
   TermId power(TermId base, TermId exponent, const Expr& e) {
     const solver::TermNode& n = ctx.term(exponent);
-    if (n.op != Op::Const) fail(e, "'**' needs a constant exponent to have a symbolic form");
+    if (n.op != Op::Const) fail(m.info_, e, "'**' needs a constant exponent to have a symbolic form");
     const double k = n.value;
     if (k == 0.5) return ctx.sqrt(base);
-    if (k != std::floor(k) || std::fabs(k) > 1024) fail(e, "'**' needs an integer exponent (or 0.5)");
+    if (k != std::floor(k) || std::fabs(k) > 1024) fail(m.info_, e, "'**' needs an integer exponent (or 0.5)");
     return ctx.pow(base, static_cast<int>(k));
   }
 
@@ -440,7 +445,7 @@ struct SymbolicModel::Impl {
           return SymVector{{ctx.div(lv->c[0], rs->t), ctx.div(lv->c[1], rs->t), ctx.div(lv->c[2], rs->t)}};
         }
         break;
-      case BinaryOp::Mod: fail(e, "'%' has no symbolic form");
+      case BinaryOp::Mod: fail(m.info_, e, "'%' has no symbolic form");
       case BinaryOp::Pow: return SymScalar{power(as_scalar(l, le), as_scalar(r, re), re)};
       case BinaryOp::Lt: return SymBool{ctx.lt(as_scalar(l, le), as_scalar(r, re))};
       case BinaryOp::Le: return SymBool{ctx.le(as_scalar(l, le), as_scalar(r, re))};
@@ -452,7 +457,7 @@ struct SymbolicModel::Impl {
       case BinaryOp::And: return SymBool{ctx.conj(as_bool(l, le), as_bool(r, re))};
       case BinaryOp::Or: return SymBool{ctx.disj(as_bool(l, le), as_bool(r, re))};
     }
-    fail(e, std::string("cannot apply '") + frontend::spelling(e.binary_op) + "' to these operands");
+    fail(m.info_, e, std::string("cannot apply '") + frontend::spelling(e.binary_op) + "' to these operands");
   }
 
   SymValue eval_call(const Expr& e, const Ctx& cx) {
@@ -460,8 +465,8 @@ struct SymbolicModel::Impl {
     if (cx.process) {
       if (const auto it = cx.process->type->macros.find(f); it != cx.process->type->macros.end()) {
         const frontend::MacroDecl& macro = *it->second;
-        if (macro.params.size() != e.args.size()) fail(e, "wrong number of arguments");
-        const DepthGuard guard(m.depth_, e);
+        if (macro.params.size() != e.args.size()) fail(m.info_, e, "wrong number of arguments");
+        const DepthGuard guard(m.info_, m.depth_, e);
         Ctx inner;
         inner.process = cx.process;
         inner.instant = cx.instant;
@@ -474,15 +479,17 @@ struct SymbolicModel::Impl {
     }
     if (const auto kind = frontend::shape_kind(f)) return eval_shape(*kind, e, cx);
     if (f == "start") {
-      if (!cx.process || e.args.size() != 1) fail(e, "start() outside a component");
+      if (!cx.process || e.args.size() != 1) fail(m.info_, e, "start() outside a component");
       const frontend::ResolvedType& type = *cx.process->type;
       const std::string& var = e.args[0]->text;
-      if (!type.state(var) && !type.has_input(var)) fail(*e.args[0], "start() of something that is no state variable");
+      if (!type.state(var) && !type.has_input(var)) {
+        fail(m.info_, *e.args[0], "start() of something that is no state variable");
+      }
       // In a motion's inv, post and footprints the value at the motion's start; elsewhere v itself.
       return SymScalar{variable(cx.process->decl->name.text, var, cx.start == StartReads::MotionStart ? Instant::Start : cx.instant)};
     }
     auto arg = [&](std::size_t i) -> const Expr& {
-      if (i >= e.args.size()) fail(e, "wrong number of arguments");
+      if (i >= e.args.size()) fail(m.info_, e, "wrong number of arguments");
       return *e.args[i];
     };
     auto scalar = [&](std::size_t i) { return as_scalar(eval(arg(i), cx), arg(i)); };
@@ -542,12 +549,12 @@ struct SymbolicModel::Impl {
       const SymPoint p = point(0);
       const SymValue shape = eval(arg(1), cx);
       const SymShape* s = std::get_if<SymShape>(&shape);
-      if (!s) fail(arg(1), "expected a shape");
+      if (!s) fail(m.info_, arg(1), "expected a shape");
       const std::optional<FormulaId> in = inside(p, *s);
-      if (!in) fail(e, "inside() of a hull has no symbolic form (it needs a convex-combination witness)");
+      if (!in) fail(m.info_, e, "inside() of a hull has no symbolic form (it needs a convex-combination witness)");
       return SymBool{*in};
     }
-    fail(e, "unknown function '" + f + "'");
+    fail(m.info_, e, "unknown function '" + f + "'");
   }
 
   // The coordinates in `shape_frame` of a point(...) or vector(...) argument written in that same frame
@@ -576,12 +583,12 @@ struct SymbolicModel::Impl {
         } else if (kind == ShapeKind::Hull) {
           shape.points.push_back(as_point(v, *a));
         } else {
-          fail(*a, "expected a shape");
+          fail(m.info_, *a, "expected a shape");
         }
       }
       return shape;
     }
-    if (e.args.empty()) fail(e, "a shape needs its frame");
+    if (e.args.empty()) fail(m.info_, e, "a shape needs its frame");
     shape.frame = as_frame(eval(*e.args[0], cx), *e.args[0]);
     Ctx in_shape = cx;
     in_shape.default_frame = shape.frame;
@@ -598,7 +605,7 @@ struct SymbolicModel::Impl {
       } else if (const SymVector* vec = std::get_if<SymVector>(&v)) {
         shape.points.push_back(SymPoint{to_local_vector(shape.frame, vec->c)});
       } else {
-        fail(*e.args[i], "expected a scalar, a point or a vector");
+        fail(m.info_, *e.args[i], "expected a scalar, a point or a vector");
       }
     }
     return shape;
@@ -607,11 +614,11 @@ struct SymbolicModel::Impl {
   // ------------------------------------------------------------------ membership (shape_membership.cpp)
   TermId margin(const SymShape& s, std::size_t i) { return i < s.scalars.size() ? s.scalars[i] : c(0); }
   static TermId at(const std::vector<TermId>& v, std::size_t i) {
-    if (i >= v.size()) throw SymbolicError{"a shape with too few arguments"};
+    if (i >= v.size()) fail_unplaced("a shape with too few arguments");
     return v[i];
   }
   static const SymPoint& at(const std::vector<SymPoint>& v, std::size_t i) {
-    if (i >= v.size()) throw SymbolicError{"a shape with too few arguments"};
+    if (i >= v.size()) fail_unplaced("a shape with too few arguments");
     return v[i];
   }
   // sqrt(q) <= r, without the square root: r >= 0 and q <= r^2 (q >= 0 is a sum of squares).
@@ -736,13 +743,14 @@ struct SymbolicModel::Impl {
 
 namespace {
 template <typename F>
-auto guarded(std::string* error, F&& f) -> decltype(f()) {
+auto guarded(frontend::Diagnostic* error, F&& f) -> decltype(f()) {
   try {
     return f();
   } catch (const SymbolicError& e) {
-    if (error) *error = e.message;
-  } catch (const std::exception& e) {  // the solver context's own checks (e.g. a non-finite constant)
-    if (error) *error = e.what();
+    if (error) *error = e.diagnostic;
+  } catch (const std::exception& e) {
+    // The solver context's own checks (e.g. a non-finite constant) know no expression: no file, no place.
+    if (error) *error = frontend::Diagnostic{frontend::Severity::Error, nullptr, {}, e.what()};
   }
   return std::nullopt;
 }
@@ -767,7 +775,8 @@ solver::TermId SymbolicModel::free_variable(const std::string& name, solver::Int
   return impl.find_or_make(name, domain);
 }
 
-std::optional<SymValue> SymbolicModel::evaluate(const Expr& expr, const std::string& process, std::string* error,
+std::optional<SymValue> SymbolicModel::evaluate(const Expr& expr, const std::string& process,
+                                                frontend::Diagnostic* error,
                                                 const std::map<std::string, SymValue>& bindings,
                                                 const std::optional<SymFrame>& root_pose, StartReads start) {
   return guarded(error, [&]() -> std::optional<SymValue> {
@@ -777,7 +786,7 @@ std::optional<SymValue> SymbolicModel::evaluate(const Expr& expr, const std::str
     cx.start = start;
     if (!process.empty()) {
       cx.process = info_.process(process);
-      if (!cx.process) throw SymbolicError{"unknown process '" + process + "'"};
+      if (!cx.process) fail_unplaced("unknown process '" + process + "'");
     } else {
       cx.root = root_pose ? *root_pose : impl.identity();
     }
@@ -786,36 +795,37 @@ std::optional<SymValue> SymbolicModel::evaluate(const Expr& expr, const std::str
 }
 
 std::optional<solver::FormulaId> SymbolicModel::invariant(const std::string& process, Instant instant,
-                                                          std::string* error) {
+                                                          frontend::Diagnostic* error) {
   return guarded(error, [&]() -> std::optional<solver::FormulaId> {
     Impl impl(*this);
     Impl::Ctx cx;
     cx.process = info_.process(process);
-    if (!cx.process) throw SymbolicError{"unknown process '" + process + "'"};
+    if (!cx.process) fail_unplaced("unknown process '" + process + "'");
     cx.instant = instant;
     std::vector<solver::FormulaId> parts;
     for (const frontend::StateDecl* s : cx.process->type->states) {
       if (!s->lower || !s->upper) continue;
       const solver::TermId v = impl.variable(process, s->name.text, instant);
-      const solver::TermId lo = Impl::as_scalar(impl.eval(*s->lower, cx), *s->lower);
-      const solver::TermId hi = Impl::as_scalar(impl.eval(*s->upper, cx), *s->upper);
+      const solver::TermId lo = impl.as_scalar(impl.eval(*s->lower, cx), *s->lower);
+      const solver::TermId hi = impl.as_scalar(impl.eval(*s->upper, cx), *s->upper);
       parts.push_back(impl.between(lo, v, hi));
     }
-    for (const Expr* inv : cx.process->type->invariants) parts.push_back(Impl::as_bool(impl.eval(*inv, cx), *inv));
+    for (const Expr* inv : cx.process->type->invariants) parts.push_back(impl.as_bool(impl.eval(*inv, cx), *inv));
     return ctx_.conj(std::move(parts));
   });
 }
 
-std::optional<SymFrame> SymbolicModel::frame(const std::string& process, const std::string& frame, std::string* error) {
+std::optional<SymFrame> SymbolicModel::frame(const std::string& process, const std::string& frame,
+                                             frontend::Diagnostic* error) {
   return guarded(error, [&]() -> std::optional<SymFrame> {
     Impl impl(*this);
-    if (!info_.process(process)) throw SymbolicError{"unknown process '" + process + "'"};
+    if (!info_.process(process)) fail_unplaced("unknown process '" + process + "'");
     return impl.process_frame(process, frame, Instant::Current);
   });
 }
 
 std::optional<solver::FormulaId> SymbolicModel::inside(const SymPoint& p, const SymShape& s) {
-  std::string ignored;
+  frontend::Diagnostic ignored;  // nullopt says it all: a hull has no membership formula
   return guarded(&ignored, [&]() -> std::optional<solver::FormulaId> {
     Impl impl(*this);
     return impl.inside(p, s);

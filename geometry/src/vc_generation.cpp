@@ -138,11 +138,27 @@ class Generator {
   // ------------------------------------------------------------------ helpers
 
   // Every failure is recorded (once in out_.errors) and counted, so that the VCs built from a failed
-  // ingredient can say so: nothing is skipped (SEMANTICS §5), such a VC is unknown.
-  void error(const std::string& message) {
+  // ingredient can say so: nothing is skipped (SEMANTICS §5), such a VC is unknown. `who` (a process,
+  // "obstacle o") leads the message: a type's expression is one place shared by all its processes.
+  void error(const std::string& who, frontend::Diagnostic d) {
+    d.message = who + ": " + d.message;
     ++error_count_;
-    last_error_ = message;
-    if (std::find(out_.errors.begin(), out_.errors.end(), message) == out_.errors.end()) out_.errors.push_back(message);
+    last_error_ = frontend::located_message(d);
+    const auto same = [&](const frontend::Diagnostic& e) {
+      return e.file == d.file && e.pos == d.pos && e.message == d.message;
+    };
+    if (std::none_of(out_.errors.begin(), out_.errors.end(), same)) out_.errors.push_back(std::move(d));
+  }
+  // A failure at no place of the model (the model has no text for it): no file, no position.
+  static frontend::Diagnostic unplaced(std::string message) {
+    return {frontend::Severity::Error, nullptr, {}, std::move(message)};
+  }
+  // A failure at the motion or receive statement of a combination entry, in the program of its process
+  // (unplaced when the entry has no statement, as a process that never moved).
+  static frontend::Diagnostic at_statement(const ResolvedProcess& p, const checker::ComboEntry& e,
+                                           std::string message) {
+    if (!p.program || e.loc.line == 0) return unplaced(std::move(message));
+    return {frontend::Severity::Error, p.program->file, {e.loc.line, e.loc.col}, std::move(message)};
   }
   // The last error recorded since `mark` (a value of error_count_), or "" when there was none.
   std::string errors_since(std::size_t mark) const { return error_count_ > mark ? last_error_ : std::string(); }
@@ -150,9 +166,9 @@ class Generator {
 
   std::optional<SymValue> eval(const Expr& e, const std::string& process, const std::map<std::string, SymValue>& b = {},
                                StartReads start = StartReads::Itself) {
-    std::string err;
+    frontend::Diagnostic err;
     auto v = model_->evaluate(e, process, &err, b, std::nullopt, start);
-    if (!v) error(process + ": " + err);
+    if (!v) error(process, std::move(err));
     return v;
   }
 
@@ -162,20 +178,20 @@ class Generator {
     auto v = eval(*e, process, b, start);
     if (!v) return std::nullopt;
     if (const SymBool* f = std::get_if<SymBool>(&*v)) return f->f;
-    error(process + ": " + std::to_string(e->range.begin.line) + ":" + std::to_string(e->range.begin.col) + ": expected a formula");
+    error(process, frontend::error_at(info_, *e, "expected a formula"));
     return std::nullopt;
   }
 
   std::optional<SymShape> shape(const Expr* e, const std::string& process, const std::map<std::string, SymValue>& b = {},
                                 StartReads start = StartReads::Itself) {
     if (!e) {
-      error(process + ": no footprint to compare");
+      error(process, unplaced("no footprint to compare"));
       return std::nullopt;
     }
     auto v = eval(*e, process, b, start);
     if (!v) return std::nullopt;
     if (SymShape* s = std::get_if<SymShape>(&*v)) return std::move(*s);
-    error(process + ": " + std::to_string(e->range.begin.line) + ":" + std::to_string(e->range.begin.col) + ": expected a shape");
+    error(process, frontend::error_at(info_, *e, "expected a shape"));
     return std::nullopt;
   }
 
@@ -196,10 +212,10 @@ class Generator {
   }
 
   FormulaId invariant(const std::string& process, Instant instant) {
-    std::string err;
+    frontend::Diagnostic err;
     const auto f = model_->invariant(process, instant, &err);
     if (!f) {
-      error(process + ": " + err);
+      error(process, std::move(err));
       return ctx_->truth();
     }
     return *f;
@@ -292,7 +308,7 @@ class Generator {
         continue;
       }
       const std::array<TermId, 3> local{entry(0), entry(1), entry(2)};
-      std::string err;
+      frontend::Diagnostic err;
       std::optional<SymFrame> frame;
       if (!usable) {
         frame = geometry::world_frame(*ctx_);  // three free coordinates: any point, in any frame
@@ -305,7 +321,7 @@ class Generator {
       }
       k += f.width;
       if (!frame) {
-        error(process + ": " + err);
+        error(process, std::move(err));
         continue;
       }
       if (param.sort == frontend::Sort::Point) b[param.name.text] = apply(*frame, local);
@@ -316,7 +332,7 @@ class Generator {
 
   // Whether `process`'s root frame is the same at every state (it reads no state variable).
   bool fixed_root(const std::string& process) {
-    std::string err;
+    frontend::Diagnostic err;  // unused: a root frame without a symbolic form is simply not fixed
     const auto f = model_->frame(process, std::string(frontend::kRootFrame), &err);
     if (!f) return false;
     std::vector<int> vars;
@@ -427,11 +443,11 @@ class Generator {
       // root frame (SEMANTICS §5: under P's invariant), so the ancestors' state plays no part.
       SymbolicModel detached(info_, *ctx_);
       detached.detach(name);
-      std::string err;
       auto as_shape = [&](const Expr* e) -> std::optional<SymShape> {
+        frontend::Diagnostic err;
         auto v = detached.evaluate(*e, name, &err);
         if (v && std::holds_alternative<SymShape>(*v)) return std::get<SymShape>(*v);
-        error(name + ": " + err);
+        error(name, v ? frontend::error_at(info_, *e, "expected a shape") : std::move(err));
         return std::nullopt;
       };
       const std::size_t mark = error_count_;
@@ -739,7 +755,7 @@ class Generator {
     obstacles_loaded_ = true;
     for (const frontend::ObstacleDecl* o : info_.obstacles) {
       std::optional<SymFrame> root;
-      std::string err;
+      frontend::Diagnostic err;
       const bool placed = o->place.component || o->place.mount;
       if (o->place.component) {
         root = model_->frame(o->place.component->text, o->place.mount ? o->place.mount->text : std::string(frontend::kRootFrame), &err);
@@ -759,9 +775,15 @@ class Generator {
         out_.obstacles.emplace_back(o->name.text, *s);
         obstacle_errors_.emplace_back();
       } else {
-        const std::string message = "obstacle " + o->name.text + ": " + (err.empty() ? "its place has no symbolic form" : err);
-        error(message);
-        obstacle_errors_.push_back(message);
+        // Without an evaluator's error: the place gave no frame, or the shape is no shape. The obstacle's
+        // place and shape are written in the same file (the main one).
+        if (err.message.empty()) {
+          err = v ? frontend::error_at(info_, *o->shape, "expected a shape")
+                  : frontend::Diagnostic{frontend::Severity::Error, info_.file_of(*o->shape), o->place.range.begin,
+                                         "its place has no symbolic form"};
+        }
+        error("obstacle " + o->name.text, std::move(err));
+        obstacle_errors_.push_back(last_error_);
       }
       obstacles_.push_back(std::move(s));
     }
@@ -777,7 +799,7 @@ class Generator {
     for (const checker::ComboEntry& e : combo) {
       const ResolvedProcess* p = info_.process(e.process);
       if (!p) {
-        error(e.process + ": not a process of the model");
+        error(e.process, unplaced("not a process of the model"));
         continue;
       }
       Part part;
@@ -799,7 +821,7 @@ class Generator {
       if (!motion.empty()) {
         const auto it = p->type->motions.find(motion);
         if (it == p->type->motions.end()) {
-          error(e.process + ": no motion '" + motion + "' in its type");
+          error(e.process, at_statement(*p, e, "no motion '" + motion + "' in its type"));
           if (part.moving) continue;
         } else {
           part.motion = it->second;
@@ -818,16 +840,18 @@ class Generator {
       // With durations a waiting motion runs for whatever the step lasts and may be cut short when its
       // receive fires: its post at the step's end is only sound when it moves nothing.
       if (comm_.timed && e.waiting && part.motion && !part.modifies.empty())
-        error(e.process + ": the waiting motion " + *e.motion +
-              " modifies the state, in a model with durations: a step may cut it short or stretch it, so its post "
-              "need not hold at the step's end; the VCs of such steps are not built yet");
+        error(e.process, at_statement(*p, e, "the waiting motion " + *e.motion +
+                                                 " modifies the state, in a model with durations: a step may cut it "
+                                                 "short or stretch it, so its post need not hold at the step's end; "
+                                                 "the VCs of such steps are not built yet"));
       // An argument point in some process's frame was shifted at the motion's start: a motion that
       // started in an earlier step would need that frame then (not tracked): unknown.
       if (!part.starts)
         for (const checker::ArgFrame& f : e.arg_frames)
           if (!f.process.empty())
-            error(e.process + ": the motion " + *e.motion + " started before this step with a point argument in " +
-                  f.process + "'s frame: its VCs are not built for steps after the first");
+            error(e.process, at_statement(*p, e, "the motion " + *e.motion +
+                                                     " started before this step with a point argument in " + f.process +
+                                                     "'s frame: its VCs are not built for steps after the first"));
       parts.push_back(std::move(part));
     }
     for (Part& part : parts)

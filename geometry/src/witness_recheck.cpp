@@ -129,9 +129,9 @@ class Recheck {
     ModelEvaluator ev(info_, current_);
     ev.set_equality_tolerance(tolerance);
     if (with_start) ev.set_start_state(start_of(process));
-    std::string err;
+    frontend::Diagnostic err;
     auto v = ev.evaluate(e, process, &err, bindings, root);
-    if (!v) skipped_->insert("an expression the evaluator cannot compute (" + err + ")");
+    if (!v) skipped_->insert("an expression the evaluator cannot compute (" + frontend::located_message(err) + ")");
     return v;
   }
 
@@ -197,7 +197,7 @@ class Recheck {
       }
       const Eigen::Vector3d local(*e.args[k], *e.args[k + 1], *e.args[k + 2]);
       k += 3;
-      std::string err;
+      frontend::Diagnostic err;  // unused: a point argument without a frame leaves the witness unjudged
       std::optional<Eigen::Isometry3d> frame = Eigen::Isometry3d::Identity();
       if (!f.process.empty()) frame = ev.frame(f.process, std::string(frontend::kRootFrame), &err);
       else if (!(param.frame && param.frame->text == frontend::kWorldFrame))
@@ -295,7 +295,7 @@ class Recheck {
     for (const frontend::ObstacleDecl* o : info_.obstacles) {
       if (o->name.text != component) continue;
       ModelEvaluator ev(info_, current_);
-      std::string err;
+      frontend::Diagnostic err;  // unused: an obstacle that cannot be placed has no footprint here
       std::optional<Eigen::Isometry3d> root = Eigen::Isometry3d::Identity();
       if (o->place.component) {
         root = ev.frame(o->place.component->text, o->place.mount ? o->place.mount->text : std::string(frontend::kRootFrame), &err);
@@ -345,10 +345,10 @@ class Recheck {
       // Compared in the process's own frame: its ancestors' state does not matter; the evaluator places
       // both footprints in the world at the witness's values, so the point moves along.
       ModelEvaluator ev(info_, current_);
-      std::string err;
+      frontend::Diagnostic err;
       const auto root = ev.frame(vc_.first, std::string(frontend::kRootFrame), &err);
       if (!root) {
-        skipped_->insert("the footprints (no root frame: " + err + ")");
+        skipped_->insert("the footprints (no root frame: " + frontend::located_message(err) + ")");
         return;
       }
       point = *root * point;

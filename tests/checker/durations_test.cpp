@@ -245,9 +245,19 @@ initial B { y = 5; }
 annotate B { B0: y == 5; B1: y == 5; }
 )", "--collisions");
   EXPECT_EQ(r.status, 3) << r.err << r.j.dump();
-  bool said = false;
-  for (const auto& w : r.j["warnings"]) said = said || w.dump().find("waiting motion Hover") != std::string::npos;
-  EXPECT_TRUE(said) << r.j.dump();
+  // Said once, at B's receive statement (line 18 of the file after kType, column 38).
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("pgcd-durations-waiting-moves-" + std::to_string(::getpid()) + ".pgcdm"))
+          .string();
+  int said = 0;
+  for (const auto& e : r.j["errors"]) {
+    if (e["message"].get<std::string>().find("B: the waiting motion Hover modifies the state") != 0) continue;
+    ++said;
+    EXPECT_EQ(e["file"], file) << e.dump();
+    EXPECT_EQ(e["line"], 18) << e.dump();
+    EXPECT_EQ(e["col"], 38) << e.dump();
+  }
+  EXPECT_EQ(said, 1) << r.j.dump();
 }
 
 // With every duration written as 1 the paper's four experiments give today's results: the same

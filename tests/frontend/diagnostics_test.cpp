@@ -27,6 +27,19 @@ TEST(Diagnostics, FormatWithoutPositionOrFile) {
   auto file = make_source_file("f.pgcd", "");
   EXPECT_EQ(format_diagnostic({Severity::Note, file, {}, "n"}), "f.pgcd: note: n\n");
   EXPECT_EQ(format_diagnostic({Severity::Error, nullptr, {}, "no such file"}), "error: no such file\n");
+  // A position in no loaded file (an expression built by a tool) keeps its line and column.
+  EXPECT_EQ(format_diagnostic({Severity::Error, nullptr, {3, 4}, "e"}), "3:4: error: e\n");
+}
+
+TEST(Diagnostics, LocatedMessageIsOneLineWithoutSeverity) {
+  auto file = make_source_file("m.pgcdm", "type T {\n  def d = x % 2;\n}\n");
+  EXPECT_EQ(located_message({Severity::Error, file, {2, 11}, "'%' has no symbolic form"}),
+            "m.pgcdm:2:11: '%' has no symbolic form");
+  EXPECT_EQ(located_message({Severity::Error, file, {}, "m"}), "m.pgcdm: m");
+  EXPECT_EQ(located_message({Severity::Error, nullptr, {}, "unknown process 'Q'"}), "unknown process 'Q'");
+  std::ostringstream out;
+  out << Diagnostic{Severity::Error, file, {2, 11}, "e"};
+  EXPECT_EQ(out.str(), "m.pgcdm:2:11: error: e\n  def d = x % 2;\n          ^\n");
 }
 
 TEST(Diagnostics, CollectCountAppendAndPrint) {

@@ -40,7 +40,7 @@ std::string not_proved(const CollisionReport& r) {
     s << to_string(r.results[i].verdict) << " " << r.set.vcs[i].id << ": " << r.set.vcs[i].title << "\n   " << r.results[i].how
       << "\n";
   }
-  for (const std::string& e : r.set.errors) s << "error: " << e << "\n";
+  for (const frontend::Diagnostic& e : r.set.errors) s << e;  // the clang form, with its own newline
   return s.str();
 }
 
@@ -89,7 +89,7 @@ std::map<std::string, Value> numeric_bindings(ModelEvaluator& ev, const frontend
     }
     const Eigen::Vector3d local(e.args.at(k).value(), e.args.at(k + 1).value(), e.args.at(k + 2).value());
     k += 3;
-    std::string err;
+    frontend::Diagnostic err;
     Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
     if (!(param.frame && param.frame->text == "world")) {
       frame = *ev.frame(p.decl->name.text, param.frame ? param.frame->text : "root", &err);
@@ -106,7 +106,7 @@ std::optional<PlacedShape> numeric_footprint(const frontend::ModelInfo& info, co
                                              const std::string& component, bool own, const NumericState& s) {
   ModelEvaluator ev(info, s.current);
   ev.set_start_state(s.start);
-  std::string err;
+  frontend::Diagnostic err;
   for (const frontend::ObstacleDecl* o : info.obstacles) {
     if (o->name.text != component) continue;
     if (o->place.component || o->place.mount) return std::nullopt;  // on the world only, here
@@ -154,7 +154,7 @@ int recheck_footprint_witnesses(const frontend::ModelInfo& info, const Collision
       // The abstraction VC speaks of the process's own frame; the evaluator places it in the world (its
       // ancestors at the witness state, where the VC leaves them at 0): move the point along.
       ModelEvaluator ev(info, s.current);
-      std::string err;
+      frontend::Diagnostic err;
       const auto root = ev.frame(vc.first, "root", &err);
       EXPECT_TRUE(root) << err;
       if (!root) continue;

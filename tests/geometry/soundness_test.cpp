@@ -35,6 +35,7 @@ std::string listing(const CollisionReport& r) {
     s << to_string(r.results[i].verdict) << (r.results[i].vacuous ? " (vacuous) " : " ") << r.set.vcs[i].id << ": "
       << r.results[i].how << "\n";
   }
+  for (const frontend::Diagnostic& e : r.set.errors) s << e;
   for (const std::string& w : r.summary.warnings) s << "warning: " << w << "\n";
   return s.str();
 }
@@ -96,7 +97,13 @@ TEST(Soundness, AFootprintWithoutSymbolicFormMakesItsVcsUnknown) {
   EXPECT_EQ(verdict_of(r, "c1/pre-collision/A/wall"), VcVerdict::Unknown);
   EXPECT_EQ(verdict_of(r, "c1/post-collision/A/wall"), VcVerdict::Unknown);
   EXPECT_GT(r.summary.unknown, 0u) << listing(r);
-  EXPECT_FALSE(r.summary.warnings.empty());
+  // Why: one error at the `%` (line 4, column 40 of the model), however many VCs it leaves unknown.
+  ASSERT_EQ(r.set.errors.size(), 1u) << listing(r);
+  const frontend::Diagnostic& e = r.set.errors[0];
+  ASSERT_NE(e.file, nullptr);
+  EXPECT_EQ(std::filesystem::path(e.file->path).filename(), "model.pgcdm");
+  EXPECT_EQ(e.pos, (frontend::SourcePos{4, 40}));
+  EXPECT_EQ(e.message, "A: '%' has no symbolic form");
 }
 
 // 2. start(v) in an annotation is v itself: A1's `start(x) == 0` is false after Go(1) (x is 1 there);
@@ -385,7 +392,7 @@ Cli collisions_cli(const std::string& name, const std::string& text) {
 TEST(Soundness, TheCommandLineSaysUnknownAndNoVc) {
   const Cli unknown = collisions_cli("modulo", kModulo);
   EXPECT_EQ(unknown.status, 3) << unknown.out;
-  EXPECT_NE(unknown.out.find("warning: no symbolic form"), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("/model.pgcdm:4:40: error: A: '%' has no symbolic form\n"), std::string::npos) << unknown.out;
 
   const Cli none = collisions_cli("no-vc", std::string(kBlock) + R"(
 process A : Block on world program { skip; }

@@ -266,7 +266,7 @@ class Harness {
 std::pair<double, double> numeric_range(const ModelInfo& info, const ResolvedProcess& p, const StateDecl& s) {
   if (!s.lower || !s.upper) return {-1, 1};  // unbounded (dummy): any value
   ModelEvaluator numeric(info, {});
-  std::string error;
+  Diagnostic error;
   const double lo = std::get<double>(*numeric.evaluate(*s.lower, p.decl->name.text, &error));
   const double hi = std::get<double>(*numeric.evaluate(*s.upper, p.decl->name.text, &error));
   return {lo, hi};
@@ -351,7 +351,7 @@ Counts check_model_against_evaluator(const std::string& path, int samples, std::
     return b;
   };
 
-  std::string error;
+  Diagnostic error;
   auto add_expr = [&](const std::string& what, const Expr& e, const std::string& process,
                       const std::map<std::string, SymValue>& sb,
                       std::function<std::map<std::string, geometry::Value>()> nb, bool membership,
@@ -365,7 +365,7 @@ Counts check_model_against_evaluator(const std::string& path, int samples, std::
     c.value = *v;
     const Expr* ep = &e;
     c.numeric = [ep, process, nb, motion_start](ModelEvaluator& n) {
-      std::string err;
+      Diagnostic err;
       ModelEvaluator itself(n.info(), n.state());  // start(v) = v
       ModelEvaluator& ev = motion_start ? n : itself;
       auto r = ev.evaluate(*ep, process, &err, nb ? nb() : std::map<std::string, geometry::Value>{});
@@ -402,7 +402,7 @@ Counts check_model_against_evaluator(const std::string& path, int samples, std::
       c.what = path + " frame " + name + "." + f;
       c.value = *sf;
       c.numeric = [name, f](ModelEvaluator& n) -> std::optional<geometry::Value> {
-        std::string err;
+        Diagnostic err;
         auto r = n.frame(name, f, &err);
         if (!r) return std::nullopt;
         return geometry::Value(*r);
@@ -471,7 +471,7 @@ Counts check_model_against_evaluator(const std::string& path, int samples, std::
     // Membership points: around the origin of a random process's root, at two scales.
     const std::string& around = processes[static_cast<std::size_t>(sample) % processes.size()];
     ModelEvaluator numeric(info, state);
-    const Eigen::Vector3d centre = numeric.frame(around, "root", &init_error)->translation();
+    const Eigen::Vector3d centre = numeric.frame(around, "root", nullptr)->translation();
     std::vector<Eigen::Vector3d> points;
     for (int k = 0; k < kPointsPerShape; ++k) {
       const double scale = k % 2 == 0 ? 0.35 : 0.8;
@@ -508,7 +508,7 @@ TEST(Symbolic, FoldedArmTipAtTheFactSheetNumbers) {
     ASSERT_TRUE(checked->info) << all_diagnostics(checked->diags);
     solver::Context ctx;
     SymbolicModel sym(*checked->info, ctx);
-    std::string error;
+    Diagnostic error;
     const auto mount = sym.frame("A", "root", &error);
     const auto effector = sym.frame("A", "effector", &error);
     const auto lower = sym.frame("A", "lower", &error);
@@ -554,7 +554,7 @@ TEST(Symbolic, CartBedIsConstantInZAndRotatesWithTheta) {
   ASSERT_TRUE(checked->info) << all_diagnostics(checked->diags);
   solver::Context ctx;
   SymbolicModel sym(*checked->info, ctx);
-  std::string error;
+  Diagnostic error;
   const auto bed = sym.frame("Cart", "bed", &error);
   ASSERT_TRUE(bed) << error;
   // The mount m0 is the identity and the bed is 0.09 up: its z row folds to constants.
@@ -589,7 +589,7 @@ TEST(Symbolic, InvariantIsTheStateRanges) {
   ASSERT_TRUE(checked->info) << all_diagnostics(checked->diags);
   solver::Context ctx;
   SymbolicModel sym(*checked->info, ctx);
-  std::string error;
+  Diagnostic error;
   const auto inv = sym.invariant("A", Instant::Start, &error);
   ASSERT_TRUE(inv) << error;
   std::set<std::string> names;
@@ -652,7 +652,7 @@ process P : S on world program { skip; }
   for (int i = 0; i <= 16; ++i) {
     std::string name = std::to_string(i);
     name.insert(name.begin(), 's');  // (not "s" + ...: GCC 12's -Wrestrict false positive at -O3)
-    std::string error;
+    Diagnostic error;
     const auto v = sym.evaluate(*p->type->macros.at(name)->body, "P", &error);
     ASSERT_TRUE(v) << name << ": " << error;
     const SymShape& s = std::get<SymShape>(*v);
@@ -665,7 +665,7 @@ process P : S on world program { skip; }
   for (int sample = 0; sample < 400; ++sample) {
     const StateValues state{{"P.x", uniform(rng, -1, 1)}, {"P.t", uniform(rng, -M_PI, M_PI)}};
     ModelEvaluator numeric(info, state);
-    std::string error;
+    Diagnostic error;
     const Eigen::Isometry3d f = *numeric.frame("P", "f", &error);
     for (int k = 0; k < 20; ++k) {
       const Eigen::Vector3d q = f * Eigen::Vector3d(uniform(rng, -0.6, 0.6), uniform(rng, -0.6, 0.6), uniform(rng, -0.3, 0.7));
@@ -723,19 +723,25 @@ process P : T on world program { skip; }
   const ResolvedProcess* p = checked->info->process("P");
   solver::Context ctx;
   SymbolicModel sym(*checked->info, ctx);
-  auto eval = [&](const std::string& name, std::string* error) {
+  auto eval = [&](const std::string& name, Diagnostic* error) {
     return sym.evaluate(*p->type->macros.at(name)->body, "P", error);
   };
-  std::string error;
+  Diagnostic error;
   EXPECT_FALSE(eval("md", &error));
-  EXPECT_NE(error.find("'%' has no symbolic form"), std::string::npos) << error;
-  EXPECT_NE(error.find(':'), std::string::npos);
-  EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(error.front()))) << error;  // "line:col: ..."
+  // At the `%` expression (from its left operand), in the model's file.
+  EXPECT_EQ(error.message, "'%' has no symbolic form") << error;
+  ASSERT_NE(error.file, nullptr) << error;
+  EXPECT_EQ(error.file->path, "test.pgcdm");
+  EXPECT_EQ(error.pos, (SourcePos{5, 12})) << error;
+  EXPECT_EQ(format_diagnostic(error),
+            "test.pgcdm:5:12: error: '%' has no symbolic form\n"
+            "  def md = x % 2 > 0;\n"
+            "           ^\n");
   EXPECT_FALSE(eval("pw", &error));
-  EXPECT_NE(error.find("constant exponent"), std::string::npos) << error;
+  EXPECT_NE(error.message.find("constant exponent"), std::string::npos) << error;
   EXPECT_FALSE(eval("p3", &error));
   EXPECT_FALSE(eval("inh", &error));
-  EXPECT_NE(error.find("hull"), std::string::npos) << error;
+  EXPECT_NE(error.message.find("hull"), std::string::npos) << error;
   const auto p2 = eval("p2", &error);
   ASSERT_TRUE(p2) << error;
   EXPECT_EQ(ctx.term(std::get<geometry::SymScalar>(*p2).t).op, solver::Op::Pow);
@@ -763,7 +769,9 @@ process P : T on world program { skip; }
   hull.kind = ShapeKind::Hull;
   EXPECT_FALSE(sym.inside(SymPoint{}, hull));
   EXPECT_FALSE(sym.frame("Nobody", "root", &error));
-  EXPECT_NE(error.find("unknown process"), std::string::npos);
+  EXPECT_EQ(error.message, "unknown process 'Nobody'");
+  EXPECT_EQ(error.file, nullptr);  // a name the caller gave: no place in the model
+  EXPECT_EQ(error.pos.line, 0u);
   EXPECT_FALSE(sym.frame("P", "nowhere", &error));
   EXPECT_FALSE(sym.invariant("Nobody", Instant::Current, &error));
 }

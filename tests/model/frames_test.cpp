@@ -18,7 +18,7 @@ constexpr double kMaxAB = 13 * M_PI / 18;
 std::string model_path(const std::string& relative) { return (source_root() / "models" / relative).string(); }
 
 Eigen::Isometry3d frame_of(ModelEvaluator& evaluator, const std::string& process, const std::string& frame) {
-  std::string error;
+  Diagnostic error;
   const auto pose = evaluator.frame(process, frame, &error);
   EXPECT_TRUE(pose.has_value()) << error;
   return pose.value_or(Eigen::Isometry3d::Identity());
@@ -108,7 +108,7 @@ TEST(Frames, FootprintsArePlacedInTheWorld) {
   const ResolvedProcess* carrier = checked->info->process("Carrier");
   ASSERT_NE(carrier, nullptr);
   ModelEvaluator evaluator(*checked->info, {{"Carrier.x", 0.5}});
-  std::string error;
+  Diagnostic error;
   const auto value = evaluator.evaluate(*carrier->type->own->shape, "Carrier", &error);
   ASSERT_TRUE(value) << error;
   const auto* box = std::get_if<geometry::PlacedShape>(&*value);

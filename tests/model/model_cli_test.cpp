@@ -1,5 +1,6 @@
 // pgcd-mc --show MODEL and --deadlock MODEL (the model forms of the command line).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <sstream>
@@ -109,6 +110,27 @@ TEST(ModelCli, ShowPrintsTheTreeAtTheInitialStateOrTheGivenOne) {
 
   const CliRun help = pgcd_mc({"--help"});
   EXPECT_NE(help.out.find("pgcd-mc --show MODEL [--state P.v=X ...]"), std::string::npos);
+}
+
+TEST(ModelCli, ShowNamesTheFileLineAndColumnOfAnExpressionItCannotEvaluate) {
+  // 401 definitions, each the one before: the evaluator stops at its nesting limit (400) at the use of
+  // d0 in d1 (line 3, column 12 of the imported type's file), not at the footprint of the main file.
+  std::string type = "type Deep {\n  def d0 = 0.1;\n";
+  for (int i = 1; i <= 400; ++i) type += "  def d" + std::to_string(i) + " = d" + std::to_string(i - 1) + ";\n";
+  type += "  footprint own = sphere(root, d400);\n}\n";
+  const auto dir = std::filesystem::temp_directory_path() / ("pgcd-model-cli-show-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string deep = (dir / "deep.pgcdm").string();
+  const std::string model = (dir / "model.pgcdm").string();
+  std::ofstream(deep) << type;
+  std::ofstream(model) << "import \"deep.pgcdm\";\nprocess P : Deep on world program { skip; }\n";
+  const CliRun show = pgcd_mc({"--show", model});
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(show.status, cli::kExitOk) << show.err;
+  EXPECT_NE(show.out.find("    footprint own:\n      cannot evaluate: " + deep + ":3:12: definitions nested too deeply\n"),
+            std::string::npos)
+      << show.out;
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ using geometry::PlacedShape;
 constexpr double kMaxAB = 13 * M_PI / 18;
 
 PlacedShape shape(ModelEvaluator& evaluator, const Expr& expr, const std::string& process) {
-  std::string error;
+  Diagnostic error;
   const auto value = evaluator.evaluate(expr, process, &error);
   EXPECT_TRUE(value) << error;
   const auto* s = value ? std::get_if<PlacedShape>(&*value) : nullptr;
@@ -98,7 +98,7 @@ TEST(Repairs, FoldMovesEachJointFromItsStartToTheFoldedPose) {
   auto holds = [&](double a, double b) {
     ModelEvaluator evaluator(*checked->info, {{"Arm.a", a}, {"Arm.b", b}});
     evaluator.set_start_state({{"Arm.a", -0.3490658503988659}, {"Arm.b", 2.0943951023931953}});
-    std::string error;
+    Diagnostic error;
     const auto v = evaluator.evaluate(inv, "Arm", &error);
     EXPECT_TRUE(v) << error;
     return v && std::get<bool>(*v);
@@ -111,7 +111,7 @@ TEST(Repairs, FoldMovesEachJointFromItsStartToTheFoldedPose) {
   const auto published = load_and_check((source_root() / "models/handover/as-published.pgcdm").string());
   ASSERT_TRUE(published->info);
   ModelEvaluator evaluator(*published->info, {{"Arm.a", -2}, {"Arm.b", 2}});
-  std::string error;
+  Diagnostic error;
   const auto v = evaluator.evaluate(*published->info->process("Arm")->type->motions.at("RetractArm")->inv, "Arm", &error);
   ASSERT_TRUE(v) << error;
   EXPECT_TRUE(std::get<bool>(*v));
@@ -177,7 +177,7 @@ TEST(Repairs, SwipeDestination) {
     if (!checked->info) return false;
     ModelEvaluator evaluator(*checked->info, {{"Carrier.x", x}, {"Carrier.y", y}, {"Carrier.theta", 1.5707963267948966}});
     evaluator.set_equality_tolerance(1e-9);  // cos(pi/2) is 6e-17, not 0
-    std::string error;
+    Diagnostic error;
     const auto v = evaluator.evaluate(*checked->info->process("Carrier")->type->motions.at("Swipe")->post, "Carrier",
                                       &error, args);
     EXPECT_TRUE(v) << error;

@@ -472,13 +472,13 @@ struct Oracle::Impl {
         state_keys.push_back(key);
         double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
         if (s->lower && s->upper) {
-          std::string err;
+          frontend::Diagnostic err;
           const auto l = ev.evaluate(*s->lower, P, &err);
           const auto h = ev.evaluate(*s->upper, P, &err);
           const double* ld = l ? std::get_if<double>(&*l) : nullptr;
           const double* hd = h ? std::get_if<double>(&*h) : nullptr;
           if (!ld || !hd) {
-            *error = "range of " + key + " cannot be evaluated: " + err;
+            *error = "range of " + key + " cannot be evaluated: " + frontend::located_message(err);
             return false;
           }
           lo = *ld;
@@ -520,7 +520,7 @@ struct Oracle::Impl {
   }
 
   std::optional<double> scalar(const Expr& e, const RCtx& c) const {
-    std::string err;
+    frontend::Diagnostic err;
     const auto v = c.ev->evaluate(e, c.process, &err, c.bindings);
     if (!v) return std::nullopt;
     if (const double* d = std::get_if<double>(&*v)) return *d;
@@ -639,7 +639,7 @@ struct Oracle::Impl {
           }
         }
         if (e.text == "inside" && e.args.size() == 2) {
-          std::string err;
+          frontend::Diagnostic err;
           const auto p = c.ev->evaluate(*e.args[0], c.process, &err, c.bindings);
           const auto s = c.ev->evaluate(*e.args[1], c.process, &err, c.bindings);
           const auto* pp = p ? std::get_if<geometry::PointValue>(&*p) : nullptr;
@@ -657,7 +657,7 @@ struct Oracle::Impl {
       default: break;
     }
     // Anything else: evaluate the whole formula; all or nothing.
-    std::string err;
+    frontend::Diagnostic err;
     const auto v = c.ev->evaluate(e, c.process, &err, c.bindings);
     const bool* b = v ? std::get_if<bool>(&*v) : nullptr;
     if (!b) {
@@ -736,7 +736,7 @@ struct Oracle::Impl {
         const double x = s.at(g.key);
         ok = g.lo <= x && x <= g.hi;
       } else {
-        std::string err;
+        frontend::Diagnostic err;
         const auto v = ev->evaluate(*g.e, g.process, &err, g.bindings);
         const bool* b = v ? std::get_if<bool>(&*v) : nullptr;
         ok = b && *b;
@@ -1145,7 +1145,7 @@ struct Oracle::Impl {
     const ResolvedProcess* b = info.process(to);
     if (a->parent == b->parent && a->mount == b->mount) return v;  // the same place: the same frame
     ModelEvaluator ev(info, s);
-    std::string err;
+    frontend::Diagnostic err;
     const auto fa = ev.frame(from, "root", &err);
     const auto fb = ev.frame(to, "root", &err);
     if (!fa || !fb) return PVal{};
@@ -1156,7 +1156,7 @@ struct Oracle::Impl {
   // ---------------------------------------------------------------- geometry checks
   std::optional<PlacedShape> own_shape(ModelEvaluator& ev, const ResolvedProcess& rp, const frontend::FootprintDecl* fp) const {
     if (!fp) return std::nullopt;
-    std::string err;
+    frontend::Diagnostic err;
     const auto v = ev.evaluate(*fp->shape, rp.decl->name.text, &err);
     if (!v) return std::nullopt;
     if (const auto* s = std::get_if<PlacedShape>(&*v)) return *s;
@@ -1164,7 +1164,7 @@ struct Oracle::Impl {
   }
 
   std::optional<PlacedShape> obstacle_shape(ModelEvaluator& ev, const frontend::ObstacleDecl& o) const {
-    std::string err;
+    frontend::Diagnostic err;
     Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
     if (o.place.component && o.place.component->text != "world") {
       const auto f = ev.frame(o.place.component->text, o.place.mount ? o.place.mount->text : "root", &err);
@@ -1316,7 +1316,7 @@ struct Oracle::Impl {
     for (const Moving& m : moving) {
       const Expr* fp = motion_fp(m, role_of(m, *role));
       if (!fp) continue;
-      std::string err;
+      frontend::Diagnostic err;
       const auto v = ev_start.evaluate(*fp, m.proc->name, &err, m.bindings);
       const auto* outer = v ? std::get_if<PlacedShape>(&*v) : nullptr;
       const auto o = own_shape(ev, *m.proc->rp, m.proc->rp->type->own);
@@ -1337,13 +1337,13 @@ struct Oracle::Impl {
                      const StateValues& s, const std::string& kind, const std::string& what, int round) {
     ModelEvaluator ev(info, s);
     ev.set_equality_tolerance(opt->eps);
-    std::string err;
+    frontend::Diagnostic err;
     const auto v = ev.evaluate(f, process, &err, bindings);
     const bool* b = v ? std::get_if<bool>(&*v) : nullptr;
     if (b && *b) return false;
     Violation viol;
     viol.kind = kind;
-    viol.what = what + ": " + frontend::print_expr(f) + (b ? "" : " (cannot be evaluated: " + err + ")");
+    viol.what = what + ": " + frontend::print_expr(f) + (b ? "" : " (cannot be evaluated: " + frontend::located_message(err) + ")");
     viol.round = round;
     viol.moment = "start";
     viol.state = s;
@@ -1358,7 +1358,7 @@ struct Oracle::Impl {
   std::optional<Value> motion_argument(const frontend::MotionParam& mp, const Expr& a, const Proc& p,
                                        const StateValues& s, std::string* why) const {
     ModelEvaluator ev(info, s);
-    std::string err;
+    frontend::Diagnostic err;
     if (mp.sort == frontend::Sort::Scalar) {
       const PVal v = peval(a, p, s);
       if (!v.is_number()) {
@@ -1385,7 +1385,7 @@ struct Oracle::Impl {
       } else {
         const auto f = ev.frame(p.name, mp.frame ? mp.frame->text : "root", &err);
         if (!f) {
-          *why = err;
+          *why = frontend::located_message(err);
           return std::nullopt;
         }
         frame = *f;
@@ -1400,7 +1400,7 @@ struct Oracle::Impl {
       local = v.v;
       const auto f = ev.frame(p.name, "root", &err);
       if (!f) {
-        *why = err;
+        *why = frontend::located_message(err);
         return std::nullopt;
       }
       frame = *f;
@@ -1525,7 +1525,7 @@ struct Oracle::Impl {
         }
         if (top->kind == StmtKind::Motion && m->duration_min) {
           ModelEvaluator ev(info, s);
-          std::string err;
+          frontend::Diagnostic err;
           const auto d = ev.evaluate(*m->duration_min, p.name, &err, mv.bindings);
           const double* n = d ? std::get_if<double>(&*d) : nullptr;
           const auto t = n ? time_of(*n) : std::nullopt;

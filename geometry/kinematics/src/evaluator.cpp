@@ -10,6 +10,7 @@ namespace pgcd::geometry {
 using frontend::BinaryOp;
 using frontend::Expr;
 using frontend::ExprKind;
+using frontend::ModelInfo;
 using frontend::ResolvedProcess;
 using frontend::ShapeKind;
 using frontend::TransformKind;
@@ -27,15 +28,25 @@ namespace {
 
 constexpr int kMaxDepth = 400;
 
+// An error at expression `e` of the model: its file and position (frontend::error_at).
+[[noreturn]] void fail(const ModelInfo& info, const Expr& e, const std::string& message) {
+  throw EvaluationError{frontend::error_at(info, e, message)};
+}
+
+// An error about a name the caller gave (a process or frame the model does not have): it is at no place
+// of a model file, so the diagnostic has no file and no position.
+[[noreturn]] void fail_unplaced(const std::string& message) {
+  throw EvaluationError{frontend::Diagnostic{frontend::Severity::Error, nullptr, {}, message}};
+}
+
 // Counts one level of nested evaluation (frames, parameters, definitions); restores it on every exit,
 // including an EvaluationError, so that one failed evaluation does not poison the next.
 class DepthGuard {
  public:
-  DepthGuard(int& depth, const Expr& where) : depth_(depth) {
+  DepthGuard(const ModelInfo& info, int& depth, const Expr& where) : depth_(depth) {
     if (++depth_ > kMaxDepth) {
       --depth_;
-      throw EvaluationError{std::to_string(where.range.begin.line) + ":" + std::to_string(where.range.begin.col) +
-                            ": definitions nested too deeply"};
+      fail(info, where, "definitions nested too deeply");
     }
   }
   ~DepthGuard() { --depth_; }
@@ -46,29 +57,25 @@ class DepthGuard {
   int& depth_;
 };
 
-[[noreturn]] void fail(const Expr& e, const std::string& message) {
-  throw EvaluationError{std::to_string(e.range.begin.line) + ":" + std::to_string(e.range.begin.col) + ": " + message};
-}
-
-double as_scalar(const Value& v, const Expr& e) {
+double as_scalar(const ModelInfo& info, const Value& v, const Expr& e) {
   if (const double* d = std::get_if<double>(&v)) return *d;
-  fail(e, "expected a scalar");
+  fail(info, e, "expected a scalar");
 }
-bool as_bool(const Value& v, const Expr& e) {
+bool as_bool(const ModelInfo& info, const Value& v, const Expr& e) {
   if (const bool* b = std::get_if<bool>(&v)) return *b;
-  fail(e, "expected a formula");
+  fail(info, e, "expected a formula");
 }
-Eigen::Vector3d as_point(const Value& v, const Expr& e) {
+Eigen::Vector3d as_point(const ModelInfo& info, const Value& v, const Expr& e) {
   if (const PointValue* p = std::get_if<PointValue>(&v)) return p->p;
-  fail(e, "expected a point");
+  fail(info, e, "expected a point");
 }
-Eigen::Vector3d as_vector(const Value& v, const Expr& e) {
+Eigen::Vector3d as_vector(const ModelInfo& info, const Value& v, const Expr& e) {
   if (const VectorValue* p = std::get_if<VectorValue>(&v)) return p->v;
-  fail(e, "expected a vector");
+  fail(info, e, "expected a vector");
 }
-Eigen::Isometry3d as_frame(const Value& v, const Expr& e) {
+Eigen::Isometry3d as_frame(const ModelInfo& info, const Value& v, const Expr& e) {
   if (const Eigen::Isometry3d* f = std::get_if<Eigen::Isometry3d>(&v)) return *f;
-  fail(e, "expected a frame");
+  fail(info, e, "expected a frame");
 }
 
 Eigen::Isometry3d rotation(int axis, double angle) {
@@ -83,28 +90,28 @@ ModelEvaluator::ModelEvaluator(const frontend::ModelInfo& info, StateValues stat
     : info_(info), state_(std::move(state)) {}
 
 std::optional<Eigen::Isometry3d> ModelEvaluator::frame(const std::string& process, const std::string& frame,
-                                                       std::string* error) {
+                                                       frontend::Diagnostic* error) {
   try {
-    if (!info_.process(process)) throw EvaluationError{"unknown process '" + process + "'"};
+    if (!info_.process(process)) fail_unplaced("unknown process '" + process + "'");
     return frame == frontend::kRootFrame ? process_root(process) : process_frame(process, frame);
   } catch (const EvaluationError& e) {
-    if (error) *error = e.message;
+    if (error) *error = e.diagnostic;
     return std::nullopt;
   }
 }
 
-std::optional<Eigen::Isometry3d> ModelEvaluator::world_mount(const std::string& mount, std::string* error) {
+std::optional<Eigen::Isometry3d> ModelEvaluator::world_mount(const std::string& mount, frontend::Diagnostic* error) {
   try {
     const auto it = info_.world_mounts.find(mount);
-    if (it == info_.world_mounts.end()) throw EvaluationError{"the world has no mount '" + mount + "'"};
-    return as_frame(eval(*it->second->value, Context{}), *it->second->value);
+    if (it == info_.world_mounts.end()) fail_unplaced("the world has no mount '" + mount + "'");
+    return as_frame(info_, eval(*it->second->value, Context{}), *it->second->value);
   } catch (const EvaluationError& e) {
-    if (error) *error = e.message;
+    if (error) *error = e.diagnostic;
     return std::nullopt;
   }
 }
 
-std::optional<Value> ModelEvaluator::evaluate(const Expr& expr, const std::string& process, std::string* error,
+std::optional<Value> ModelEvaluator::evaluate(const Expr& expr, const std::string& process, frontend::Diagnostic* error,
                                               const std::map<std::string, Value>& bindings,
                                               const Eigen::Isometry3d& root_pose) {
   try {
@@ -112,24 +119,24 @@ std::optional<Value> ModelEvaluator::evaluate(const Expr& expr, const std::strin
     ctx.bindings = &bindings;
     if (!process.empty()) {
       ctx.process = info_.process(process);
-      if (!ctx.process) throw EvaluationError{"unknown process '" + process + "'"};
+      if (!ctx.process) fail_unplaced("unknown process '" + process + "'");
       ctx.root = ctx.default_frame = process_root(process);
     } else {
       ctx.root = ctx.default_frame = root_pose;
     }
     return eval(expr, ctx);
   } catch (const EvaluationError& e) {
-    if (error) *error = e.message;
+    if (error) *error = e.diagnostic;
     return std::nullopt;
   }
 }
 
 Eigen::Isometry3d ModelEvaluator::process_root(const std::string& process) {
   const ResolvedProcess* p = info_.process(process);
-  if (!p) throw EvaluationError{"unknown process '" + process + "'"};
+  if (!p) fail_unplaced("unknown process '" + process + "'");
   if (p->parent.empty()) {
     if (p->mount.empty()) return Eigen::Isometry3d::Identity();
-    std::string error;
+    frontend::Diagnostic error;
     const auto mount = world_mount(p->mount, &error);
     if (!mount) throw EvaluationError{error};
     return *mount;
@@ -142,14 +149,14 @@ Eigen::Isometry3d ModelEvaluator::process_frame(const std::string& process, cons
   const std::string key = process + "." + frame;
   if (const auto it = frame_cache_.find(key); it != frame_cache_.end()) return it->second;
   const ResolvedProcess* p = info_.process(process);
-  if (!p) throw EvaluationError{"unknown process '" + process + "'"};
+  if (!p) fail_unplaced("unknown process '" + process + "'");
   const auto f = p->type->frame_by_name.find(frame);
-  if (f == p->type->frame_by_name.end()) throw EvaluationError{"'" + process + "' has no frame '" + frame + "'"};
-  const DepthGuard guard(depth_, *f->second->value);
+  if (f == p->type->frame_by_name.end()) fail_unplaced("'" + process + "' has no frame '" + frame + "'");
+  const DepthGuard guard(info_, depth_, *f->second->value);
   Context ctx;
   ctx.process = p;
   ctx.root = ctx.default_frame = process_root(process);
-  const Eigen::Isometry3d pose = as_frame(eval(*f->second->value, ctx), *f->second->value);
+  const Eigen::Isometry3d pose = as_frame(info_, eval(*f->second->value, ctx), *f->second->value);
   frame_cache_[key] = pose;
   return pose;
 }
@@ -157,34 +164,33 @@ Eigen::Isometry3d ModelEvaluator::process_frame(const std::string& process, cons
 double ModelEvaluator::param(const std::string& process, const std::string& name) {
   const ResolvedProcess* p = info_.process(process);
   const Expr* value = p->param_values.at(name);
-  const DepthGuard guard(depth_, *value);
+  const DepthGuard guard(info_, depth_, *value);
   Context ctx;
   ctx.process = p;
   ctx.root = ctx.default_frame = process_root(process);
-  return as_scalar(eval(*value, ctx), *value);
+  return as_scalar(info_, eval(*value, ctx), *value);
 }
 
 Value ModelEvaluator::eval(const Expr& e, const Context& ctx) {
   switch (e.kind) {
     case ExprKind::Number: return e.number;
     case ExprKind::Bool: return e.boolean;
-    case ExprKind::String: fail(e, "a string has no value in a model");
-    case ExprKind::Ident: return eval_name(e, ctx);
+    case ExprKind::String: fail(info_, e, "a string has no value in a model");
+    case ExprKind::Ident: return eval_name(e, e.text, ctx);
     case ExprKind::Field: return eval_field(e, ctx);
     case ExprKind::Unary: {
       const Value v = eval(*e.args[0], ctx);
-      if (e.unary_op == UnaryOp::Not) return !as_bool(v, *e.args[0]);
+      if (e.unary_op == UnaryOp::Not) return !as_bool(info_, v, *e.args[0]);
       if (const VectorValue* vec = std::get_if<VectorValue>(&v)) return VectorValue{-vec->v};
-      return -as_scalar(v, *e.args[0]);
+      return -as_scalar(info_, v, *e.args[0]);
     }
     case ExprKind::Binary: return eval_binary(e, ctx);
     case ExprKind::Call: return eval_call(e, ctx);
   }
-  fail(e, "unknown expression");
+  fail(info_, e, "unknown expression");
 }
 
-Value ModelEvaluator::eval_name(const Expr& e, const Context& ctx) {
-  const std::string& name = e.text;
+Value ModelEvaluator::eval_name(const Expr& e, const std::string& name, const Context& ctx) {
   if (const auto it = ctx.macro_args.find(name); it != ctx.macro_args.end()) return it->second;
   if (ctx.bindings) {
     if (const auto it = ctx.bindings->find(name); it != ctx.bindings->end()) return it->second;
@@ -204,7 +210,7 @@ Value ModelEvaluator::eval_name(const Expr& e, const Context& ctx) {
     if (ctx.process->param_values.count(name)) return param(process, name);
     if (type.frame_by_name.count(name)) return process_frame(process, name);
     if (const auto it = type.macros.find(name); it != type.macros.end()) {
-      const DepthGuard guard(depth_, e);
+      const DepthGuard guard(info_, depth_, e);
       Context inner;
       inner.process = ctx.process;
       inner.root = inner.default_frame = process_root(process);
@@ -214,29 +220,27 @@ Value ModelEvaluator::eval_name(const Expr& e, const Context& ctx) {
   if (name == frontend::kPi) return M_PI;
   if (name == frontend::kRootFrame) return ctx.root;
   if (name == frontend::kWorldFrame) return Eigen::Isometry3d(Eigen::Isometry3d::Identity());
-  fail(e, "unknown name '" + name + "'");
+  fail(info_, e, "unknown name '" + name + "'");
 }
 
 Value ModelEvaluator::eval_field(const Expr& e, const Context& ctx) {
   (void)ctx;
   const Expr& object = *e.args[0];
-  if (object.kind != ExprKind::Ident) fail(e, "expected a process name");
+  if (object.kind != ExprKind::Ident) fail(info_, e, "expected a process name");
   if (object.text == frontend::kWorldFrame) {
-    std::string error;
+    frontend::Diagnostic error;
     const auto mount = world_mount(e.text, &error);
     if (!mount) throw EvaluationError{error};
     return *mount;
   }
   const ResolvedProcess* p = info_.process(object.text);
-  if (!p) fail(object, "unknown process '" + object.text + "'");
+  if (!p) fail(info_, object, "unknown process '" + object.text + "'");
   Context inner;
   inner.process = p;
   inner.root = inner.default_frame = process_root(object.text);
-  Expr name;
-  name.kind = ExprKind::Ident;
-  name.text = e.text;
-  name.range = e.range;
-  return eval_name(name, inner);
+  // The field expression itself is the place of an error in the member (a node of the model, with its
+  // file; a copy made here would have none).
+  return eval_name(e, e.text, inner);
 }
 
 Value ModelEvaluator::eval_binary(const Expr& e, const Context& ctx) {
@@ -248,7 +252,7 @@ Value ModelEvaluator::eval_binary(const Expr& e, const Context& ctx) {
     if (const Eigen::Isometry3d* f = std::get_if<Eigen::Isometry3d>(&left)) {
       Context relative = ctx;
       relative.root = Eigen::Isometry3d::Identity();
-      return *f * as_frame(eval(re, relative), re);
+      return *f * as_frame(info_, eval(re, relative), re);
     }
   }
   const Value l = eval(le, ctx);
@@ -281,18 +285,18 @@ Value ModelEvaluator::eval_binary(const Expr& e, const Context& ctx) {
       if (ls && rs) return *ls / *rs;
       if (lv && rs) return VectorValue{lv->v / *rs};
       break;
-    case BinaryOp::Mod: return std::fmod(as_scalar(l, le), as_scalar(r, re));
-    case BinaryOp::Pow: return std::pow(as_scalar(l, le), as_scalar(r, re));
-    case BinaryOp::Lt: return as_scalar(l, le) < as_scalar(r, re);
-    case BinaryOp::Le: return as_scalar(l, le) <= as_scalar(r, re);
-    case BinaryOp::Gt: return as_scalar(l, le) > as_scalar(r, re);
-    case BinaryOp::Ge: return as_scalar(l, le) >= as_scalar(r, re);
-    case BinaryOp::Eq: return std::fabs(as_scalar(l, le) - as_scalar(r, re)) <= eps_;
-    case BinaryOp::Ne: return std::fabs(as_scalar(l, le) - as_scalar(r, re)) > eps_;
-    case BinaryOp::And: return as_bool(l, le) && as_bool(r, re);
-    case BinaryOp::Or: return as_bool(l, le) || as_bool(r, re);
+    case BinaryOp::Mod: return std::fmod(as_scalar(info_, l, le), as_scalar(info_, r, re));
+    case BinaryOp::Pow: return std::pow(as_scalar(info_, l, le), as_scalar(info_, r, re));
+    case BinaryOp::Lt: return as_scalar(info_, l, le) < as_scalar(info_, r, re);
+    case BinaryOp::Le: return as_scalar(info_, l, le) <= as_scalar(info_, r, re);
+    case BinaryOp::Gt: return as_scalar(info_, l, le) > as_scalar(info_, r, re);
+    case BinaryOp::Ge: return as_scalar(info_, l, le) >= as_scalar(info_, r, re);
+    case BinaryOp::Eq: return std::fabs(as_scalar(info_, l, le) - as_scalar(info_, r, re)) <= eps_;
+    case BinaryOp::Ne: return std::fabs(as_scalar(info_, l, le) - as_scalar(info_, r, re)) > eps_;
+    case BinaryOp::And: return as_bool(info_, l, le) && as_bool(info_, r, re);
+    case BinaryOp::Or: return as_bool(info_, l, le) || as_bool(info_, r, re);
   }
-  fail(e, std::string("cannot apply '") + frontend::spelling(e.binary_op) + "' to these operands");
+  fail(info_, e, std::string("cannot apply '") + frontend::spelling(e.binary_op) + "' to these operands");
 }
 
 Value ModelEvaluator::eval_call(const Expr& e, const Context& ctx) {
@@ -300,20 +304,20 @@ Value ModelEvaluator::eval_call(const Expr& e, const Context& ctx) {
   if (ctx.process) {
     if (const auto it = ctx.process->type->macros.find(f); it != ctx.process->type->macros.end()) {
       const frontend::MacroDecl& macro = *it->second;
-      if (macro.params.size() != e.args.size()) fail(e, "wrong number of arguments");
-      const DepthGuard guard(depth_, e);
+      if (macro.params.size() != e.args.size()) fail(info_, e, "wrong number of arguments");
+      const DepthGuard guard(info_, depth_, e);
       Context inner;
       inner.process = ctx.process;
       inner.root = inner.default_frame = process_root(ctx.process->decl->name.text);
       for (std::size_t i = 0; i < e.args.size(); ++i) {
-        inner.macro_args[macro.params[i].text] = as_scalar(eval(*e.args[i], ctx), *e.args[i]);
+        inner.macro_args[macro.params[i].text] = as_scalar(info_, eval(*e.args[i], ctx), *e.args[i]);
       }
       return eval(*macro.body, inner);
     }
   }
   if (const auto kind = frontend::shape_kind(f)) return eval_shape(*kind, e, ctx);
   if (f == "start") {
-    if (!ctx.process || e.args.size() != 1) fail(e, "start() outside a component");
+    if (!ctx.process || e.args.size() != 1) fail(info_, e, "start() outside a component");
     std::string key = ctx.process->decl->name.text + "." + e.args[0]->text;
     if (const auto c = info_.connections.find({ctx.process->decl->name.text, e.args[0]->text});
         c != info_.connections.end()) {
@@ -323,10 +327,10 @@ Value ModelEvaluator::eval_call(const Expr& e, const Context& ctx) {
     const auto it = from.find(key);
     return it == from.end() ? 0.0 : it->second;
   }
-  auto scalar = [&](std::size_t i) { return as_scalar(eval(*e.args.at(i), ctx), *e.args[i]); };
-  auto point = [&](std::size_t i) { return as_point(eval(*e.args.at(i), ctx), *e.args[i]); };
-  auto vector = [&](std::size_t i) { return as_vector(eval(*e.args.at(i), ctx), *e.args[i]); };
-  auto frame = [&](std::size_t i) { return as_frame(eval(*e.args.at(i), ctx), *e.args[i]); };
+  auto scalar = [&](std::size_t i) { return as_scalar(info_, eval(*e.args.at(i), ctx), *e.args[i]); };
+  auto point = [&](std::size_t i) { return as_point(info_, eval(*e.args.at(i), ctx), *e.args[i]); };
+  auto vector = [&](std::size_t i) { return as_vector(info_, eval(*e.args.at(i), ctx), *e.args[i]); };
+  auto frame = [&](std::size_t i) { return as_frame(info_, eval(*e.args.at(i), ctx), *e.args[i]); };
   if (const auto t = frontend::transform_kind(f)) {
     Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
     switch (*t) {
@@ -373,12 +377,12 @@ Value ModelEvaluator::eval_call(const Expr& e, const Context& ctx) {
   if (f == "inside") {
     const Value shape = eval(*e.args.at(1), ctx);
     const PlacedShape* s = std::get_if<PlacedShape>(&shape);
-    if (!s) fail(*e.args[1], "expected a shape");
+    if (!s) fail(info_, *e.args[1], "expected a shape");
     const std::optional<bool> in = contains(*s, point(0));
-    if (!in) fail(e, "inside() of a hull is not evaluated at a single state");
+    if (!in) fail(info_, e, "inside() of a hull is not evaluated at a single state");
     return *in;
   }
-  fail(e, "unknown function '" + f + "'");
+  fail(info_, e, "unknown function '" + f + "'");
 }
 
 Value ModelEvaluator::eval_shape(ShapeKind kind, const Expr& e, const Context& ctx) {
@@ -390,14 +394,14 @@ Value ModelEvaluator::eval_shape(ShapeKind kind, const Expr& e, const Context& c
       if (PlacedShape* part = std::get_if<PlacedShape>(&v)) {
         shape.parts.push_back(std::move(*part));
       } else if (kind == ShapeKind::Hull) {
-        shape.points.push_back(as_point(v, *arg));
+        shape.points.push_back(as_point(info_, v, *arg));
       } else {
-        fail(*arg, "expected a shape");
+        fail(info_, *arg, "expected a shape");
       }
     }
     return shape;
   }
-  shape.frame = as_frame(eval(*e.args.at(0), ctx), *e.args[0]);
+  shape.frame = as_frame(info_, eval(*e.args.at(0), ctx), *e.args[0]);
   Context in_shape = ctx;
   in_shape.default_frame = shape.frame;
   const Eigen::Isometry3d to_local = shape.frame.inverse();
@@ -410,7 +414,7 @@ Value ModelEvaluator::eval_shape(ShapeKind kind, const Expr& e, const Context& c
     } else if (const VectorValue* vec = std::get_if<VectorValue>(&v)) {
       shape.points.push_back(to_local.linear() * vec->v);
     } else {
-      fail(*e.args[i], "expected a scalar, a point or a vector");
+      fail(info_, *e.args[i], "expected a scalar, a point or a vector");
     }
   }
   return shape;

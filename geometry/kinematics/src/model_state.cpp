@@ -17,11 +17,14 @@ std::optional<StateValues> initial_state(const frontend::ModelInfo& info, std::s
   for (const frontend::ResolvedProcess& p : info.processes) {
     if (!p.initial) continue;
     for (const frontend::Assignment& a : p.initial->values) {
-      std::string message;
-      const std::optional<Value> v = evaluator.evaluate(*a.value, p.decl->name.text, &message);
+      frontend::Diagnostic why;
+      const std::optional<Value> v = evaluator.evaluate(*a.value, p.decl->name.text, &why);
       const double* d = v ? std::get_if<double>(&*v) : nullptr;
       if (!d) {
-        if (error) *error = "initial value of " + p.decl->name.text + "." + a.var.text + ": " + message;
+        // A value that evaluates to no scalar has no error of the evaluator's: it is at the value itself.
+        if (v) why = frontend::error_at(info, *a.value, "expected a scalar");
+        why.message = "initial value of " + p.decl->name.text + "." + a.var.text + ": " + why.message;
+        if (error) *error = frontend::located_message(why);
         return std::nullopt;
       }
       state[p.decl->name.text + "." + a.var.text] = *d;

@@ -83,15 +83,17 @@ std::string shape_text(const PlacedShape& s, const std::string& indent) {
 
 namespace {
 
+// What cannot be evaluated is reported on the report's own line, at its place in the model
+// ("cannot evaluate: FILE:LINE:COL: MESSAGE", frontend::located_message).
 void print_footprint(std::string& out, ModelEvaluator& evaluator, const std::string& process, const char* role,
                      const frontend::FootprintDecl* fp, const std::string& indent) {
   if (!fp) return;
   out += indent + "footprint " + role + ":\n";
-  std::string error;
+  frontend::Diagnostic error;
   const std::optional<Value> v = evaluator.evaluate(*fp->shape, process, &error);
   const PlacedShape* s = v ? std::get_if<PlacedShape>(&*v) : nullptr;
   if (!s) {
-    out += indent + "  cannot evaluate: " + (error.empty() ? "not a shape" : error) + "\n";
+    out += indent + "  cannot evaluate: " + (v ? "not a shape" : frontend::located_message(error)) + "\n";
     return;
   }
   print_shape(out, *s, indent + "  ");
@@ -110,16 +112,16 @@ void print_process(std::string& out, ModelEvaluator& evaluator, const frontend::
     state += (state.empty() ? "" : ", ") + s->name.text + " = " + num(it == evaluator.state().end() ? 0 : it->second);
   }
   if (!state.empty()) out += in + "state: " + state + "\n";
-  std::string error;
+  frontend::Diagnostic error;
   if (const auto root = evaluator.frame(name, "root", &error)) {
     out += in + "frame root: " + pose(*root) + "\n";
   } else {
-    out += in + "frame root: cannot evaluate: " + error + "\n";
+    out += in + "frame root: cannot evaluate: " + frontend::located_message(error) + "\n";
   }
   for (const frontend::FrameDecl* f : p.type->frames) {
     const auto pose_value = evaluator.frame(name, f->name.text, &error);
     out += in + (f->is_mount ? "mount " : "frame ") + f->name.text + ": " +
-           (pose_value ? pose(*pose_value) : "cannot evaluate: " + error) + "\n";
+           (pose_value ? pose(*pose_value) : "cannot evaluate: " + frontend::located_message(error)) + "\n";
   }
   print_footprint(out, evaluator, name, "own", p.type->own, in);
   print_footprint(out, evaluator, name, "abstract", p.type->abstract, in);
@@ -135,9 +137,10 @@ std::string show_model(const frontend::ModelInfo& info, const StateValues& state
   std::string out = "world\n";
   for (const auto& [name, mount] : info.world_mounts) {
     (void)mount;
-    std::string error;
+    frontend::Diagnostic error;
     const auto pose_value = evaluator.world_mount(name, &error);
-    out += "  mount " + name + ": " + (pose_value ? pose(*pose_value) : "cannot evaluate: " + error) + "\n";
+    out += "  mount " + name + ": " +
+           (pose_value ? pose(*pose_value) : "cannot evaluate: " + frontend::located_message(error)) + "\n";
   }
   for (const frontend::ResolvedProcess& p : info.processes) {
     if (p.parent.empty()) print_process(out, evaluator, info, p, "  ");
@@ -145,7 +148,7 @@ std::string show_model(const frontend::ModelInfo& info, const StateValues& state
   for (const frontend::ObstacleDecl* o : info.obstacles) {
     out += "  obstacle " + o->name.text + "\n";
     Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
-    std::string error;
+    frontend::Diagnostic error;
     bool ok = true;
     if (o->place.component) {
       const auto f = evaluator.frame(o->place.component->text, o->place.mount->text, &error);
@@ -159,7 +162,7 @@ std::string show_model(const frontend::ModelInfo& info, const StateValues& state
     const std::optional<Value> v = ok ? evaluator.evaluate(*o->shape, "", &error, {}, root) : std::nullopt;
     const PlacedShape* s = v ? std::get_if<PlacedShape>(&*v) : nullptr;
     if (!s) {
-      out += "    cannot evaluate: " + error + "\n";
+      out += "    cannot evaluate: " + (v ? "not a shape" : frontend::located_message(error)) + "\n";
       continue;
     }
     print_shape(out, *s, "    ");

@@ -45,7 +45,15 @@ class Diagnostics {
   std::size_t error_count_ = 0;
 };
 
-// Formats one diagnostic in the clang form, ending with a newline.
+// Formats one diagnostic in the clang form, ending with a newline. A diagnostic with a position but
+// no file (an expression that belongs to no loaded file) keeps its LINE:COL.
 std::string format_diagnostic(const Diagnostic& d);
+
+// The diagnostic on one line, "FILE:LINE:COL: MESSAGE" (without the severity and the source line), for
+// reports that quote an error inside one of their own lines (a VC's reason, --show's "cannot evaluate").
+std::string located_message(const Diagnostic& d);
+
+// Writes format_diagnostic(d) (so that a test can stream a diagnostic into its failure message).
+std::ostream& operator<<(std::ostream& out, const Diagnostic& d);
 
 }  // namespace pgcd::frontend

@@ -57,9 +57,19 @@ struct ModelInfo {
   // `connect P.v to Q.w`: (Q, w) -> (P, v). Q's input w equals P's state v at every moment (SEMANTICS §1).
   std::map<std::pair<std::string, std::string>, std::pair<std::string, std::string>> connections;
   std::unordered_map<const Expr*, Sort> sorts;               // every checked expression
+  // The file each checked expression (and every node below it) is written in: an expression of a type
+  // lives in the file of that type, which may be an imported one, so the main file would be wrong.
+  std::unordered_map<const Expr*, SourceFilePtr> files;
 
   const ResolvedProcess* process(std::string_view name) const;
+  // The file `e` is written in; null for an expression the model check never saw (one built by a tool
+  // or a test rather than read from a model file).
+  SourceFilePtr file_of(const Expr& e) const;
 };
+
+// An error about expression `e` of the model, at its file and position: the errors that only evaluating
+// the model finds (no symbolic form, definitions nested too deeply) are diagnostics like the checks'.
+Diagnostic error_at(const ModelInfo& info, const Expr& e, std::string message);
 
 // The footprint written for `role` (Pre, Inv or Post) of a motion: the role's own `footprint pre = S`,
 // else the shared `footprint = S`; null when neither is written (the type's abstract footprint, else its

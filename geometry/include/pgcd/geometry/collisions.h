@@ -19,8 +19,8 @@ namespace pgcd::geometry {
 struct CollisionSummary {
   std::size_t vcs = 0, proved = 0, refuted = 0, unknown = 0;
   std::size_t vacuous = 0;  // of the proved: those whose hypotheses are unsatisfiable (SEMANTICS §5)
-  // The model contradicts itself: a vacuous initial state, vacuous combinations; and the expressions
-  // without a symbolic form (each makes the VCs built from it unknown).
+  // The model contradicts itself: a vacuous initial state, vacuous combinations. (The expressions
+  // without a symbolic form, each making the VCs built from it unknown, are the set's errors.)
   std::vector<std::string> warnings;
   double seconds = 0;  // generation and discharge, wall clock
 };

@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "pgcd/frontend/diagnostics.h"
 #include "pgcd/frontend/model_builtins.h"
 #include "pgcd/frontend/model_check.h"
 #include "pgcd/solver/formula.h"
@@ -72,17 +73,17 @@ class SymbolicModel {
 
   // An expression written in `process`'s type (empty: the top level, whose root is the world, or
   // `root_pose` for an obstacle placed on a mount), with motion parameters bound to values.
-  // Returns nullopt and sets `error` ("line:col: message") when the expression has no symbolic form
-  // (e.g. inside() of a hull, which needs a convex-combination witness).
-  std::optional<SymValue> evaluate(const frontend::Expr& expr, const std::string& process, std::string* error,
+  // Returns nullopt and sets `error` (at the offending expression's file and position) when the
+  // expression has no symbolic form (e.g. inside() of a hull, which needs a convex-combination witness).
+  std::optional<SymValue> evaluate(const frontend::Expr& expr, const std::string& process, frontend::Diagnostic* error,
                                    const std::map<std::string, SymValue>& bindings = {},
                                    const std::optional<SymFrame>& root_pose = std::nullopt,
                                    StartReads start = StartReads::Itself);
 
   // Conjunction of `process`'s invariants and state ranges at `instant`.
-  std::optional<solver::FormulaId> invariant(const std::string& process, Instant instant, std::string* error);
+  std::optional<solver::FormulaId> invariant(const std::string& process, Instant instant, frontend::Diagnostic* error);
   // World pose of `process`'s root frame (its place) and of a frame or mount of its type.
-  std::optional<SymFrame> frame(const std::string& process, const std::string& frame, std::string* error);
+  std::optional<SymFrame> frame(const std::string& process, const std::string& frame, frontend::Diagnostic* error);
 
   // The membership formula "point p lies in the closed shape s" (shape_membership.h at a symbolic state).
   // nullopt for a hull (see evaluate).

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "pgcd/checker/check_result.h"
+#include "pgcd/frontend/diagnostics.h"
 #include "pgcd/frontend/model_check.h"
 #include "pgcd/geometry/symbolic.h"
 #include "pgcd/solver/formula.h"
@@ -63,7 +64,8 @@ struct Vc {
   solver::FormulaId in_a = -1, in_b = -1;
   std::string note;             // a one-line remark (e.g. why a term is unconstrained)
   // Non-empty: the VC could not be built (an expression without a symbolic form, a missing footprint).
-  // It is reported unknown with this reason, never skipped (SEMANTICS §5).
+  // It is reported unknown with this reason, never skipped (SEMANTICS §5): one of VcSet::errors on one
+  // line (frontend::located_message), so that the reason names the place in the model.
   std::string error;
 };
 
@@ -76,7 +78,10 @@ struct VcSet {
   std::vector<Vc> vcs;
   std::vector<std::pair<std::string, SymShape>> obstacles;  // by name, in the model's order
   std::vector<std::pair<std::string, SymShape>> own_footprints;  // per process, in the model's order
-  std::vector<std::string> errors;  // expressions without a symbolic form ("file:line:col: ...")
+  // Why VCs could not be built, each once: an expression without a symbolic form at its file, line and
+  // column, or a step the generator does not handle at its program statement (no place when there is
+  // none, e.g. a footprint that is not written). Reported as diagnostics: frontend::format_diagnostic.
+  std::vector<frontend::Diagnostic> errors;
   // Variables (indices into ctx->variables()) that stand for motion arguments the checker does not know.
   // They over-approximate: a VC true for all their values is proved, but a witness that picks their
   // values (a collision, or a satisfying state of a satisfiability VC) may not exist for the real ones.

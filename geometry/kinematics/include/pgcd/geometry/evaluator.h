@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pgcd/frontend/diagnostics.h"
 #include "pgcd/frontend/model_builtins.h"
 #include "pgcd/frontend/model_check.h"
 #include "pgcd/geometry/model_state.h"
@@ -32,9 +33,11 @@ struct PointValue { Eigen::Vector3d p; };
 struct VectorValue { Eigen::Vector3d v; };
 using Value = std::variant<bool, double, PointValue, VectorValue, Eigen::Isometry3d, PlacedShape>;
 
-// Thrown inside the evaluator only; evaluate_* catch it and return an error text.
+// Thrown inside the evaluator only; the public functions catch it and hand its diagnostic to the caller.
+// The diagnostic is at the expression's file and position (ModelInfo::file_of), or at no place when the
+// caller named something the model does not have (an unknown process or frame).
 struct EvaluationError {
-  std::string message;
+  frontend::Diagnostic diagnostic;
 };
 
 class ModelEvaluator {
@@ -43,12 +46,14 @@ class ModelEvaluator {
   ModelEvaluator(const frontend::ModelInfo& info, StateValues state);
 
   // World pose of frame `frame` ("root", a frame or a mount of the process's type) of `process`.
-  std::optional<Eigen::Isometry3d> frame(const std::string& process, const std::string& frame, std::string* error);
+  // Each function returns nullopt and sets `error` when the value cannot be computed.
+  std::optional<Eigen::Isometry3d> frame(const std::string& process, const std::string& frame,
+                                         frontend::Diagnostic* error);
   // World pose of a world mount.
-  std::optional<Eigen::Isometry3d> world_mount(const std::string& mount, std::string* error);
+  std::optional<Eigen::Isometry3d> world_mount(const std::string& mount, frontend::Diagnostic* error);
   // An expression written in `process`'s type (process empty: the top level, e.g. an obstacle whose
   // `root` is `root_pose`), with optional bindings of motion parameters.
-  std::optional<Value> evaluate(const frontend::Expr& expr, const std::string& process, std::string* error,
+  std::optional<Value> evaluate(const frontend::Expr& expr, const std::string& process, frontend::Diagnostic* error,
                                 const std::map<std::string, Value>& bindings = {},
                                 const Eigen::Isometry3d& root_pose = Eigen::Isometry3d::Identity());
 
@@ -65,7 +70,8 @@ class ModelEvaluator {
  private:
   struct Context;
   Value eval(const frontend::Expr& e, const Context& ctx);
-  Value eval_name(const frontend::Expr& e, const Context& ctx);
+  // `name` as written at `e` (a field `P.name` reads it in P's context).
+  Value eval_name(const frontend::Expr& e, const std::string& name, const Context& ctx);
   Value eval_field(const frontend::Expr& e, const Context& ctx);
   Value eval_binary(const frontend::Expr& e, const Context& ctx);
   Value eval_call(const frontend::Expr& e, const Context& ctx);
