@@ -68,9 +68,9 @@ def snapshot(outdir, cli, families_up_to):
                 with open(os.path.join(where, "args.txt")) as f:
                     programs = f.read().split()
                 status, out = run(cli, ["--deadlock"] + programs + ["--json", "--quiet"])
+                out = out.replace(where, "FAMILY")  # the generated files' directory is temporary
                 write_json(os.path.join(outdir, f"family-{family}-{n}--deadlock.json"), status, out)
                 status, out = run(cli, ["--emit-promela"] + programs)
-                # The generated files' directory is temporary: keep only what does not name it.
                 with open(os.path.join(outdir, f"family-{family}-{n}.pml"), "w") as f:
                     f.write(f"exit {status}\n" + out.replace(where, "FAMILY"))
                 print(f"family {family} {n}: exit {status}", flush=True)

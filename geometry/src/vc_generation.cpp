@@ -995,7 +995,7 @@ class Generator {
   SymPoint point_;
   std::vector<std::optional<SymShape>> obstacles_;
   std::vector<std::string> obstacle_errors_;  // parallel to obstacles_: why it has no shape ("" if it has one)
-  double eps_ = 1e-9;
+  double eps_;
   std::size_t error_count_ = 0;  // errors recorded so far (duplicates too)
   std::string last_error_;
   bool obstacles_loaded_ = false;

@@ -3,6 +3,13 @@
 // of the processes; a formula is a solver formula; a shape is its kind, its world frame and its arguments
 // as terms. The verification conditions are built from these values; the numeric evaluator and this one
 // read the same expression trees with the same rules (docs/model-language.md §2-§4).
+//
+// Why two evaluators and not one templated over its value type (as Drake's scalars or Ceres' Jets):
+// the numeric one is the independent judge of this one. A refutation's witness is re-checked by it
+// (witness_recheck.h), and the semantic oracle executes models with it, so that a mistake in the
+// symbolic reading of the model cannot confirm itself. One template would make every such mistake
+// shared by the VCs and by their checks. tests/geometry/symbolic_test.cpp keeps the two in step on
+// every construct; the price is that a new construct is written twice.
 #pragma once
 
 #include <array>
@@ -61,8 +68,8 @@ enum class StartReads { Itself, MotionStart };
 
 class SymbolicModel {
  public:
-  // `info` and `ctx` must outlive this object. `eps` is the tolerance of `==` in goals; formulas are built
-  // with exact equalities and the VC generator relaxes its goals (solver::Context::vc).
+  // `info` and `ctx` must outlive this object. Formulas are built with exact equalities; the VC
+  // generator relaxes its goals by the tolerance of `==` (solver::Context::vc), which is not ours.
   SymbolicModel(const frontend::ModelInfo& info, solver::Context& ctx);
 
   // The solver variable of a state variable or input of `process` ("P.v" or "P.v@start"), created on first

@@ -96,7 +96,7 @@ struct VcSet {
 // VCs, then per combination (discovery order) pre, inv, post. `info` and the programs must outlive the set.
 // `eps` is the equality tolerance: equalities of annotations mean |a - b| <= eps also where they are
 // assumed (SEMANTICS §5).
-VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication, double eps = 1e-9);
+VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication, double eps);
 
 // A one-line description of a combination: "(A4: RetractArm, B2: Idle, C1: Idle)".
 std::string describe(const checker::Combination& c);

@@ -39,7 +39,7 @@ struct VcResult {
 };
 
 struct DischargeOptions {
-  double eps = 1e-9;                 // equality tolerance of goals (SEMANTICS §5, --eps); also the
+  double eps = solver::kDefaultEps;  // equality tolerance of goals (SEMANTICS §5, --eps); also the
                                      // depth below which touching footprints do not collide
   std::size_t enclosure_boxes = 20000;  // state boxes per footprint VC
   std::size_t solver_boxes = 100000;   // branch-and-prune budget per solver call

@@ -1,7 +1,8 @@
 // Numeric evaluation of model expressions at one state (docs/model-language.md §2-§4): frames to world
 // transforms (Eigen::Isometry3d), points and vectors to world coordinates, shapes to placed shapes.
-// This is the exact-state view used by `--show` and by tests; the VCs reason over sets of states and
-// enclose these same formulas with interval arithmetic.
+// This is the exact-state view used by `--show`, by the re-check of every witness and by the semantic
+// oracle; the VCs reason over sets of states and enclose these same formulas with interval arithmetic
+// through the symbolic model (symbolic.h), which is written apart from this one on purpose: see there.
 #pragma once
 
 #include <map>
@@ -58,7 +59,7 @@ class ModelEvaluator {
                                 const Eigen::Isometry3d& root_pose = Eigen::Isometry3d::Identity());
 
   // `a == b` holds when |a - b| <= eps (and `!=` when it is more); 0 (the default) compares exactly.
-  // The VCs use SEMANTICS §5's epsilon (1e-9 by default) for equalities in goals.
+  // The VCs use SEMANTICS §5's epsilon (the command's --eps) for equalities in goals.
   void set_equality_tolerance(double eps) { eps_ = eps; }
 
   // The state at which the current motion started: `start(v)` reads it (without it, the current value).

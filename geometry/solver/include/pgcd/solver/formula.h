@@ -17,6 +17,10 @@
 
 namespace pgcd::solver {
 
+// SEMANTICS §5's equality tolerance by default: the one place the number is written (the VC options
+// of geometry start from it, the CLI's --eps overrides it).
+inline constexpr double kDefaultEps = 1e-9;
+
 enum class Op : std::uint8_t {
   Const, Var, Neg, Add, Sub, Mul, Div, Pow, Sqrt, Sin, Cos, Tan, Atan2, Abs, Min, Max
 };
@@ -89,7 +93,7 @@ class Context {
   FormulaId relax_equalities(FormulaId f, double eps);
   // The VC "hyp implies goal" as a satisfiability query: hyp ∧ ¬relax(goal, eps). unsat = proved.
   // The negated goal is simplified under hyp's top-level literals (simplify_under).
-  FormulaId vc(FormulaId hyp, FormulaId goal, double eps = 1e-9);
+  FormulaId vc(FormulaId hyp, FormulaId goal, double eps = kDefaultEps);
   // `f` with every atom that is a top-level conjunct of `facts` replaced by true and every complement of
   // one by false: unit propagation, so `facts ∧ f` is equivalent to `facts ∧ result`. A goal assumed
   // and proved as the same atom is then decided at once (interval contraction alone cannot close the

@@ -21,7 +21,7 @@ using Box = std::vector<Interval>;
 struct Options {
   std::size_t max_boxes = 200000;  // boxes taken from the work list
   double min_width = 1e-13;        // relative: a box narrower than this (times 1 + |mid|) is not split
-  double eps = 1e-9;               // equality tolerance of witnesses (SEMANTICS §5)
+  double eps = kDefaultEps;        // equality tolerance of witnesses (SEMANTICS §5)
   int max_fixpoint_rounds = 20;    // contraction rounds per box
   double fixpoint_ratio = 0.95;    // stop contracting when no variable shrank below this width ratio
   std::size_t max_reported_boxes = 64;
