@@ -1,6 +1,7 @@
 #include "pgcd/geometry/witness_recheck.h"
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <set>
@@ -226,7 +227,7 @@ class Recheck {
         continue;
       }
       if (!e.starts) {
-        skipped_->insert("the state of " + e.process + "'s motion in progress at the step's start (its annotation and inv then)");
+        in_progress(*p, e);
       } else if (const Expr* a = annotation(*p, e.label)) {
         if (holds(*a, e.process, true, false) == false) fail("the annotation of " + *e.label + " is false at the round's start");
       }
@@ -243,6 +244,43 @@ class Recheck {
       if (holds(*f, e.process, false, true, *b) == false) {
         fail(std::string("the ") + (phase_ == Phase::Inv ? "inv" : "post") + " of " + *e.motion + " for " + e.process + " is false");
       }
+    }
+  }
+
+  // A motion in progress at the step's start (vc_generation.cpp in_progress_state): what it does not
+  // modify kept its value from the motion's start, the process's invariants held at that start, and
+  // the motion's inv holds at the step's start with start(v) read at the motion's start.
+  void in_progress(const ResolvedProcess& p, const checker::ComboEntry& e) {
+    const std::string& name = p.decl->name.text;
+    const StateValues& ms = start_of(name);
+    const MotionDecl& m = *p.type->motions.at(*e.motion);
+    std::set<std::string> modifies;
+    for (const std::string& v : frontend::modified_states(*p.type, m)) modifies.insert(v);
+    for (const frontend::StateDecl* st : p.type->states) {
+      if (modifies.count(st->name.text)) continue;
+      const std::string key = name + "." + st->name.text;
+      const double a = start_.at(key), b = ms.at(key);
+      if (!(std::fabs(a - b) <= eps_ + 1e-9 * (1 + std::fabs(a))))
+        fail(key + " changed while " + *e.motion + ", which does not modify it, was in progress");
+    }
+    const StateValues saved = start_;
+    start_ = ms;  // the invariants at the motion's own start
+    for (const Expr* inv : p.type->invariants)
+      if (holds(*inv, name, true, false) == false) fail("an invariant of " + name + " is false at the start of " + *e.motion);
+    start_ = saved;
+    if (m.inv) {
+      const auto b = bindings(p, m, e);
+      if (!b) skipped_->insert("the inv of " + *e.motion + " in progress (arguments not known)");
+      else if (holds(*m.inv, name, true, true, *b) == false)
+        fail("the inv of " + *e.motion + " in progress is false at the step's start");
+    }
+    // The annotation at the motion's start: other processes' values then are not in the witness, so
+    // only a true reading (with their step-start values) is judged; otherwise it is named as skipped.
+    if (const Expr* a = annotation(p, e.label)) {
+      start_ = ms;
+      const auto h = holds(*a, name, true, false);
+      start_ = saved;
+      if (h != true) skipped_->insert("the annotation of " + *e.label + " when " + name + "'s motion started");
     }
   }
 

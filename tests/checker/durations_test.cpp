@@ -336,8 +336,14 @@ TEST(Durations, AMotionInProgressIsOnlyUnderItsInv) {
   EXPECT_EQ(status, 1) << out.str() << err.str();
   const json j = json::parse(out.str());
   bool refuted = false;
-  for (const auto& vc : j["vcs"])
-    if (vc["id"] == "c2/inv-collision/A/wall") refuted = vc["verdict"] == "refuted";
+  for (const auto& vc : j["vcs"]) {
+    if (vc["id"] != "c2/inv-collision/A/wall") continue;
+    refuted = vc["verdict"] == "refuted";
+    // The production re-check judged the cart's drive in progress too (it used to skip it).
+    const std::string how = vc["how"];
+    EXPECT_NE(how.find("re-checked by the numeric evaluator"), std::string::npos) << how;
+    EXPECT_EQ(how.find("not re-checked there"), std::string::npos) << how;
+  }
   EXPECT_TRUE(refuted) << j.dump();
 }
 
