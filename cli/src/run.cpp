@@ -178,9 +178,10 @@ int run_show(const Options& o, std::ostream& out, std::ostream& err) {
   if (st == LoadStatus::UsageError) return usage_error(err, error);
   diags.print(err);
   if (st == LoadStatus::ParseError) return kExitInputError;
-  std::optional<geometry::StateValues> state = geometry::initial_state(*model.info, &error);
+  frontend::Diagnostic why;
+  std::optional<geometry::StateValues> state = geometry::initial_state(*model.info, &why);
   if (!state) {
-    err << "pgcd-mc: " << error << "\n";
+    err << frontend::format_diagnostic(why);
     return kExitInputError;
   }
   for (const std::string& assignment : o.state) {

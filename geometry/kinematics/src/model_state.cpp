@@ -7,6 +7,13 @@
 namespace pgcd::geometry {
 
 std::optional<StateValues> initial_state(const frontend::ModelInfo& info, std::string* error) {
+  frontend::Diagnostic why;
+  auto state = initial_state(info, &why);
+  if (!state && error) *error = frontend::located_message(why);
+  return state;
+}
+
+std::optional<StateValues> initial_state(const frontend::ModelInfo& info, frontend::Diagnostic* error) {
   StateValues state;
   for (const frontend::ResolvedProcess& p : info.processes) {
     for (const frontend::StateDecl* s : p.type->states) state[p.decl->name.text + "." + s->name.text] = 0.0;
@@ -24,7 +31,7 @@ std::optional<StateValues> initial_state(const frontend::ModelInfo& info, std::s
         // A value that evaluates to no scalar has no error of the evaluator's: it is at the value itself.
         if (v) why = frontend::error_at(info, *a.value, "expected a scalar");
         why.message = "initial value of " + p.decl->name.text + "." + a.var.text + ": " + why.message;
-        if (error) *error = frontend::located_message(why);
+        if (error) *error = std::move(why);
         return std::nullopt;
       }
       state[p.decl->name.text + "." + a.var.text] = *d;
