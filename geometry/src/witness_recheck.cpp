@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 
+#include "pgcd/checker/motion_paths.h"
 #include "pgcd/geometry/evaluator.h"
 #include "pgcd/geometry/shape_membership.h"
 
@@ -223,7 +224,7 @@ class Recheck {
       if (!p) continue;
       invariants(*p);
       if (!e.motion) {
-        if (e.loc.line != 0) skipped_->insert("the post of " + e.process + "'s last motion (parked)");
+        parked(*p, e);
         continue;
       }
       if (!e.starts) {
@@ -282,6 +283,76 @@ class Recheck {
       start_ = saved;
       if (h != true) skipped_->insert("the annotation of " + *e.label + " when " + name + "'s motion started");
     }
+  }
+
+  // A parked process (vc_generation.cpp parked_state), at the step's start: never moved, it is at its
+  // initial values; otherwise what its last motion does not modify kept its value from that motion's
+  // start ("P.v@before"), its invariants held then, and the motion's post holds now with start(v) read
+  // then. The annotation then and the post read other processes at copies the witness does not give:
+  // judged when they hold with those processes' step-start values, else named as skipped.
+  void parked(const ResolvedProcess& p, const checker::ComboEntry& e) {
+    const std::string& name = p.decl->name.text;
+    auto close = [&](double a, double b) { return std::fabs(a - b) <= eps_ + 1e-9 * (1 + std::fabs(a)); };
+    if (e.loc.line == 0) {
+      if (!p.initial) return;
+      for (const frontend::Assignment& a : p.initial->values) {
+        const auto v = evaluate(*a.value, name, false, {}, 0);
+        const double* d = v ? std::get_if<double>(&*v) : nullptr;
+        const std::string key = name + "." + a.var.text;
+        if (d && start_.count(key) && !close(start_.at(key), *d))
+          fail(key + " of parked " + name + " (never moved) is not its initial value");
+      }
+      return;
+    }
+    const auto st = p.program ? checker::motion_statement(*p.program, e.loc) : std::nullopt;
+    const auto it = st ? p.type->motions.find(st->motion) : p.type->motions.end();
+    if (it == p.type->motions.end()) {
+      skipped_->insert("the last motion of parked " + name);
+      return;
+    }
+    const MotionDecl& m = *it->second;
+    StateValues before = start_;
+    for (const frontend::StateDecl* s : p.type->states) {
+      const std::string key = name + "." + s->name.text;
+      before[key] = value(key + "@before");
+    }
+    std::set<std::string> modifies;
+    for (const std::string& v : frontend::modified_states(*p.type, m)) modifies.insert(v);
+    for (const frontend::StateDecl* s : p.type->states) {
+      const std::string key = name + "." + s->name.text;
+      if (!modifies.count(s->name.text) && !close(start_.at(key), before.at(key)))
+        fail(key + " of parked " + name + " is not where its last motion " + m.name.text + " left it");
+    }
+    const StateValues saved = start_;
+    start_ = before;
+    for (const Expr* inv : p.type->invariants)
+      if (holds(*inv, name, true, false) == false) fail("an invariant of parked " + name + " is false at its last motion's start");
+    if (const Expr* a = annotation(p, e.label); a && holds(*a, name, true, false) != true)
+      skipped_->insert("the annotation of " + *e.label + " when parked " + name + "'s last motion started");
+    start_ = saved;
+    if (!m.post) return;
+    // The post's arguments: literal numbers only, as the VC generator binds them (literal_args).
+    std::map<std::string, Value> b;
+    for (std::size_t i = 0; i < m.params.size(); ++i) {
+      const Expr* arg = i < st->args.size() ? st->args[i] : nullptr;
+      double sign = 1;
+      if (arg && arg->kind == frontend::ExprKind::Unary && arg->unary_op == frontend::UnaryOp::Neg) {
+        sign = -1;
+        arg = arg->args[0].get();
+      }
+      if (!arg || arg->kind != frontend::ExprKind::Number || m.params[i].sort != frontend::Sort::Scalar) {
+        skipped_->insert("the post of parked " + name + "'s last motion (arguments not known)");
+        return;
+      }
+      b[m.params[i].name.text] = sign * arg->number;
+    }
+    const StateValues saved_ms = motion_start_.count(name) ? motion_start_.at(name) : StateValues{};
+    const bool had_ms = motion_start_.count(name) > 0;
+    motion_start_[name] = before;  // start(v) in the post reads the last motion's start
+    const auto h = holds(*m.post, name, true, true, b);
+    if (had_ms) motion_start_[name] = saved_ms;
+    else motion_start_.erase(name);
+    if (h != true) skipped_->insert("the post of parked " + name + "'s last motion");
   }
 
   void initial_values() {

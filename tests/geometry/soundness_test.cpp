@@ -405,3 +405,36 @@ initial A { x = 0; }
 
 }  // namespace
 }  // namespace pgcd::geometry
+
+namespace pgcd::geometry {
+namespace {
+
+// The production re-check judges a parked process too: where its last motion left it (its post, with
+// start(v) at that motion's start) and what that motion did not modify. It used to skip them, so a
+// witness with a parked process somewhere its program could not have left it would have passed.
+TEST(WitnessRecheck, AParkedProcessIsJudgedWhereItsLastMotionLeftIt) {
+  const auto run = run_model("parked-recheck", std::string(kBlock) + R"(
+world { mount m = translate(0, 5, 0); }
+obstacle wall = box(world, point(4, 5, 0.25), vector(0.1, 0.1, 0.5));
+process A : Block on world program { A0: Go(-3); }
+process B : Block on world.m program { B0: Stay; B1: Go(4); B2: Stay; }
+initial A { x = 0; }
+initial B { x = 0; }
+annotate A { A0: x == 0; }
+annotate B { B0: x == 0; B1: x == 0; B2: x == 4; }
+)");
+  ASSERT_TRUE(run && run->report);
+  const CollisionReport& r = *run->report;
+  std::size_t parked_refutations = 0;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.results[i].verdict != VcVerdict::Refuted) continue;
+    if (r.set.vcs[i].title.find("A: parked after A0") == std::string::npos) continue;
+    ++parked_refutations;
+    EXPECT_NE(r.results[i].how.find("re-checked by the numeric evaluator"), std::string::npos) << r.results[i].how;
+    EXPECT_EQ(r.results[i].how.find("not re-checked there"), std::string::npos) << r.results[i].how;
+  }
+  EXPECT_GE(parked_refutations, 3u) << listing(r);
+}
+
+}  // namespace
+}  // namespace pgcd::geometry

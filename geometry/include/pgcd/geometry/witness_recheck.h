@@ -16,8 +16,9 @@
 namespace pgcd::geometry {
 
 // Re-checks every refuted VC with a witness. One that fails is no refutation: it becomes unknown, with
-// what failed. Parts that the numeric evaluator cannot judge (a hull's membership, a parked process's
-// earlier post, branch conditions of the program) are skipped and named in the result's `how`.
+// what failed. Parts that the numeric evaluator cannot judge (a hull's membership, the branch
+// conditions of the program, what an annotation or a parked process's post said of other processes
+// at an earlier moment, arguments it does not know) are skipped and named in the result's `how`.
 void recheck_witnesses(const frontend::ModelInfo& info, const VcSet& set, std::vector<VcResult>& results, double eps);
 
 }  // namespace pgcd::geometry
