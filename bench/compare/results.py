@@ -26,11 +26,11 @@ VARYING = {"seconds", "peak_memory_bytes", "bytes_per_state", "states_per_second
 FAMILIES = ["relay", "turntable", "fetch", "docking", "docking-repaired"]
 
 
-def stripped(value):
+def without_keys(value, keys):
     if isinstance(value, dict):
-        return {k: stripped(v) for k, v in value.items() if k not in VARYING}
+        return {k: without_keys(v, keys) for k, v in value.items() if k not in keys}
     if isinstance(value, list):
-        return [stripped(v) for v in value]
+        return [without_keys(v, keys) for v in value]
     return value
 
 
@@ -41,7 +41,7 @@ def run(cli, args, timeout=600):
 
 def write_json(path, status, out):
     try:
-        body = stripped(json.loads(out))
+        body = without_keys(json.loads(out), VARYING)
     except json.JSONDecodeError:
         body = {"unparsable_output": out}
     with open(path, "w") as f:
@@ -80,13 +80,7 @@ def readable(path, ignore):
     with open(path) as f:
         text = f.read()
     if path.endswith(".json") and ignore:
-        def without(v):
-            if isinstance(v, dict):
-                return {k: without(x) for k, x in v.items() if k not in ignore}
-            if isinstance(v, list):
-                return [without(x) for x in v]
-            return v
-        text = json.dumps(without(json.loads(text)), indent=1, sort_keys=True) + "\n"
+        text = json.dumps(without_keys(json.loads(text), ignore), indent=1, sort_keys=True) + "\n"
     return text.splitlines(keepends=True)
 
 
