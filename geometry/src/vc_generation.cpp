@@ -524,6 +524,7 @@ class Generator {
         for (int n = 2; !seen.insert(vc.id).second; ++n) vc.id = "initial/" + name + "/" + *t.label + "#" + std::to_string(n);
         vc.title = "the initial state satisfies the annotation of " + *t.label + " for " + name;
         vc.hypothesis = ctx_->conj(init, path_conditions(t.conditions));
+        vc.path = t.conditions;
         if (!t.through.empty()) vc.note = "path to " + where(t.loc) + through_text(t);
         vc.goal = goal ? *goal : ctx_->truth();
         vc.first = name;
@@ -978,6 +979,7 @@ class Generator {
         vc.id = id;
         vc.title = "post implies the annotation of " + *t.label + " for " + part.name + " at " + ctext;
         vc.hypothesis = ctx_->conj(hyp_post, conds);
+        vc.path = t.conditions;
         vc.goal = goal ? substitute(*ctx_, *goal, frame) : ctx_->truth();
         vc.first = part.name;
         vc.note = "path to " + where(t.loc) + through_text(t);

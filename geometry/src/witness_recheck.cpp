@@ -275,14 +275,38 @@ class Recheck {
       else if (holds(*m.inv, name, true, true, *b) == false)
         fail("the inv of " + *e.motion + " in progress is false at the step's start");
     }
-    // The annotation at the motion's start: other processes' values then are not in the witness, so
-    // only a true reading (with their step-start values) is judged; otherwise it is named as skipped.
+    // The annotation at the motion's start, with the other processes' values then.
     if (const Expr* a = annotation(p, e.label)) {
-      start_ = ms;
+      start_ = elsewhere(ms, name, "mstart(" + name + ")");
       const auto h = holds(*a, name, true, false);
       start_ = saved;
-      if (h != true) skipped_->insert("the annotation of " + *e.label + " when " + name + "'s motion started");
+      if (h == false) fail("the annotation of " + *e.label + " was false when " + name + "'s motion started");
     }
+  }
+
+  // `base` with the other processes' variables at another moment (vc_generation.cpp elsewhere_then): the
+  // witness's copies "Q.v@TAG" where the VC has them (only those that its formula reads; the others play
+  // no part). The copies satisfied their processes' invariants then.
+  StateValues elsewhere(const StateValues& base, const std::string& own, const std::string& tag) {
+    StateValues then = base;
+    std::set<std::string> copied;
+    for (auto& [key, v] : then) {
+      if (key.rfind(own + ".", 0) == 0) continue;
+      const auto it = values_.find(key + "@" + tag);
+      if (it == values_.end()) continue;
+      v = it->second;
+      copied.insert(key.substr(0, key.find('.')));
+    }
+    const StateValues saved = start_;
+    start_ = then;
+    for (const std::string& q : copied) {
+      const ResolvedProcess* qp = info_.process(q);
+      if (!qp) continue;
+      for (const Expr* inv : qp->type->invariants)
+        if (holds(*inv, q, true, false) == false) fail("an invariant of " + q + " is false at " + tag);
+    }
+    start_ = saved;
+    return then;
   }
 
   // A parked process (vc_generation.cpp parked_state), at the step's start: never moved, it is at its
@@ -327,8 +351,11 @@ class Recheck {
     start_ = before;
     for (const Expr* inv : p.type->invariants)
       if (holds(*inv, name, true, false) == false) fail("an invariant of parked " + name + " is false at its last motion's start");
-    if (const Expr* a = annotation(p, e.label); a && holds(*a, name, true, false) != true)
-      skipped_->insert("the annotation of " + *e.label + " when parked " + name + "'s last motion started");
+    if (const Expr* a = annotation(p, e.label)) {
+      start_ = elsewhere(before, name, "before(" + name + ")");
+      if (holds(*a, name, true, false) == false)
+        fail("the annotation of " + *e.label + " was false when parked " + name + "'s last motion started");
+    }
     start_ = saved;
     if (!m.post) return;
     // The post's arguments: literal numbers only, as the VC generator binds them (literal_args).
@@ -348,11 +375,15 @@ class Recheck {
     }
     const StateValues saved_ms = motion_start_.count(name) ? motion_start_.at(name) : StateValues{};
     const bool had_ms = motion_start_.count(name) > 0;
-    motion_start_[name] = before;  // start(v) in the post reads the last motion's start
+    // start(v) in the post reads the last motion's start; the other processes are as they were when it ended.
+    motion_start_[name] = before;
+    const StateValues saved_start = start_;
+    start_ = elsewhere(start_, name, "end(" + name + ")");
     const auto h = holds(*m.post, name, true, true, b);
+    start_ = saved_start;
     if (had_ms) motion_start_[name] = saved_ms;
     else motion_start_.erase(name);
-    if (h != true) skipped_->insert("the post of parked " + name + "'s last motion");
+    if (h == false) fail("the post of parked " + name + "'s last motion is false");
   }
 
   void initial_values() {
@@ -373,9 +404,104 @@ class Recheck {
     return label.substr(0, label.find('#'));
   }
 
+  // The branches the path to the VC's target takes (SEMANTICS §2 and §3): each condition, evaluated at
+  // the state after the round (or the initial state), has the value the path needs. A condition that
+  // reads program data (a local, a payload) is not in the witness and is named as skipped.
+  void branches() {
+    for (const checker::PathCondition& c : vc_.path) {
+      const auto v = program_value(*c.cond);
+      if (!v) {
+        skipped_->insert("a branch condition on program data (line " + std::to_string(c.cond->range.begin.line) + ")");
+        continue;
+      }
+      const bool truth = std::isnan(*v) || *v != 0;  // a number is true when nonzero (NaN is nonzero)
+      if (truth != c.value) {
+        fail("the branch at line " + std::to_string(c.cond->range.begin.line) + " is " + (truth ? "true" : "false") +
+             " there, not " + (c.value ? "true" : "false"));
+      }
+    }
+  }
+
+  // `name` as a program reads it (SEMANTICS §2): `P_v` is the state variable v of process P (the longest
+  // process name that fits); nullopt for anything else.
+  std::optional<double> physical(const std::string& name) const {
+    std::optional<double> found;
+    std::size_t best = 0;
+    for (const ResolvedProcess& p : info_.processes) {
+      const std::string& process = p.decl->name.text;
+      if (name.size() <= process.size() + 1 || process.size() <= best || name.rfind(process + "_", 0) != 0) continue;
+      const std::string var = name.substr(process.size() + 1);
+      if (!p.type->state(var)) continue;
+      found = current_.at(process + "." + var);
+      best = process.size();
+    }
+    return found;
+  }
+
+  // A program expression of numbers, booleans (1 and 0) and physical state at the VC's state, in
+  // doubles as the program computes it; equalities within eps as the VCs read them. nullopt when it
+  // reads anything the witness does not give.
+  std::optional<double> program_value(const Expr& e) const {
+    using frontend::BinaryOp;
+    using frontend::ExprKind;
+    switch (e.kind) {
+      case ExprKind::Number: return e.number;
+      case ExprKind::Bool: return e.boolean ? 1.0 : 0.0;
+      case ExprKind::Ident: return physical(e.text);
+      case ExprKind::Unary: {
+        const auto a = program_value(*e.args[0]);
+        if (!a) return std::nullopt;
+        if (e.unary_op == frontend::UnaryOp::Neg) return -*a;
+        return (std::isnan(*a) || *a != 0) ? 0.0 : 1.0;
+      }
+      case ExprKind::Binary: {
+        const auto a = program_value(*e.args[0]);
+        const auto b = program_value(*e.args[1]);
+        if (!a || !b) return std::nullopt;
+        const auto truth = [](double x) { return std::isnan(x) || x != 0; };
+        switch (e.binary_op) {
+          case BinaryOp::Add: return *a + *b;
+          case BinaryOp::Sub: return *a - *b;
+          case BinaryOp::Mul: return *a * *b;
+          case BinaryOp::Div: return *a / *b;
+          case BinaryOp::Pow: return std::pow(*a, *b);
+          case BinaryOp::Mod: return std::nullopt;
+          case BinaryOp::Lt: return *a < *b ? 1.0 : 0.0;
+          case BinaryOp::Le: return *a <= *b ? 1.0 : 0.0;
+          case BinaryOp::Gt: return *a > *b ? 1.0 : 0.0;
+          case BinaryOp::Ge: return *a >= *b ? 1.0 : 0.0;
+          case BinaryOp::Eq: return std::fabs(*a - *b) <= eps_ ? 1.0 : 0.0;
+          case BinaryOp::Ne: return std::fabs(*a - *b) > eps_ ? 1.0 : 0.0;
+          case BinaryOp::And: return truth(*a) && truth(*b) ? 1.0 : 0.0;
+          case BinaryOp::Or: return truth(*a) || truth(*b) ? 1.0 : 0.0;
+        }
+        return std::nullopt;
+      }
+      case ExprKind::Call: {
+        std::vector<double> xs;
+        for (const frontend::ExprPtr& a : e.args) {
+          const auto v = program_value(*a);
+          if (!v) return std::nullopt;
+          xs.push_back(*v);
+        }
+        if (xs.size() == 1) {
+          if (e.text == "sqrt") return std::sqrt(xs[0]);
+          if (e.text == "sin") return std::sin(xs[0]);
+          if (e.text == "cos") return std::cos(xs[0]);
+          if (e.text == "tan") return std::tan(xs[0]);
+          if (e.text == "abs") return std::fabs(xs[0]);
+        }
+        if (xs.size() == 2 && e.text == "atan2") return std::atan2(xs[0], xs[1]);
+        return std::nullopt;
+      }
+      default: return std::nullopt;
+    }
+  }
+
   void goal() {
     const ResolvedProcess* p = info_.process(vc_.first);
     if (!p) return;
+    branches();
     const Expr* g = nullptr;
     std::map<std::string, Value> b;
     if (vc_.kind == VcKind::Precondition) {
@@ -394,7 +520,6 @@ class Recheck {
       g = annotation(*p, target_label());
     }
     if (!g) return;
-    if (vc_.kind != VcKind::Initial) skipped_->insert("the branch conditions on the way");
     const auto h = holds(*g, vc_.first, false, false, b);
     if (h == true) fail("the goal holds at the witness");
   }

@@ -438,3 +438,103 @@ annotate B { B0: x == 0; B1: x == 0; B2: x == 4; }
 
 }  // namespace
 }  // namespace pgcd::geometry
+
+namespace pgcd::geometry {
+namespace {
+
+// A block that wanders anywhere along x (no post).
+const char* const kWanderer = R"(
+type Wanderer {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Stay() { modifies; }
+  motion Wander() { modifies x; }
+}
+)";
+
+// The re-check judges the branches on the way to the annotation a post-implies-next VC speaks of: the
+// refutation passes with nothing skipped, and the same witness moved to where the branch goes the
+// other way is no refutation. The branches used to be named as skipped, so that witness passed.
+TEST(WitnessRecheck, BranchesOnTheWayAreJudged) {
+  const auto run = run_model("branch-recheck", std::string(kWanderer) + R"(
+process A : Wanderer on world program { A0: Wander; if (A_x > 4) { A1: Stay; } else { A2: Stay; } }
+initial A { x = 0; }
+annotate A { A0: x == 0; A1: x >= 5; A2: x <= 4; }
+)");
+  ASSERT_TRUE(run && run->report);
+  const CollisionReport& r = *run->report;
+  std::size_t next = r.set.vcs.size();
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].id == "c1/post-implies-next/A/A1") next = i;
+  }
+  ASSERT_LT(next, r.set.vcs.size()) << listing(r);
+  ASSERT_EQ(r.results[next].verdict, VcVerdict::Refuted) << listing(r);
+  EXPECT_NE(r.results[next].how.find("re-checked by the numeric evaluator"), std::string::npos) << r.results[next].how;
+  EXPECT_EQ(r.results[next].how.find("not re-checked there"), std::string::npos) << r.results[next].how;
+  EXPECT_EQ(verdict_of(r, "c1/post-implies-next/A/A2"), VcVerdict::Proved);
+  // x = 3 still falsifies A1's annotation, but the program goes to A2 there: not an execution.
+  std::vector<VcResult> tampered = r.results;
+  ASSERT_TRUE(tampered[next].witness);
+  const auto& vars = r.set.ctx->variables();
+  for (std::size_t v = 0; v < vars.size(); ++v) {
+    if (vars[v].name == "A.x") tampered[next].witness->values[v] = 3;
+  }
+  recheck_witnesses(*run->checked->info, r.set, tampered, 1e-9);
+  EXPECT_EQ(tampered[next].verdict, VcVerdict::Unknown) << tampered[next].how;
+  EXPECT_NE(tampered[next].how.find("the branch at line"), std::string::npos) << tampered[next].how;
+}
+
+// A branch on program data is not in the witness: named as skipped, never passed silently.
+TEST(WitnessRecheck, ABranchOnProgramDataIsNamedAsSkipped) {
+  const auto run = run_model("branch-data-recheck", std::string(kWanderer) + R"(
+process A : Wanderer on world program { A0: Wander; receive(Stay) { case go(k) => if (k > 1) { A1: Stay; } } }
+process B : Wanderer on world program { B0: Stay; send(A, go, 2); }
+initial A { x = 0; }
+initial B { x = 5; }
+annotate A { A0: x == 0; A1: x >= 20; }
+)");
+  ASSERT_TRUE(run && run->report);
+  const CollisionReport& r = *run->report;
+  bool named = false;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.results[i].verdict != VcVerdict::Refuted || r.set.vcs[i].kind != VcKind::PostImpliesNext) continue;
+    named = named || r.results[i].how.find("a branch condition on program data (line 9)") != std::string::npos;
+  }
+  EXPECT_TRUE(named) << listing(r);
+}
+
+// What a parked process's annotation said about another process held when its last motion started: the
+// re-check reads the witness's copies of that moment. It used to read the other process's values at the
+// step (B has moved on to x = 4 by then) and named the annotation as skipped.
+TEST(WitnessRecheck, AParkedAnnotationReadsTheOtherProcessThen) {
+  const auto run = run_model("parked-copies-recheck", R"(
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Stay() { modifies; }
+  motion Go(t: scalar) { modifies x; post x == t; }
+}
+world { mount m = translate(0, 5, 0); }
+obstacle wall = box(world, point(4, 5, 0.25), vector(0.1, 0.1, 0.5));
+process A : Block on world program { A0: Go(-3); }
+process B : Block on world.m program { B0: Stay; B1: Go(4); B2: Stay; }
+initial A { x = 0; }
+initial B { x = 0; }
+annotate A { A0: x == 0 && B.x == 0; }
+annotate B { B0: x == 0; B1: x == 0; B2: x == 4; }
+)");
+  ASSERT_TRUE(run && run->report);
+  const CollisionReport& r = *run->report;
+  std::size_t judged = 0;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.results[i].verdict != VcVerdict::Refuted) continue;
+    if (r.set.vcs[i].title.find("A: parked after A0") == std::string::npos) continue;
+    if (r.set.vcs[i].title.find("B2") == std::string::npos) continue;
+    ++judged;
+    EXPECT_EQ(r.results[i].how.find("not re-checked there"), std::string::npos) << r.results[i].how;
+  }
+  EXPECT_GE(judged, 1u) << listing(r);
+}
+
+}  // namespace
+}  // namespace pgcd::geometry

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "pgcd/checker/check_result.h"
+#include "pgcd/checker/motion_paths.h"
 #include "pgcd/frontend/diagnostics.h"
 #include "pgcd/frontend/model_check.h"
 #include "pgcd/geometry/symbolic.h"
@@ -62,6 +63,9 @@ struct Vc {
   // a hull): the witness search and the sampling check of collisions and containments use them.
   SymPoint point;
   solver::FormulaId in_a = -1, in_b = -1;
+  // Initial and PostImpliesNext: the branches that the path to the target takes in first's program. The
+  // hypothesis assumes those that read only physical state; the witness re-check judges all of them.
+  std::vector<checker::PathCondition> path;
   std::string note;             // a one-line remark (e.g. why a term is unconstrained)
   // Non-empty: the VC could not be built (an expression without a symbolic form, a missing footprint).
   // It is reported unknown with this reason, never skipped (SEMANTICS §5): one of VcSet::errors on one
