@@ -1,6 +1,8 @@
 #include "pgcd/geometry/evaluator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "pgcd/geometry/shape_membership.h"
@@ -418,6 +420,291 @@ Value ModelEvaluator::eval_shape(ShapeKind kind, const Expr& e, const Context& c
     }
   }
   return shape;
+}
+
+// ---------------------------------------------------------------- violation (a measure for a local search)
+
+namespace {
+
+// The positive value a violated atom gives: `m` itself when it is a positive number; the smallest positive
+// one when rounding made it 0 or less (the atom is violated, so 0 would be wrong); 1 when it is NaN.
+double violated(double m) {
+  if (m > 0) return m;
+  if (std::isnan(m)) return 1.0;
+  return std::numeric_limits<double>::min();
+}
+
+// Added to a strict comparison's or a disequality's violation, so that equality (or leaving a closed shape
+// exactly at its boundary) is violated too: relative to the magnitude of the compared values.
+double strict_gap(double a, double b) { return 1e-9 * std::max({1.0, std::fabs(a), std::fabs(b)}); }
+
+double norm_of_positive(const Eigen::Vector3d& excess) { return excess.cwiseMax(0.0).norm(); }
+
+// The distance from `v` (coordinates in the shape's frame) to the shape where it is simple; nullopt otherwise.
+std::optional<double> local_distance(const PlacedShape& s, const Eigen::Vector3d& v) {
+  auto margin = [&](std::size_t i) { return i < s.scalars.size() ? s.scalars[i] : 0.0; };
+  const double rho = std::hypot(v.x(), v.y());
+  switch (s.kind) {
+    case ShapeKind::Box: {
+      const Eigen::Vector3d& c = s.points.at(0);
+      const Eigen::Vector3d& h = s.points.at(1);
+      Eigen::Vector3d excess;
+      for (int q = 0; q < 3; ++q) excess[q] = std::fabs(v[q] - c[q]) - (std::fabs(h[q]) + margin(q));
+      return norm_of_positive(excess);
+    }
+    case ShapeKind::BoxCorners: {
+      const Eigen::Vector3d& a = s.points.at(0);
+      const Eigen::Vector3d& b = s.points.at(1);
+      Eigen::Vector3d excess;
+      for (int q = 0; q < 3; ++q) {
+        excess[q] = std::fabs(v[q] - (a[q] + b[q]) / 2) - (std::fabs(b[q] - a[q]) / 2 + margin(q));
+      }
+      return norm_of_positive(excess);
+    }
+    case ShapeKind::Cylinder: {
+      const double r = s.scalars.at(0), h = s.scalars.at(1), e = margin(2);
+      const double dr = std::max(0.0, rho - (r + e));
+      const double dz = std::max({0.0, -e - v.z(), v.z() - (h + e)});
+      return std::hypot(dr, dz);
+    }
+    case ShapeKind::Sphere: return std::max(0.0, v.norm() - s.scalars.at(0));
+    case ShapeKind::HalfSphere: {
+      const double r = s.scalars.at(0);
+      if (v.z() >= 0) return std::max(0.0, v.norm() - r);
+      return std::hypot(std::max(0.0, rho - r), v.z());  // to the flat disc
+    }
+    case ShapeKind::Capsule: {
+      const double r = s.scalars.at(0), h = s.scalars.at(1);
+      const double z = std::clamp(v.z(), std::min(0.0, h), std::max(0.0, h));
+      return std::max(0.0, (v - Eigen::Vector3d(0, 0, z)).norm() - r);
+    }
+    default: return std::nullopt;
+  }
+}
+
+// How deep `v` lies inside the shape (the distance to leave it, closed) where it is simple; nullopt otherwise.
+std::optional<double> local_depth(const PlacedShape& s, const Eigen::Vector3d& v) {
+  auto margin = [&](std::size_t i) { return i < s.scalars.size() ? s.scalars[i] : 0.0; };
+  switch (s.kind) {
+    case ShapeKind::Box:
+    case ShapeKind::BoxCorners: {
+      const bool corners = s.kind == ShapeKind::BoxCorners;
+      const Eigen::Vector3d& p0 = s.points.at(0);
+      const Eigen::Vector3d& p1 = s.points.at(1);
+      double depth = std::numeric_limits<double>::infinity();
+      for (int q = 0; q < 3; ++q) {
+        const double c = corners ? (p0[q] + p1[q]) / 2 : p0[q];
+        const double half = corners ? std::fabs(p1[q] - p0[q]) / 2 : std::fabs(p1[q]);
+        depth = std::min(depth, half + margin(q) - std::fabs(v[q] - c));
+      }
+      return depth;
+    }
+    case ShapeKind::Cylinder: {
+      const double r = s.scalars.at(0), h = s.scalars.at(1), e = margin(2);
+      return std::min({r + e - std::hypot(v.x(), v.y()), v.z() + e, h + e - v.z()});
+    }
+    case ShapeKind::Sphere: return s.scalars.at(0) - v.norm();
+    default: return std::nullopt;
+  }
+}
+
+// The distance from a world point to a placed shape (a union: to its nearest part); nullopt where not simple.
+std::optional<double> world_distance(const PlacedShape& s, const Eigen::Vector3d& world_point) {
+  if (s.kind == ShapeKind::Union) {
+    std::optional<double> best;
+    for (const PlacedShape& part : s.parts) {
+      const std::optional<double> d = world_distance(part, world_point);
+      if (!d) return std::nullopt;
+      best = best ? std::min(*best, *d) : *d;
+    }
+    return best;
+  }
+  return local_distance(s, s.frame.inverse() * world_point);
+}
+
+}  // namespace
+
+std::optional<double> ModelEvaluator::violation(const Expr& e, const std::string& process, frontend::Diagnostic* error,
+                                                const std::map<std::string, Value>& bindings) {
+  const std::optional<std::vector<double>> terms = violations(e, process, error, bindings);
+  if (!terms) return std::nullopt;
+  double sum = 0.0;
+  for (const double t : *terms) sum += t;  // each term is >= 0, so the sum is 0 exactly when each is
+  return sum;
+}
+
+std::optional<std::vector<double>> ModelEvaluator::violations(const Expr& e, const std::string& process,
+                                                              frontend::Diagnostic* error,
+                                                              const std::map<std::string, Value>& bindings) {
+  try {
+    Context ctx;
+    ctx.bindings = &bindings;
+    if (!process.empty()) {
+      ctx.process = info_.process(process);
+      if (!ctx.process) fail_unplaced("unknown process '" + process + "'");
+      ctx.root = ctx.default_frame = process_root(process);
+    }
+    std::vector<double> terms;
+    violation_terms(e, ctx, true, terms);
+    return terms;
+  } catch (const EvaluationError& err) {
+    if (error) *error = err.diagnostic;
+    return std::nullopt;
+  }
+}
+
+const frontend::MacroDecl* ModelEvaluator::named_def(const Expr& e, const Context& ctx, Context& inner) {
+  // The lookup order of eval_name: macro arguments, motion parameters, then the process's state variables
+  // and inputs, parameters, frames, and only then its defs. A field `P.name` looks up in P's context.
+  const ResolvedProcess* process = nullptr;
+  std::string name;
+  if (e.kind == ExprKind::Ident) {
+    if (ctx.macro_args.count(e.text)) return nullptr;
+    if (ctx.bindings && ctx.bindings->count(e.text)) return nullptr;
+    process = ctx.process;
+    name = e.text;
+  } else if (e.kind == ExprKind::Field) {
+    const Expr& object = *e.args[0];
+    if (object.kind != ExprKind::Ident || object.text == frontend::kWorldFrame) return nullptr;
+    process = info_.process(object.text);
+    name = e.text;
+  } else if (e.kind == ExprKind::Call) {
+    // eval_call: a def of the process's type comes before every builtin.
+    process = ctx.process;
+    name = e.text;
+  } else {
+    return nullptr;
+  }
+  if (!process) return nullptr;
+  const frontend::ResolvedType& type = *process->type;
+  if (e.kind != ExprKind::Call) {
+    if (type.state(name) || type.has_input(name) || process->param_values.count(name) ||
+        type.frame_by_name.count(name)) {
+      return nullptr;
+    }
+  }
+  const auto it = type.macros.find(name);
+  if (it == type.macros.end() || it->second->is_shape) return nullptr;
+  inner = Context{};
+  inner.process = process;
+  inner.root = inner.default_frame = process_root(process->decl->name.text);
+  return it->second;
+}
+
+void ModelEvaluator::bind_def_arguments(const Expr& e, const Context& ctx, const frontend::MacroDecl& macro,
+                                        Context& inner) {
+  if (e.kind != ExprKind::Call) return;
+  if (macro.params.size() != e.args.size()) fail(info_, e, "wrong number of arguments");
+  for (std::size_t i = 0; i < e.args.size(); ++i) {
+    inner.macro_args[macro.params[i].text] = as_scalar(info_, eval(*e.args[i], ctx), *e.args[i]);
+  }
+}
+
+void ModelEvaluator::violation_terms(const Expr& e, const Context& ctx, bool positive, std::vector<double>& terms) {
+  if (e.kind == ExprKind::Unary && e.unary_op == UnaryOp::Not) {
+    violation_terms(*e.args[0], ctx, !positive, terms);
+    return;
+  }
+  // A conjunction: `a && b`, or `!(a || b)`, which is `!a && !b`. Both sides are evaluated, as eval_binary
+  // evaluates both operands (so an error in either is an error here too).
+  if (e.kind == ExprKind::Binary && e.binary_op == (positive ? BinaryOp::And : BinaryOp::Or)) {
+    violation_terms(*e.args[0], ctx, positive, terms);
+    violation_terms(*e.args[1], ctx, positive, terms);
+    return;
+  }
+  Context inner;
+  if (const frontend::MacroDecl* macro = named_def(e, ctx, inner)) {
+    const DepthGuard guard(info_, depth_, e);
+    bind_def_arguments(e, ctx, *macro, inner);
+    violation_terms(*macro->body, inner, positive, terms);
+    return;
+  }
+  terms.push_back(violation_of(e, ctx, positive));
+}
+
+double ModelEvaluator::violation_of(const Expr& e, const Context& ctx, bool positive) {
+  if (e.kind == ExprKind::Unary && e.unary_op == UnaryOp::Not) return violation_of(*e.args[0], ctx, !positive);
+  if (e.kind == ExprKind::Binary) {
+    const BinaryOp op = e.binary_op;
+    if (op == BinaryOp::And || op == BinaryOp::Or) {
+      const double l = violation_of(*e.args[0], ctx, positive);
+      const double r = violation_of(*e.args[1], ctx, positive);
+      // Both hold (a && b, or !(a || b)): the sum; either holds: the smaller.
+      return (op == BinaryOp::And) == positive ? l + r : std::min(l, r);
+    }
+    if (op == BinaryOp::Lt || op == BinaryOp::Le || op == BinaryOp::Gt || op == BinaryOp::Ge ||
+        op == BinaryOp::Eq || op == BinaryOp::Ne) {
+      const Expr& le = *e.args[0];
+      const Expr& re = *e.args[1];
+      const Value lv = eval(le, ctx);
+      const Value rv = eval(re, ctx);
+      const double a = as_scalar(info_, lv, le);
+      const double b = as_scalar(info_, rv, re);
+      // Exactly as eval_binary judges it, so that 0 is returned exactly when evaluate() agrees.
+      bool holds = false;
+      switch (op) {
+        case BinaryOp::Lt: holds = a < b; break;
+        case BinaryOp::Le: holds = a <= b; break;
+        case BinaryOp::Gt: holds = a > b; break;
+        case BinaryOp::Ge: holds = a >= b; break;
+        case BinaryOp::Eq: holds = std::fabs(a - b) <= eps_; break;
+        case BinaryOp::Ne: holds = std::fabs(a - b) > eps_; break;
+        default: break;
+      }
+      if (holds == positive) return 0.0;
+      // What has to become true: the comparison itself, or its negation (NaN operands: 1, by violated()).
+      BinaryOp goal = op;
+      if (!positive) {
+        switch (op) {
+          case BinaryOp::Lt: goal = BinaryOp::Ge; break;
+          case BinaryOp::Le: goal = BinaryOp::Gt; break;
+          case BinaryOp::Gt: goal = BinaryOp::Le; break;
+          case BinaryOp::Ge: goal = BinaryOp::Lt; break;
+          case BinaryOp::Eq: goal = BinaryOp::Ne; break;
+          case BinaryOp::Ne: goal = BinaryOp::Eq; break;
+          default: break;
+        }
+      }
+      switch (goal) {
+        case BinaryOp::Lt: return violated(a - b + strict_gap(a, b));
+        case BinaryOp::Le: return violated(a - b);
+        case BinaryOp::Gt: return violated(b - a + strict_gap(a, b));
+        case BinaryOp::Ge: return violated(b - a);
+        case BinaryOp::Eq: return violated(std::fabs(a - b) - eps_);
+        case BinaryOp::Ne: return violated(eps_ - std::fabs(a - b) + strict_gap(a, b));
+        default: break;
+      }
+    }
+  }
+  Context inner;
+  if (const frontend::MacroDecl* macro = named_def(e, ctx, inner)) {
+    const DepthGuard guard(info_, depth_, e);
+    bind_def_arguments(e, ctx, *macro, inner);
+    return violation_of(*macro->body, inner, positive);
+  }
+  if (e.kind == ExprKind::Call && e.text == "inside") return inside_violation(e, ctx, positive);
+  // Any other formula (a literal, a boolean that is not a def): 0 when it has the wanted truth value, else 1.
+  return as_bool(info_, eval(e, ctx), e) == positive ? 0.0 : 1.0;
+}
+
+double ModelEvaluator::inside_violation(const Expr& e, const Context& ctx, bool positive) {
+  // The evaluation of eval_call's `inside`, in the same order, with the same errors.
+  const Value shape = eval(*e.args.at(1), ctx);
+  const PlacedShape* s = std::get_if<PlacedShape>(&shape);
+  if (!s) fail(info_, *e.args[1], "expected a shape");
+  const Eigen::Vector3d p = as_point(info_, eval(*e.args.at(0), ctx), *e.args[0]);
+  const std::optional<bool> in = contains(*s, p);
+  if (!in) fail(info_, e, "inside() of a hull is not evaluated at a single state");
+  if (*in == positive) return 0.0;
+  if (positive) {  // outside, and should be inside: the distance to the shape
+    const std::optional<double> d = world_distance(*s, p);
+    return d ? violated(*d) : 1.0;
+  }
+  // inside, and should be outside: how deep it is, plus the gap (the boundary belongs to the closed shape)
+  if (s->kind == ShapeKind::Union) return 1.0;
+  const Eigen::Vector3d local = s->frame.inverse() * p;
+  const std::optional<double> depth = local_depth(*s, local);
+  return depth ? violated(std::max(0.0, *depth) + strict_gap(local.norm(), 0.0)) : 1.0;
 }
 
 }  // namespace pgcd::geometry

@@ -58,6 +58,26 @@ class ModelEvaluator {
                                 const std::map<std::string, Value>& bindings = {},
                                 const Eigen::Isometry3d& root_pose = Eigen::Isometry3d::Identity());
 
+  // How far the state is from satisfying the formula `e`: 0 exactly when evaluate(e) is true (the same
+  // equality tolerance, the same start state), otherwise a positive number that shrinks as the state approaches
+  // a satisfying one (and, conjunct by conjunct, is continuous where the atoms are), for a local search. It
+  // recurses with polarity through `&&`, `||` and `!` (a `!` is pushed in), and into `def`s and calls of defs
+  // in their own context, as evaluate() expands them. Atoms: `a <= b` violated gives a - b, `a < b` gives
+  // a - b plus a small positive gap (so equality is violated), `>=` and `>` alike; `a == b` gives
+  // |a - b| - eps, `a != b` violated gives eps - |a - b| plus the gap; `inside(p, S)` gives the distance from
+  // p to S where it is easy (sphere, half sphere, box, box_corners, cylinder, capsule, a union of these; the
+  // depth to leave a sphere, box, box_corners or cylinder for its negation) and 1 for the other shapes; any
+  // other formula gives 0 when it holds and 1 when not (also an atom that is undefined, NaN, where evaluate()
+  // calls it false). nullopt and `error` as evaluate() (for well-sorted formulas: the model check's sorts).
+  std::optional<double> violation(const frontend::Expr& e, const std::string& process, frontend::Diagnostic* error,
+                                  const std::map<std::string, Value>& bindings = {});
+  // The same, conjunct by conjunct: the formula split at its conjunctions (`&&`, a `!` of `||`, through defs),
+  // one entry per conjunct, each >= 0 and 0 exactly when that conjunct holds; their number depends on the
+  // formula only, never on the state. violation() is their sum. A local search takes them as its residuals.
+  std::optional<std::vector<double>> violations(const frontend::Expr& e, const std::string& process,
+                                                frontend::Diagnostic* error,
+                                                const std::map<std::string, Value>& bindings = {});
+
   // `a == b` holds when |a - b| <= eps (and `!=` when it is more); 0 (the default) compares exactly.
   // The VCs use SEMANTICS §5's epsilon (the command's --eps) for equalities in goals.
   void set_equality_tolerance(double eps) { eps_ = eps; }
@@ -77,6 +97,15 @@ class ModelEvaluator {
   Value eval_binary(const frontend::Expr& e, const Context& ctx);
   Value eval_call(const frontend::Expr& e, const Context& ctx);
   Value eval_shape(frontend::ShapeKind kind, const frontend::Expr& e, const Context& ctx);
+  // violation(): the conjuncts of `e` (positive) or of `!e` (negative) appended to `terms`; the violation of
+  // one conjunct; of an `inside`; the def that `e` names (an identifier or a field `P.name`) or calls, as
+  // eval_name and eval_call expand it, with `inner` set to its body's context (null when `e` names no def).
+  void violation_terms(const frontend::Expr& e, const Context& ctx, bool positive, std::vector<double>& terms);
+  double violation_of(const frontend::Expr& e, const Context& ctx, bool positive);
+  double inside_violation(const frontend::Expr& e, const Context& ctx, bool positive);
+  const frontend::MacroDecl* named_def(const frontend::Expr& e, const Context& ctx, Context& inner);
+  void bind_def_arguments(const frontend::Expr& e, const Context& ctx, const frontend::MacroDecl& macro,
+                          Context& inner);
   Eigen::Isometry3d process_root(const std::string& process);
   Eigen::Isometry3d process_frame(const std::string& process, const std::string& frame);
   double param(const std::string& process, const std::string& name);
