@@ -115,6 +115,7 @@ struct Scope {
   const MotionDecl* motion = nullptr;
   const MacroDecl* macro = nullptr;
   bool top = false;  // outside types: `P.v` and `world.m` are allowed
+  const Name* trajectory_time = nullptr;  // in a trajectory: the name of its normalised time (a scalar)
 };
 
 class Checker {
@@ -350,6 +351,30 @@ class Checker {
     for (const FootprintDecl& fp : motion.footprints) expect(*fp.shape, Sort::Shape, scope, file);
     if (motion.duration_min) expect(*motion.duration_min, Sort::Scalar, scope, file);
     if (motion.duration_max) expect(*motion.duration_max, Sort::Scalar, scope, file);
+    check_trajectories(type, motion, file);
+  }
+
+  // `trajectory x(s) = e`: x is a state variable the motion modifies; e a scalar of s, the parameters and
+  // the state at the motion's start.
+  void check_trajectories(const ResolvedType& type, const MotionDecl& motion, const SourceFilePtr& file) {
+    const std::set<std::string> modified = modified_states(type, motion);
+    for (const TrajectoryDecl& t : motion.trajectories) {
+      if (!type.state(t.var.text)) {
+        error(file, t.var.range.begin, "'" + t.var.text + "' is not a state variable of '" + type.decl->name.text + "'");
+      } else if (!modified.count(t.var.text)) {
+        error(file, t.var.range.begin, "motion '" + motion.name.text + "' does not modify '" + t.var.text +
+                                           "'; a trajectory moves only what the motion modifies");
+      }
+      const std::string& time = t.time.text;
+      if (is_motion_param(motion, time) || type.state(time) || type.has_input(time) || type.params.count(time) ||
+          type.macros.count(time) || type.frame_by_name.count(time)) {
+        error(file, t.time.range.begin, "the trajectory's time '" + time + "' hides a name of '" + type.decl->name.text +
+                                            "' or of the motion; choose another name");
+        continue;
+      }
+      Scope scope{&type, &motion, nullptr, false, &t.time};
+      expect(*t.value, Sort::Scalar, scope, file);
+    }
   }
 
   void check_modified(const ResolvedType& type, const Name& name, const SourceFilePtr& file) {
@@ -468,6 +493,7 @@ class Checker {
         if (p.text == name) return Sort::Scalar;
       }
     }
+    if (scope.trajectory_time && scope.trajectory_time->text == name) return Sort::Scalar;
     if (scope.motion) {
       for (const MotionParam& p : scope.motion->params) {
         if (p.name.text == name) return p.sort;

@@ -489,9 +489,22 @@ class ModelParser : public TokenParser {
       }
       motion.duration_range.end = last_end_;
       end_member();
+    } else if (word == "trajectory") {
+      TrajectoryDecl t;
+      t.range.begin = begin;
+      t.var = expect_name("the variable the trajectory moves");
+      claim_item(motion, items, "trajectory " + t.var.text, begin);
+      expect(TokenKind::LParen, "after the trajectory's variable (the time: 'trajectory x(s) = ...')");
+      t.time = expect_name("the name of the normalised time");
+      expect(TokenKind::RParen, "after the trajectory's time");
+      expect(TokenKind::Assign, "in the trajectory");
+      t.value = expression();
+      t.range.end = last_end_;
+      end_member();
+      motion.trajectories.push_back(std::move(t));
     } else {
-      error(begin, "expected a motion item (modifies, pre, inv, post, footprint, duration), found identifier '" +
-                       word + "'");
+      error(begin, "expected a motion item (modifies, pre, inv, post, footprint, duration, trajectory), found "
+                   "identifier '" + word + "'");
       throw SyntaxError{};
     }
   }

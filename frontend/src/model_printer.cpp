@@ -51,6 +51,8 @@ void print_motion(std::string& out, const MotionDecl& m) {
   } else if (m.duration_min) {
     out += "    duration " + print_expr(*m.duration_min) + ";\n";
   }
+  for (const TrajectoryDecl& t : m.trajectories)
+    out += "    trajectory " + t.var.text + "(" + t.time.text + ") = " + print_expr(*t.value) + ";\n";
   out += "  }\n";
 }
 

@@ -11,6 +11,7 @@ add_executable(model_tests
   show_test.cpp
   model_cli_test.cpp
   repairs_test.cpp
+  trajectory_test.cpp
 )
 target_compile_definitions(model_tests PRIVATE PGCD_SOURCE_ROOT="${PGCD_SOURCE_ROOT}")
 target_link_libraries(model_tests PRIVATE pgcd_frontend pgcd_geometry pgcd_cli GTest::gtest_main)

@@ -64,6 +64,16 @@ struct FootprintDecl {
   ExprPtr shape;
 };
 
+// `trajectory x(s) = e;`: the concrete behaviour of a modified variable for the runtime, e a function
+// of the normalised time s in [0, 1] (its name is the user's), the start values, the arguments and
+// constants. The verifier does not use it: its VCs cover every behaviour within inv and post.
+struct TrajectoryDecl {
+  SourceRange range;
+  Name var;
+  Name time;
+  ExprPtr value;
+};
+
 struct MotionParam {
   Name name;
   Sort sort = Sort::Scalar;      // Scalar, Point or Vector
@@ -82,6 +92,7 @@ struct MotionDecl {
   bool footprint_all_roles = false;           // footprints[0] is the shared one
   ExprPtr duration_min, duration_max;         // `duration d`: max null; null/null: one round
   SourceRange duration_range;                 // of the `duration` item, when written
+  std::vector<TrajectoryDecl> trajectories;   // at most one per variable
 };
 
 struct TypeDecl {
