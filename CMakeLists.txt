@@ -47,11 +47,12 @@ endif()
 include(CTest)
 include(GoogleTest)
 
-# The pipeline: frontend -> checker -> geometry, and the command line on top. Each library uses only
+# The pipeline: frontend -> checker -> geometry -> runtime, and the command lines on top. Each library uses only
 # those before it (docs/architecture.md; tests/architecture checks the includes).
 add_subdirectory(frontend)
 add_subdirectory(checker)
 add_subdirectory(geometry)
+add_subdirectory(runtime)
 add_subdirectory(cli)
 
 if(BUILD_TESTING)

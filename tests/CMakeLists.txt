@@ -1,6 +1,6 @@
 # GoogleTest suites, one folder per library, registered with ctest through gtest_discover_tests.
 set(PGCD_SOURCE_ROOT "${PROJECT_SOURCE_DIR}")
-foreach(suite frontend checker model differential fuzz solver geometry)
+foreach(suite frontend checker model differential fuzz solver geometry runtime)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
     add_subdirectory(${suite})
   endif()

@@ -42,6 +42,13 @@ std::unique_ptr<Semantics> Semantics::build(const SystemSpec& system, DataSemant
 
 std::size_t Semantics::process_count() const { return impl_->model.procs.size(); }
 const std::string& Semantics::process_name(std::size_t p) const { return impl_->model.procs.at(p).name; }
+std::size_t Semantics::process_index(const std::string& name) const {
+  const auto& procs = impl_->model.procs;
+  for (std::size_t p = 0; p < procs.size(); ++p)
+    if (procs[p].name == name) return p;
+  return procs.size();
+}
+
 bool Semantics::timed() const { return impl_->model.timed; }
 
 SystemState Semantics::initial() const { return impl_->encoded(initial_state(impl_->model)); }
@@ -57,6 +64,8 @@ std::vector<SemanticStep> Semantics::zero_time_steps(const SystemState& s) const
     SemanticStep st;
     st.step = describe_step(m, before, sc.step);
     st.statement = m.procs[sc.step.proc].cfa.locs[before.loc[sc.step.proc]].stmt;
+    if (sc.step.kind == StepKind::Send && sc.step.partner != kNoProcess)
+      st.partner_statement = m.procs[sc.step.partner].cfa.locs[before.loc[sc.step.partner]].stmt;
     st.choice = sc.step.choice;
     st.next = impl_->encoded(sc.state);
     out.push_back(std::move(st));

@@ -34,7 +34,8 @@ check checker            'pgcd/(frontend|checker)/.*'
 check geometry/solver    'pgcd/solver/.*'
 check geometry/kinematics "pgcd/frontend/.*|$kinematics_headers"
 check geometry           'pgcd/(frontend|checker|solver|geometry)/.*' solver kinematics
-check cli                'pgcd/(frontend|checker|geometry|solver|cli)/.*'
+check runtime            "pgcd/(frontend|checker|runtime)/.*|$kinematics_headers|pgcd/geometry/separation\.h|pgcd/geometry/convex_piece\.h"
+check cli                'pgcd/(frontend|checker|geometry|solver|runtime|cli)/.*'
 # The semantic oracle judges the VCs: it may share the numeric evaluator, never the VC code.
 check tests/oracle       "pgcd/frontend/.*|$kinematics_headers"
 

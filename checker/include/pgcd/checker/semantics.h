@@ -38,6 +38,7 @@ struct SemanticStep {
   TraceStep step;                             // kind, process, partner, location, text, message, motions
   const frontend::Stmt* statement = nullptr;  // the statement executed (null for time steps and the
                                               // step past a program's end)
+  const frontend::Stmt* partner_statement = nullptr;  // Send: the receiver's receive statement
   std::uint32_t choice = 0;                   // Branch: 0 the true branch, 1 the false one; Send: the case
   std::int64_t length_num = 0;                // the time the step takes, length_num / length_den (exact);
   std::int64_t length_den = 1;                // 0 for zero-time steps
@@ -63,6 +64,8 @@ class Semantics {
   // Every enabled zero-time step of `s` (local steps, branches, the step past a program's end,
   // rendezvous), in the order the explorer takes them.
   std::vector<SemanticStep> zero_time_steps(const SystemState& s) const;
+  // The index of process `name` (SystemSpec order); process_count() when there is none.
+  std::size_t process_index(const std::string& name) const;
 
   // The time step from `s` when time may pass (no zero-time step is enabled and every process that
   // has not terminated stands at a motion point or in a motion); nullopt otherwise. When a duration

@@ -1,0 +1,240 @@
+#include "pgcd/cli/run_simulator.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "inputs.h"
+#include "pgcd/cli/run.h"
+#include "pgcd/geometry/evaluator.h"
+#include "pgcd/geometry/model_state.h"
+#include "pgcd/runtime/simulation.h"
+
+namespace pgcd::cli {
+
+namespace po = boost::program_options;
+using runtime::RunStatus;
+
+namespace {
+
+const char* const kUsage = R"(Usage: pgcd-run MODEL.pgcdm [options]
+
+Runs the programs of a model in the embedded simulator: the rendezvous, durations and parked processes
+of SEMANTICS §3, each motion moving linearly to the post-state nearest to its start, and a monitor that
+checks every sample and event (pre, inv, post, annotations, footprint containment, collisions, exactly
+on the concrete shapes). Prints the event log.
+
+Exit codes: 0 the run ended with no violation, 1 a violation, a deadlock or waiting forever, 2 usage or
+input error,
+3 a limit, or a monitor check without an exact answer.
+
+Options)";
+
+int usage_error(std::ostream& err, const std::string& message) {
+  err << "pgcd-run: " << message << "\n(see pgcd-run --help)\n";
+  return kExitInputError;
+}
+
+std::string padded(const std::string& s, std::size_t width) { return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' '); }
+
+nlohmann::json state_json(const geometry::StateValues& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : s) j[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  return j;
+}
+
+const char* event_kind(runtime::EventKind k) {
+  switch (k) {
+    case runtime::EventKind::Step: return "step";
+    case runtime::EventKind::MotionStart: return "motion-start";
+    case runtime::EventKind::MotionEnd: return "motion-end";
+    case runtime::EventKind::Print: return "print";
+    case runtime::EventKind::Terminate: return "terminate";
+    case runtime::EventKind::Violation: return "violation";
+    case runtime::EventKind::Undecided: return "undecided";
+    case runtime::EventKind::Deadlock: return "deadlock";
+  }
+  return "?";
+}
+
+}  // namespace
+
+int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description visible(kUsage);
+  double dt = 0.01, eps = 1e-9, until = 0;
+  std::uint64_t seed = 0, max_steps = 1000000;
+  std::vector<std::string> sets;
+  std::string backend = "sim", trace_path;
+  visible.add_options()
+      ("help,h", "this help")
+      ("dt", po::value<double>(&dt), "time between two samples of the monitor (default 0.01 time units)")
+      ("until", po::value<double>(&until), "stop the run at this time (exit 0 if nothing went wrong until then)")
+      ("seed", po::value<std::uint64_t>(&seed), "pick among concurrent zero-time steps at random (default: declaration order)")
+      ("keep-going", "list every violation instead of stopping at the first")
+      ("set", po::value<std::vector<std::string>>(&sets), "P.v=VALUE: the initial value of a state variable or input (repeatable)")
+      ("eps", po::value<double>(&eps), "equalities hold within eps (default 1e-9, as pgcd-mc)")
+      ("max-steps", po::value<std::uint64_t>(&max_steps), "stop after this many time steps (exit 3; default 1000000)")
+      ("trace", po::value<std::string>(&trace_path), "write every sample as one JSON line (time, state, root frames) to FILE")
+      ("backend", po::value<std::string>(&backend), "sim (the embedded simulator, the default)")
+      ("json", "print one JSON result on stdout instead of the event log")
+      ("quiet,q", "print only how the run ended");
+  po::options_description hidden;
+  std::vector<std::string> positional;
+  hidden.add_options()("model", po::value<std::vector<std::string>>(&positional));
+  po::options_description all;
+  all.add(visible).add(hidden);
+  po::positional_options_description pos;
+  pos.add("model", -1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    return usage_error(err, e.what());
+  }
+  if (vm.count("help")) {
+    out << visible << "\n";
+    return kExitOk;
+  }
+  if (positional.size() != 1) return usage_error(err, positional.empty() ? "no model given" : "give one model");
+  if (!(dt > 0) || !std::isfinite(dt)) return usage_error(err, "--dt must be a positive number");
+  if (!(eps >= 0) || !std::isfinite(eps)) return usage_error(err, "--eps must be a number >= 0");
+  if (vm.count("until") && !(until >= 0 && std::isfinite(until))) return usage_error(err, "--until must be a number >= 0");
+  if (backend != "sim") {
+    if (backend == "ros") return usage_error(err, "--backend ros is not available in this build yet; the embedded simulator is --backend sim");
+    return usage_error(err, "unknown --backend '" + backend + "' (sim)");
+  }
+  const bool json = vm.count("json") > 0;
+  const bool quiet = vm.count("quiet") > 0;
+
+  LoadedModel loaded;
+  frontend::Diagnostics diags;
+  std::string error;
+  const LoadStatus status = load_model_system(positional[0], loaded, diags, error);
+  if (status == LoadStatus::UsageError) return usage_error(err, error);
+  if (status != LoadStatus::Ok) {
+    diags.print(err);
+    return kExitInputError;
+  }
+  runtime::SimulationOptions opt;
+  opt.dt = dt;
+  opt.eps = eps;
+  opt.keep_going = vm.count("keep-going") > 0;
+  opt.max_time_steps = max_steps;
+  if (vm.count("until")) opt.until = until;
+  if (vm.count("seed")) opt.seed = seed;
+  frontend::Diagnostic init_error;
+  const auto initial = geometry::initial_state(*loaded.info, &init_error);
+  if (!initial) {
+    err << frontend::format_diagnostic(init_error);
+    return kExitInputError;
+  }
+  opt.initial = *initial;
+  for (const std::string& s : sets) {
+    if (!geometry::apply_assignment(*loaded.info, s, opt.initial, &error)) return usage_error(err, "--set " + s + ": " + error);
+  }
+
+  std::ofstream trace;
+  if (!trace_path.empty()) {
+    trace.open(trace_path);
+    if (!trace) return usage_error(err, "cannot write --trace file '" + trace_path + "'");
+  }
+  const frontend::ModelInfo& info = *loaded.info;
+  runtime::SampleSink sink;
+  if (trace.is_open()) {
+    sink = [&](double t, const geometry::StateValues& state) {
+      nlohmann::json line{{"t", t}, {"state", state_json(state)}};
+      geometry::ModelEvaluator ev(info, state);
+      nlohmann::json frames = nlohmann::json::object();
+      for (const frontend::ResolvedProcess& p : info.processes) {
+        frontend::Diagnostic e;
+        const auto f = ev.frame(p.decl->name.text, std::string(frontend::kRootFrame), &e);
+        if (!f) continue;
+        const Eigen::Quaterniond q(f->linear());
+        frames[p.decl->name.text] = {{"xyz", {f->translation().x(), f->translation().y(), f->translation().z()}},
+                                     {"qwxyz", {q.w(), q.x(), q.y(), q.z()}}};
+      }
+      line["frames"] = frames;
+      trace << line.dump() << "\n";
+    };
+  }
+  const runtime::SimulationResult r = runtime::simulate(info, loaded.system, opt, sink);
+
+  int code = kExitOk;
+  switch (r.status) {
+    case RunStatus::Completed:
+    case RunStatus::UntilReached: code = r.undecided.empty() ? kExitOk : kExitUnknown; break;
+    case RunStatus::Violation:
+    case RunStatus::Deadlock:
+    case RunStatus::IdleForever: code = kExitViolation; break;
+    case RunStatus::Limit: code = kExitUnknown; break;
+    case RunStatus::InputError: code = kExitInputError; break;
+  }
+  r.diagnostics.print(err);
+  if (json) {
+    nlohmann::json j;
+    j["model"] = positional[0];
+    j["status"] = runtime::to_string(r.status);
+    j["exit"] = code;
+    j["message"] = r.message;
+    j["end_time"] = r.end_time;
+    j["samples"] = r.samples;
+    j["time_steps"] = r.time_steps;
+    nlohmann::json events = nlohmann::json::array();
+    for (const runtime::Event& e : r.events)
+      events.push_back({{"kind", event_kind(e.kind)}, {"time", e.time}, {"t", e.t}, {"process", e.process}, {"what", e.what}, {"where", e.where}});
+    j["events"] = events;
+    nlohmann::json violations = nlohmann::json::array();
+    for (const runtime::Violation& v : r.violations)
+      violations.push_back({{"time", v.time}, {"t", v.t}, {"check", v.check}, {"components", v.components}, {"message", v.message}, {"state", state_json(v.state)}});
+    j["violations"] = violations;
+    j["undecided"] = r.undecided;
+    nlohmann::json stuck = nlohmann::json::array();
+    for (const checker::ProcessStatus& p : r.deadlocked)
+      stuck.push_back({{"process", p.process}, {"status", p.status}, {"statement", p.text}, {"line", p.loc.line}, {"detail", p.detail}});
+    j["deadlocked"] = stuck;
+    j["final_state"] = state_json(r.final_state);
+    out << j.dump(2) << "\n";
+    return code;
+  }
+  if (!quiet) {
+    for (const runtime::Event& e : r.events) {
+      out << padded("t=" + e.time, 10) << padded(e.process.empty() ? "-" : e.process, 8) << e.what;
+      if (!e.where.empty()) out << "   [" << e.where << "]";
+      out << "\n";
+    }
+  }
+  for (const runtime::Violation& v : r.violations) {
+    out << "violation at t=" << v.time << ": " << v.check << ": " << v.message << "\n";
+    out << "  state:";
+    for (const auto& [k, x] : v.state) out << " " << k << "=" << x;
+    out << "\n";
+  }
+  for (const checker::ProcessStatus& p : r.deadlocked) {
+    out << "  " << p.process << ": " << p.status;
+    if (!p.text.empty()) out << " at " << p.text << " (line " << p.loc.line << ")";
+    if (!p.detail.empty()) out << ": " << p.detail;
+    out << "\n";
+  }
+  for (const std::string& u : r.undecided) out << "undecided: " << u << "\n";
+  out << "pgcd-run: " << runtime::to_string(r.status) << ": " << r.message << " (t=" << r.end_time << ", " << r.samples
+      << " samples, " << r.violations.size() << " violation(s), " << r.undecided.size() << " undecided check(s))\n";
+  return code;
+}
+
+int run_simulator(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    return run_simulator(args, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "pgcd-run: internal error: " << e.what() << "\n";
+    return kExitInternalError;
+  }
+}
+
+}  // namespace pgcd::cli
