@@ -25,13 +25,12 @@ namespace {
 const char* const kUsage = R"(Usage: pgcd-run MODEL.pgcdm [options]
 
 Runs the programs of a model in the embedded simulator: the rendezvous, durations and parked processes
-of SEMANTICS §3, each motion moving linearly to the post-state nearest to its start, and a monitor that
-checks every sample and event (pre, inv, post, annotations, footprint containment, collisions, exactly
-on the concrete shapes). Prints the event log.
+of SEMANTICS §3, each motion following its trajectory (or moving linearly to the post-state nearest to
+its start), and a monitor that checks every sample and event (pre, inv, post, annotations, invariants,
+footprint containment, collisions, exactly on the concrete shapes). Prints the event log.
 
-Exit codes: 0 the run ended with no violation, 1 a violation, a deadlock or waiting forever, 2 usage or
-input error,
-3 a limit, or a monitor check without an exact answer.
+Exit codes: 0 the run ended with no violation, 1 a violation, a deadlock or waiting forever,
+2 usage or input error, 3 a limit, or a monitor check without an exact answer.
 
 Options)";
 
