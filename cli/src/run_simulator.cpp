@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <boost/program_options.hpp>
@@ -61,6 +62,40 @@ const char* event_kind(runtime::EventKind k) {
   return "?";
 }
 
+// The steps of a trace: the "trace" array of a `pgcd-mc --deadlock --json` result, or that array alone.
+std::optional<std::vector<runtime::ReplayStep>> read_replay(const std::string& path, std::string& why) {
+  std::ifstream in(path);
+  if (!in) {
+    why = "cannot read the file";
+    return std::nullopt;
+  }
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) {
+    why = "not JSON";
+    return std::nullopt;
+  }
+  const nlohmann::json* trace = j.is_array() ? &j : (j.is_object() && j.contains("trace") ? &j["trace"] : nullptr);
+  if (!trace || !trace->is_array()) {
+    why = "no \"trace\" array (write it with pgcd-mc --deadlock MODEL --json)";
+    return std::nullopt;
+  }
+  std::vector<runtime::ReplayStep> steps;
+  for (const nlohmann::json& st : *trace) {
+    if (!st.is_object() || !st.contains("kind") || !st["kind"].is_string() || !st.contains("text") || !st["text"].is_string()) {
+      why = "step " + std::to_string(steps.size() + 1) + " has no \"kind\" and \"text\"";
+      return std::nullopt;
+    }
+    runtime::ReplayStep r;
+    r.kind = st["kind"];
+    r.text = st["text"];
+    if (st.contains("process") && st["process"].is_string()) r.process = st["process"];
+    if (st.contains("line") && st["line"].is_number_unsigned()) r.line = st["line"];
+    if (st.contains("col") && st["col"].is_number_unsigned()) r.col = st["col"];
+    steps.push_back(std::move(r));
+  }
+  return steps;
+}
+
 }  // namespace
 
 int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -68,7 +103,7 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
   double dt = 0.01, eps = 1e-9, until = 0;
   std::uint64_t seed = 0, max_steps = 1000000;
   std::vector<std::string> sets;
-  std::string backend = "sim", trace_path;
+  std::string backend = "sim", trace_path, replay_path;
   visible.add_options()
       ("help,h", "this help")
       ("dt", po::value<double>(&dt), "time between two samples of the monitor (default 0.01 time units)")
@@ -79,6 +114,7 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
       ("eps", po::value<double>(&eps), "equalities hold within eps (default 1e-9, as pgcd-mc)")
       ("max-steps", po::value<std::uint64_t>(&max_steps), "stop after this many time steps (exit 3; default 1000000)")
       ("trace", po::value<std::string>(&trace_path), "write every sample as one JSON line (time, state, root frames) to FILE")
+      ("replay", po::value<std::string>(&replay_path), "follow the trace of `pgcd-mc --deadlock --json` in FILE step by step and show where it ends")
       ("backend", po::value<std::string>(&backend), "sim (the embedded simulator, the default)")
       ("json", "print one JSON result on stdout instead of the event log")
       ("quiet,q", "print only how the run ended");
@@ -138,6 +174,13 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
     if (!geometry::apply_assignment(*loaded.info, s, opt.initial, &error)) return usage_error(err, "--set " + s + ": " + error);
   }
 
+  if (!replay_path.empty()) {
+    std::string why;
+    auto steps = read_replay(replay_path, why);
+    if (!steps) return usage_error(err, "--replay " + replay_path + ": " + why);
+    opt.replay = std::move(*steps);
+  }
+
   std::ofstream trace;
   if (!trace_path.empty()) {
     trace.open(trace_path);
@@ -171,7 +214,9 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
     case RunStatus::Violation:
     case RunStatus::Deadlock:
     case RunStatus::IdleForever: code = kExitViolation; break;
-    case RunStatus::Limit: code = kExitUnknown; break;
+    case RunStatus::Limit:
+    case RunStatus::ReplayDiverged: code = kExitUnknown; break;
+    case RunStatus::ReplayEnded: code = r.undecided.empty() ? kExitOk : kExitUnknown; break;
     case RunStatus::InputError: code = kExitInputError; break;
   }
   r.diagnostics.print(err);

@@ -26,6 +26,8 @@ const char* to_string(RunStatus s) {
     case RunStatus::Deadlock: return "deadlock";
     case RunStatus::IdleForever: return "idle-forever";
     case RunStatus::Limit: return "limit";
+    case RunStatus::ReplayEnded: return "replay-ended";
+    case RunStatus::ReplayDiverged: return "replay-diverged";
     case RunStatus::InputError: return "input-error";
   }
   return "?";
@@ -87,7 +89,9 @@ class Simulator {
           if (++zero > opt_.max_zero_time_steps)
             return finish(RunStatus::Limit, std::to_string(opt_.max_zero_time_steps) +
                                                 " zero-time steps in a row without time passing (a zero-time cycle)");
-          const SemanticStep* chosen = choose(steps);
+          if (opt_.replay && replayed_ == opt_.replay->size()) return replay_end(s);
+          const SemanticStep* chosen = opt_.replay ? replay_step(steps) : choose(steps);
+          if (opt_.replay && !chosen) return finish(RunStatus::ReplayDiverged, divergence_);
           if (!chosen) return finish(RunStatus::InputError, "no zero-time step agrees with the programs' data");
           apply(*chosen);
           last_activity_ = now_;
@@ -97,6 +101,15 @@ class Simulator {
           sample_now(s, true);
           if (stopped_) return finish(RunStatus::Violation, "the monitor found a violation");
           return finish(violations_seen_ ? RunStatus::Violation : RunStatus::Completed, "every process terminated");
+        }
+        if (opt_.replay) {
+          if (replayed_ == opt_.replay->size()) return replay_end(s);
+          const ReplayStep& want = (*opt_.replay)[replayed_];
+          if (want.kind != "round") {
+            return finish(RunStatus::ReplayDiverged, "step " + std::to_string(replayed_ + 1) + " of the trace (" + want.text +
+                                                         ") is not possible here: no zero-time step is, time passes");
+          }
+          ++replayed_;
         }
         std::string error;
         const auto step = semantics_->time_step(s, &error);
@@ -165,6 +178,47 @@ class Simulator {
       if (!opt_.keep_going) stopped_ = true;
     }
     return stopped_;
+  }
+
+  // --replay: the zero-time step that the trace takes next, if the concrete data allow it.
+  const SemanticStep* replay_step(const std::vector<SemanticStep>& steps) {
+    const ReplayStep& want = (*opt_.replay)[replayed_];
+    const std::string where_text = "step " + std::to_string(replayed_ + 1) + " of the trace (" +
+                                   (want.process.empty() ? "" : want.process + ": ") + want.text + ")";
+    if (want.kind == "round") {
+      divergence_ = where_text + " is not possible here: zero-time steps are enabled, so time cannot pass";
+      return nullptr;
+    }
+    for (const SemanticStep& st : steps) {
+      if (checker::to_string(st.step.kind) != want.kind || st.step.process != want.process || st.step.text != want.text ||
+          st.step.loc.line != want.line || st.step.loc.col != want.col)
+        continue;
+      if (st.step.kind == StepKind::Branch && st.statement && st.statement->cond) {
+        const std::size_t p = semantics_->process_index(st.step.process);
+        const bool truth = data_[p].truth(*st.statement->cond, stores_[p], state_);
+        if ((st.choice == 0) != truth) {
+          divergence_ = where_text + " cannot be taken: with the concrete data the condition is " +
+                        (truth ? "true" : "false") + " here (the verifier's trace chose a branch the data rule out)";
+          return nullptr;
+        }
+      }
+      ++replayed_;
+      return &st;
+    }
+    std::string possible;
+    for (const SemanticStep& st : steps) possible += (possible.empty() ? "" : "; ") + st.step.process + ": " + st.step.text;
+    divergence_ = where_text + " is not possible here; possible: " + possible;
+    return nullptr;
+  }
+
+  SimulationResult replay_end(const checker::SystemState& s) {
+    if (semantics_->deadlocked(s)) {
+      result_.deadlocked = semantics_->processes(s);
+      add_event(EventKind::Deadlock, "", "no step is possible and some process has not terminated", "");
+      return finish(RunStatus::Deadlock, "the trace's " + std::to_string(replayed_) + " steps end in the deadlock, at time " + now_.text());
+    }
+    if (semantics_->all_terminated(s)) return finish(RunStatus::Completed, "the trace ends with every process terminated");
+    return finish(RunStatus::ReplayEnded, "every one of the trace's " + std::to_string(replayed_) + " steps was taken, at time " + now_.text());
   }
 
   // The first zero-time step (declaration order of its process) whose branch the data takes; with a
@@ -496,6 +550,8 @@ class Simulator {
   std::set<std::string> active_keys_;
   std::uint64_t violations_seen_ = 0;
   bool stopped_ = false;
+  std::size_t replayed_ = 0;  // --replay: the steps of the trace taken so far
+  std::string divergence_;
   bool input_error_ = false;
   std::string input_error_message_;
 };

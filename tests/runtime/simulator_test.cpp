@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pgcd/cli/run.h"
 #include "pgcd/cli/run_simulator.h"
 
 namespace pgcd::runtime {
@@ -221,6 +222,46 @@ initial A { x = 0; }
   // x(s) = 2s + 5 sin(pi s) reaches 3.15 (the block's edge at the wall's face 3.4) near s = 0.17.
   EXPECT_GT(swing.json["violations"][0]["t"].get<double>(), 0.1) << swing.out;
   EXPECT_LT(swing.json["violations"][0]["t"].get<double>(), 0.3) << swing.out;
+}
+
+// --replay follows pgcd-mc's deadlock trace. With Go(1) the branch the trace takes is the one the data
+// take, and the run ends in the same deadlock; with Go(0.2) the data take the other branch, and the run
+// says which step of the trace cannot be followed.
+TEST(Simulator, ReplayFollowsTheVerifiersTraceOrSaysWhereItCannot) {
+  namespace fs = std::filesystem;
+  for (const char* go : {"1", "0.2"}) {
+    SCOPED_TRACE(go);
+    const std::string model = std::string(kBlock) + R"(
+world { mount m = translate(0, 5, 0); }
+process A : Block on world program { A0: Go()" + go + R"(); if (A_x > 0.5) { send(B, ping, 0); } A1: receive(Stay) { case pong() => skip; } }
+process B : Block on world.m program { B0: Go(2); send(A, pong, 0); B1: receive(Stay) { case ping() => skip; } }
+initial A { x = 0; }
+initial B { x = 0; }
+)";
+    const fs::path dir = fs::temp_directory_path() / ("pgcd-run-replay-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / "model.pgcdm") << model;
+    std::ostringstream trace, ignored;
+    ASSERT_EQ(cli::run({"--deadlock", (dir / "model.pgcdm").string(), "--json"}, trace, ignored, false), 1) << trace.str();
+    std::ofstream(dir / "trace.json") << trace.str();
+    std::ostringstream out, err;
+    const int status = cli::run_simulator({(dir / "model.pgcdm").string(), "--replay", (dir / "trace.json").string(), "--json"}, out, err);
+    const nlohmann::json r = nlohmann::json::parse(out.str());
+    fs::remove_all(dir);
+    if (std::string(go) == "1") {
+      EXPECT_EQ(status, 1) << out.str() << err.str();
+      EXPECT_EQ(r["status"], "deadlock") << out.str();
+      EXPECT_NE(r["message"].get<std::string>().find("end in the deadlock"), std::string::npos) << out.str();
+    } else {
+      EXPECT_EQ(status, 3) << out.str() << err.str();
+      EXPECT_EQ(r["status"], "replay-diverged") << out.str();
+      EXPECT_NE(r["message"].get<std::string>().find("if (A_x > 0.5) -> true) cannot be taken"), std::string::npos) << out.str();
+    }
+  }
+  const RunResult bad = pgcd_run("replay-bad", std::string(kBlock) + "process A : Block on world program { Stay; }\n",
+                                 {"--replay", "/nonexistent/trace.json"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--replay /nonexistent/trace.json: cannot read the file"), std::string::npos) << bad.err;
 }
 
 }  // namespace

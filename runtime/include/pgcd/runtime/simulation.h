@@ -24,6 +24,14 @@
 
 namespace pgcd::runtime {
 
+// One step of a trace of `pgcd-mc --deadlock --json` (its "trace" array): what --replay follows.
+struct ReplayStep {
+  std::string kind;     // "local", "send", "branch", "round", ... (checker::to_string(StepKind))
+  std::string process;  // empty for a round
+  std::uint32_t line = 0, col = 0;
+  std::string text;     // the step's canonical text, as the trace prints it
+};
+
 struct SimulationOptions {
   double dt = 0.01;                    // time between two samples of the monitor (time units)
   std::optional<double> until;         // stop at this time (the run then ends without a verdict on later times)
@@ -33,6 +41,9 @@ struct SimulationOptions {
   std::uint64_t max_zero_time_steps = 100000;  // in a row, without time passing: a limit (a Zeno cycle)
   std::uint64_t max_time_steps = 1000000;
   geometry::StateValues initial;       // the physical state at time 0 (geometry::initial_state, overrides)
+  // Follow these steps instead of choosing (--replay): the run takes each step of the trace in turn while
+  // the concrete data allow it, and ends where the trace ends or where it cannot be followed.
+  std::optional<std::vector<ReplayStep>> replay;
 };
 
 enum class EventKind { Step, MotionStart, MotionEnd, Print, Terminate, Violation, Undecided, Deadlock };
@@ -63,6 +74,8 @@ enum class RunStatus {
   IdleForever,   // time passes and nothing can ever change: every process left waits in a receive that
                  // nothing serves (pgcd-mc's idle-forever warning), its waiting motion moving nothing
   Limit,         // a limit was hit (a zero-time cycle, the number of time steps)
+  ReplayEnded,   // --replay: every step of the trace was taken; the run stops there (no deadlock there)
+  ReplayDiverged,  // --replay: a step of the trace is not possible with the concrete data (message says which)
   InputError,    // the model cannot be run (a program error, a motion without a behaviour)
 };
 
@@ -87,6 +100,7 @@ using SampleSink = std::function<void(double t, const geometry::StateValues& sta
 SimulationResult simulate(const frontend::ModelInfo& info, const checker::SystemSpec& system,
                           const SimulationOptions& options, const SampleSink& sink = {});
 
-const char* to_string(RunStatus s);  // "completed", "until-reached", "violation", "deadlock", "idle-forever", "limit", "input-error"
+const char* to_string(RunStatus s);  // "completed", "until-reached", "violation", "deadlock", "idle-forever", "limit",
+                                     // "replay-ended", "replay-diverged", "input-error"
 
 }  // namespace pgcd::runtime
