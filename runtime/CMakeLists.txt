@@ -10,6 +10,7 @@ add_library(pgcd_runtime
   src/simulator.cpp
   src/concrete_shapes.cpp
   src/nearest_post.cpp
+  src/html_report.cpp
 )
 target_include_directories(pgcd_runtime PUBLIC include PRIVATE src)
 target_link_libraries(pgcd_runtime PUBLIC pgcd_frontend pgcd_checker pgcd_kinematics pgcd_separation Eigen3::Eigen

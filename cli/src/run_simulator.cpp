@@ -15,6 +15,8 @@
 #include "pgcd/geometry/evaluator.h"
 #include "pgcd/geometry/model_state.h"
 #include "pgcd/runtime/simulation.h"
+// --html: the recorder is runtime-private (runtime/src), used by this command only.
+#include "../../runtime/src/html_report.h"
 
 namespace pgcd::cli {
 
@@ -103,6 +105,7 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
   double dt = 0.01, eps = 1e-9, until = 0;
   std::uint64_t seed = 0, max_steps = 1000000;
   std::vector<std::string> sets;
+  std::string html_path;
   std::string backend = "sim", trace_path, replay_path;
   visible.add_options()
       ("help,h", "this help")
@@ -114,6 +117,7 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
       ("eps", po::value<double>(&eps), "equalities hold within eps (default 1e-9, as pgcd-mc)")
       ("max-steps", po::value<std::uint64_t>(&max_steps), "stop after this many time steps (exit 3; default 1000000)")
       ("trace", po::value<std::string>(&trace_path), "write every sample as one JSON line (time, state, root frames) to FILE")
+      ("html", po::value<std::string>(&html_path), "write one self-contained HTML page to FILE that animates the run (top and side views, time slider, the violations marked)")
       ("replay", po::value<std::string>(&replay_path), "follow the trace of `pgcd-mc --deadlock --json` in FILE step by step and show where it ends")
       ("backend", po::value<std::string>(&backend), "sim (the embedded simulator, the default)")
       ("json", "print one JSON result on stdout instead of the event log")
@@ -186,6 +190,11 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
     trace.open(trace_path);
     if (!trace) return usage_error(err, "cannot write --trace file '" + trace_path + "'");
   }
+  std::ofstream html_file;
+  if (!html_path.empty()) {
+    html_file.open(html_path);
+    if (!html_file) return usage_error(err, "cannot write --html file '" + html_path + "'");
+  }
   const frontend::ModelInfo& info = *loaded.info;
   runtime::SampleSink sink;
   if (trace.is_open()) {
@@ -205,7 +214,20 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
       trace << line.dump() << "\n";
     };
   }
+  std::optional<runtime::HtmlRecorder> html;
+  if (html_file.is_open()) {
+    html.emplace(info);
+    sink = [&html, trace_sink = std::move(sink)](double t, const geometry::StateValues& state) {
+      if (trace_sink) trace_sink(t, state);
+      html->sample(t, state);
+    };
+  }
   const runtime::SimulationResult r = runtime::simulate(info, loaded.system, opt, sink);
+  if (html) {
+    html_file << html->page(r, positional[0]);
+    html_file.close();
+    if (!html_file) return usage_error(err, "cannot write --html file '" + html_path + "'");
+  }
 
   int code = kExitOk;
   switch (r.status) {
@@ -263,6 +285,11 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
     out << "  " << p.process << ": " << p.status;
     if (!p.text.empty()) out << " at " << p.text << " (line " << p.loc.line << ")";
     if (!p.detail.empty()) out << ": " << p.detail;
+    out << "\n";
+  }
+  if (!r.deadlocked.empty()) {
+    out << "  state:";
+    for (const auto& [k, x] : r.final_state) out << " " << k << "=" << x;
     out << "\n";
   }
   for (const std::string& u : r.undecided) out << "undecided: " << u << "\n";
