@@ -16,7 +16,7 @@
 #include "pgcd/geometry/model_state.h"
 #include "pgcd/runtime/simulation.h"
 // --html: the recorder is runtime-private (runtime/src), used by this command only.
-#include "../../runtime/src/html_report.h"
+#include "pgcd/runtime/html_report.h"
 
 namespace pgcd::cli {
 

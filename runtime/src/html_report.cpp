@@ -1,5 +1,5 @@
 // The animated page of a run (html_report.h).
-#include "html_report.h"
+#include "pgcd/runtime/html_report.h"
 
 #include <algorithm>
 #include <array>

@@ -149,7 +149,7 @@ class Simulator {
     if (status == RunStatus::Completed && violations_seen_) status = RunStatus::Violation;
     result_.status = status;
     result_.message = std::move(message);
-    result_.end_time = now_.text();
+    result_.end_time = time_text();  // a violation between two step boundaries ends the run at its sample
     result_.final_state = state_;
     result_.undecided.assign(undecided_.begin(), undecided_.end());
     return std::move(result_);

@@ -1,4 +1,4 @@
-// pgcd-run --html: the animated page of a run (runtime/src/html_report.h), through the command line as a
+// pgcd-run --html: the animated page of a run (pgcd/runtime/html_report.h), through the command line as a
 // user writes it, and the recorder's choice of frames on its own.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "html_report.h"
+#include "pgcd/runtime/html_report.h"
 #include "pgcd/cli/run_simulator.h"
 
 namespace pgcd::runtime {
