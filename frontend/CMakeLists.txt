@@ -13,6 +13,7 @@ add_library(pgcd_frontend
   src/model_loader.cpp
   src/model_printer.cpp
   src/model_check.cpp
+  src/program_names.cpp
   src/model_constants.cpp
   src/motion_duration.cpp
   src/internal_error.cpp

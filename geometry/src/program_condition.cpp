@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "pgcd/frontend/program_names.h"
+
 namespace pgcd::geometry {
 
 using frontend::BinaryOp;
@@ -79,18 +81,11 @@ class ConditionBuilder {
   }
 
  private:
-  // `P_v`: the longest process-name prefix followed by `_` and a state variable of that process.
+  // `P_v`: process P's state variable v (an input has no term here: the condition is then not used).
   solver::TermId physical(const std::string& name) {
-    for (const frontend::ResolvedProcess& p : model_.info().processes) {
-      const std::string& process = p.decl->name.text;
-      if (name.size() <= process.size() + 1 || name.compare(0, process.size(), process) != 0 ||
-          name[process.size()] != '_') {
-        continue;
-      }
-      const std::string var = name.substr(process.size() + 1);
-      if (p.type->state(var)) return model_.variable(process, var);
-    }
-    throw Unsupported{};
+    const auto p = frontend::physical_name(model_.info(), name);
+    if (!p || p->input) throw Unsupported{};
+    return model_.variable(p->process, p->var);
   }
 
   SymbolicModel& model_;

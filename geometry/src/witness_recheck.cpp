@@ -7,6 +7,7 @@
 #include <set>
 
 #include "pgcd/checker/motion_paths.h"
+#include "pgcd/frontend/program_names.h"
 #include "pgcd/geometry/evaluator.h"
 #include "pgcd/geometry/shape_membership.h"
 
@@ -422,20 +423,11 @@ class Recheck {
     }
   }
 
-  // `name` as a program reads it (SEMANTICS §2): `P_v` is the state variable v of process P (the longest
-  // process name that fits); nullopt for anything else.
+  // `name` as a program reads it (SEMANTICS §2): a physical variable's value at the VC's state.
   std::optional<double> physical(const std::string& name) const {
-    std::optional<double> found;
-    std::size_t best = 0;
-    for (const ResolvedProcess& p : info_.processes) {
-      const std::string& process = p.decl->name.text;
-      if (name.size() <= process.size() + 1 || process.size() <= best || name.rfind(process + "_", 0) != 0) continue;
-      const std::string var = name.substr(process.size() + 1);
-      if (!p.type->state(var)) continue;
-      found = current_.at(process + "." + var);
-      best = process.size();
-    }
-    return found;
+    const auto p = frontend::physical_name(info_, name);
+    if (!p) return std::nullopt;
+    return current_.at(p->process + "." + p->var);
   }
 
   // A program expression of numbers, booleans (1 and 0) and physical state at the VC's state, in

@@ -1,5 +1,7 @@
 #include "program_data.h"
 
+#include "pgcd/frontend/program_names.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -68,17 +70,9 @@ double ProgramData::number(const DataValue& v, const Expr& at) const {
 }
 
 std::optional<std::string> ProgramData::physical_name(const std::string& name) const {
-  std::optional<std::string> found;
-  std::size_t best = 0;
-  for (const frontend::ResolvedProcess& p : info_.processes) {
-    const std::string& process = p.decl->name.text;
-    if (name.size() <= process.size() + 1 || process.size() <= best || name.rfind(process + "_", 0) != 0) continue;
-    const std::string var = name.substr(process.size() + 1);
-    if (!p.type->state(var) && !p.type->has_input(var)) continue;
-    found = process + "." + var;
-    best = process.size();
-  }
-  return found;
+  const auto p = frontend::physical_name(info_, name);
+  if (!p) return std::nullopt;
+  return p->process + "." + p->var;
 }
 
 bool ProgramData::truth(const Expr& e, const Store& store, const geometry::StateValues& physical) const {
