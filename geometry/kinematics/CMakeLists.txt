@@ -7,6 +7,7 @@ add_library(pgcd_kinematics
   src/shape_membership.cpp
   src/model_state.cpp
   src/show.cpp
+  src/outline.cpp
 )
 target_include_directories(pgcd_kinematics PUBLIC include)
 target_link_libraries(pgcd_kinematics PUBLIC pgcd_frontend Eigen3::Eigen)

@@ -6,35 +6,13 @@
 #include <cstdio>
 #include <limits>
 
+#include "pgcd/geometry/outline.h"
+
 namespace pgcd::geometry {
 
 namespace {
 
-using P2 = std::array<double, 2>;
-
-double cross(const P2& o, const P2& a, const P2& b) {
-  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-
-// Andrew's monotone chain: the outline of a projected piece.
-std::vector<P2> hull2(std::vector<P2> pts) {
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<P2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (const P2& p : pts) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    const P2& p = pts[i - 1];
-    while (k >= t && cross(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  h.resize(k - 1);
-  return h;
-}
+using P2 = Point2;
 
 std::string fmt(double v) {
   char buf[32];
@@ -73,7 +51,6 @@ std::vector<std::string> wrapped(const std::vector<std::string>& lines, std::siz
   return out;
 }
 
-const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
 
 struct View {
   int ax = 0, ay = 1;       // world axes shown horizontally and vertically
@@ -148,12 +125,12 @@ std::string render_svg(const SvgScene& scene) {
     }
     std::size_t colour = 0;
     for (const SvgItem& item : scene.items) {
-      const std::string stroke = item.obstacle ? "#555" : kColours[colour++ % (sizeof kColours / sizeof *kColours)];
+      const std::string stroke = item.obstacle ? "#555" : component_colour(colour++);
       const std::string fill = item.obstacle ? "url(#hatch)" : stroke;
       for (const ConvexPiece& piece : item.pieces) {
         std::vector<P2> pts;
         for (const Point3& p : piece.points) pts.push_back(v->px(p));
-        const std::vector<P2> h = hull2(pts);
+        const std::vector<P2> h = convex_outline(pts);
         if (h.empty()) continue;
         s += "<polygon points=\"";
         for (const P2& p : h) s += fmt(p[0]) + "," + fmt(p[1]) + " ";
@@ -172,7 +149,7 @@ std::string render_svg(const SvgScene& scene) {
   double y = legend_y;
   std::size_t colour = 0;
   for (const SvgItem& item : scene.items) {
-    const std::string c = item.obstacle ? "#555" : kColours[colour++ % (sizeof kColours / sizeof *kColours)];
+    const std::string c = item.obstacle ? "#555" : component_colour(colour++);
     s += "<rect x=\"40\" y=\"" + fmt(y - 11) + "\" width=\"14\" height=\"14\" fill=\"" + (item.obstacle ? std::string("url(#hatch)") : c) +
          "\" fill-opacity=\"" + (item.obstacle ? "1" : "0.4") + "\" stroke=\"" + c + "\"/><text x=\"62\" y=\"" + fmt(y) + "\">" +
          escape(item.label) + "</text>\n";

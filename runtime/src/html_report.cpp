@@ -1,6 +1,8 @@
 // The animated page of a run (html_report.h).
 #include "pgcd/runtime/html_report.h"
 
+#include "pgcd/geometry/outline.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -20,37 +22,11 @@ namespace {
 using frontend::ShapeKind;
 using geometry::PlacedShape;
 using Vec = Eigen::Vector3d;
-using P2 = std::array<double, 2>;
+using P2 = geometry::Point2;
 using Polygon = std::vector<P2>;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSameTime = 1e-9;
-
-// The palette of geometry/src/svg.cpp (pgcd-mc --svg), in the same order.
-const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
-
-double cross(const P2& o, const P2& a, const P2& b) { return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]); }
-
-// Andrew's monotone chain, counter-clockwise (so that the pieces of one component fill as one under the
-// non-zero rule).
-Polygon hull2(Polygon pts) {
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  Polygon h(2 * pts.size());
-  std::size_t k = 0;
-  for (const P2& p : pts) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    const P2& p = pts[i - 1];
-    while (k >= t && cross(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  h.resize(k - 1);
-  return h;
-}
 
 // A number with at most 4 decimals, trailing zeros dropped ("1.5", "-0.0312", "2").
 std::string num(double v) {
@@ -277,8 +253,8 @@ Views project(const std::optional<PlacedShape>& shape, std::string error) {
       v.error = std::string("a non-finite coordinate in ") + frontend::shape_name(shape->kind);
       continue;
     }
-    v.top.push_back(hull2(std::move(top)));
-    v.side.push_back(hull2(std::move(side)));
+    v.top.push_back(geometry::convex_outline(std::move(top)));
+    v.side.push_back(geometry::convex_outline(std::move(side)));
   }
   return v;
 }
@@ -316,7 +292,7 @@ std::vector<Component> components(const frontend::ModelInfo& info) {
     Component c;
     c.name = p.decl->name.text;
     c.label = c.name + " (own footprint)";
-    c.colour = kColours[colour++ % (sizeof kColours / sizeof *kColours)];
+    c.colour = geometry::component_colour(colour++);
     c.process = &p;
     out.push_back(std::move(c));
   }
