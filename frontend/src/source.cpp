@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -30,6 +31,12 @@ SourceFilePtr make_source_file(std::string path, std::string text) {
 }
 
 SourceFilePtr read_source_file(const std::string& path, std::string* error) {
+  // A directory opens as an empty stream on Linux: it would read as an empty program or model.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    if (error) *error = std::strerror(EISDIR);
+    return nullptr;
+  }
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {

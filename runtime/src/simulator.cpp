@@ -125,6 +125,7 @@ class Simulator {
         const StateValues before = state_;
         if (!time_step(*step)) {
           if (input_error_) return finish(RunStatus::InputError, input_error_message_);
+          if (until_reached_ && !stopped_) return finish(RunStatus::UntilReached, "stopped at --until " + time_text());
           return finish(RunStatus::Violation, "the monitor found a violation");
         }
         const bool only_waiting = std::all_of(step->step.motions.begin(), step->step.motions.end(),
@@ -492,9 +493,20 @@ class Simulator {
     const Time end = now_.plus(step.length_num, step.length_den);
     const double t0 = now_.value(), t1 = end.value();
     for (std::uint64_t k = 1;; ++k) {
-      const double t = t0 + static_cast<double>(k) * opt_.dt;
+      double t = t0 + static_cast<double>(k) * opt_.dt;
       if (t >= t1 - 1e-12) break;
-      if (opt_.until && t > *opt_.until) break;
+      if (opt_.until && t >= *opt_.until) {
+        // --until inside the step: the last sample is at that time, and the run stops there.
+        t = *opt_.until;
+        t_ = t;
+        if (!move_to(t)) return false;
+        found.clear();
+        for (const auto& [name, m] : active_) monitor_.during(m, state_, found);
+        if (report(found)) return false;
+        judge_shapes({});
+        until_reached_ = true;
+        return false;
+      }
       t_ = t;
       if (!move_to(t)) return false;
       found.clear();
@@ -550,6 +562,7 @@ class Simulator {
   std::set<std::string> active_keys_;
   std::uint64_t violations_seen_ = 0;
   bool stopped_ = false;
+  bool until_reached_ = false;  // --until fell inside a step: the run stopped there
   std::size_t replayed_ = 0;  // --replay: the steps of the trace taken so far
   std::string divergence_;
   bool input_error_ = false;

@@ -179,6 +179,25 @@ initial A { x = 0; }
   EXPECT_EQ(r.json["end_time"], "3");
 }
 
+// --until inside a motion stops the run at that time, not at the end of the step.
+TEST(Simulator, UntilStopsInsideAStep) {
+  const RunResult r = pgcd_run("until", std::string(kBlock) + R"(
+process A : Block on world program { A0: Go(2); A1: Go(4); }
+initial A { x = 0; }
+)", {"--json", "--until", "1.5"});
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_EQ(r.json["status"], "until-reached") << r.out;
+  EXPECT_EQ(r.json["end_time"], "1.5") << r.out;
+  EXPECT_NEAR(r.json["final_state"]["A.x"].get<double>(), 3.0, 1e-9) << r.out;
+}
+
+// A directory is no model (it used to read as an empty one, which ran and "completed").
+TEST(Simulator, ADirectoryIsNoModel) {
+  std::ostringstream out, err;
+  EXPECT_EQ(cli::run_simulator({std::filesystem::temp_directory_path().string()}, out, err), 2);
+  EXPECT_NE(err.str().find("Is a directory"), std::string::npos) << err.str();
+}
+
 TEST(Simulator, UsageErrorsExitTwo) {
   const RunResult dt = pgcd_run("dt", std::string(kBlock) + "process A : Block on world program { Stay; }\n", {"--dt", "0"});
   EXPECT_EQ(dt.status, 2);
