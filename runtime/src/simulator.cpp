@@ -495,18 +495,9 @@ class Simulator {
     for (std::uint64_t k = 1;; ++k) {
       double t = t0 + static_cast<double>(k) * opt_.dt;
       if (t >= t1 - 1e-12) break;
-      if (opt_.until && t >= *opt_.until) {
-        // --until inside the step: the last sample is at that time, and the run stops there.
-        t = *opt_.until;
-        t_ = t;
-        if (!move_to(t)) return false;
-        found.clear();
-        for (const auto& [name, m] : active_) monitor_.during(m, state_, found);
-        if (report(found)) return false;
-        judge_shapes({});
-        until_reached_ = true;
-        return false;
-      }
+      // --until inside the step: the last sample is at that time, and the run stops there.
+      const bool last = opt_.until && t >= *opt_.until;
+      if (last) t = *opt_.until;
       t_ = t;
       if (!move_to(t)) return false;
       found.clear();
@@ -514,6 +505,10 @@ class Simulator {
       if (report(found)) return false;
       judge_shapes({});
       if (stopped_) return false;
+      if (last) {
+        until_reached_ = true;
+        return false;
+      }
     }
     now_ = end;
     t_ = t1;
