@@ -8,6 +8,7 @@ add_library(pgcd_runtime
   src/program_data.cpp
   src/monitor.cpp
   src/simulator.cpp
+  src/motion_behaviour.cpp
   src/concrete_shapes.cpp
   src/nearest_post.cpp
   src/html_report.cpp

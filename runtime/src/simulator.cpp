@@ -5,10 +5,9 @@
 #include <sstream>
 
 #include "monitor.h"
-#include "nearest_post.h"
+#include "motion_behaviour.h"
 #include "pgcd/checker/motion_paths.h"
 #include "pgcd/checker/semantics.h"
-#include "pgcd/frontend/motion_duration.h"
 #include "pgcd/runtime/simulation.h"
 #include "program_data.h"
 
@@ -245,13 +244,7 @@ class Simulator {
     });
   }
 
-  // The world pose of process `name`'s root frame now.
-  Eigen::Isometry3d root_of(const std::string& name) {
-    geometry::ModelEvaluator ev(info_, state_);
-    frontend::Diagnostic err;
-    const auto f = ev.frame(name, std::string(frontend::kRootFrame), &err);
-    return f ? *f : Eigen::Isometry3d::Identity();
-  }
+  Eigen::Isometry3d root_of(const std::string& name) { return root_frame(info_, state_, name); }
 
   void apply(const SemanticStep& st) {
     const std::size_t p = semantics_->process_index(st.step.process);
@@ -313,110 +306,18 @@ class Simulator {
   // The motion of `entry` starting now: its arguments from the program's data, its target, its duration.
   std::optional<ActiveMotion> start_motion(const checker::ComboEntry& entry) {
     const std::size_t p = semantics_->process_index(entry.process);
-    const frontend::ResolvedProcess* rp = info_.process(entry.process);
-    if (!rp || !entry.motion || p >= system_.size()) return std::nullopt;
-    const auto decl = rp->type->motions.find(*entry.motion);
-    if (decl == rp->type->motions.end()) return std::nullopt;
-    const frontend::MotionDecl& m = *decl->second;
-    ActiveMotion am;
-    am.process = rp;
-    am.motion = &m;
-    am.label = entry.label;
-    am.waiting = entry.waiting;
-    am.start = state_;
-    am.t_start = now_.value();
-    const auto st = checker::motion_statement(*system_[p].program, entry.loc);
-    std::vector<std::optional<double>> scalar_args;
-    std::string args_text;
-    geometry::ModelEvaluator ev(info_, state_);
-    for (std::size_t i = 0; i < m.params.size(); ++i) {
-      const frontend::MotionParam& param = m.params[i];
-      const frontend::Expr* arg = st && i < st->args.size() ? st->args[i] : nullptr;
-      if (!arg) {
-        fail_input(entry.process + ": " + m.name.text + " has no argument for '" + param.name.text + "'");
-        return std::nullopt;
-      }
-      const DataValue v = data_[p].evaluate(*arg, stores_[p], state_);
-      args_text += (args_text.empty() ? "" : ", ") + to_text(v);
-      if (param.sort == frontend::Sort::Scalar) {
-        if (v.kind != DataValue::Kind::Number && v.kind != DataValue::Kind::Bool) {
-          fail_input(entry.process + ": the argument '" + param.name.text + "' of " + m.name.text + " is " + to_text(v) + ", not a number");
-          return std::nullopt;
-        }
-        am.bindings[param.name.text] = v.number;
-        scalar_args.push_back(v.number);
-        continue;
-      }
-      scalar_args.push_back(std::nullopt);
-      if (v.kind != DataValue::Kind::Point && v.kind != DataValue::Kind::Vector) {
-        fail_input(entry.process + ": the argument '" + param.name.text + "' of " + m.name.text + " is " + to_text(v) + ", not a point");
-        return std::nullopt;
-      }
-      // A point written in the call is read in the parameter's frame; a held one is in the root frame
-      // (docs/model-language.md §5).
-      Eigen::Isometry3d frame = root_of(entry.process);
-      if (frontend::is_point_literal(*arg) && param.frame) {
-        if (param.frame->text == frontend::kWorldFrame) {
-          frame = Eigen::Isometry3d::Identity();
-        } else {
-          frontend::Diagnostic err;
-          if (const auto f = ev.frame(entry.process, param.frame->text, &err)) frame = *f;
-        }
-      }
-      if (param.sort == frontend::Sort::Point) am.bindings[param.name.text] = geometry::PointValue{frame * v.xyz};
-      else am.bindings[param.name.text] = geometry::VectorValue{frame.linear() * v.xyz};
-    }
-    am.text = m.name.text + "(" + args_text + ")";
-    if (!entry.waiting) {
-      const auto d = frontend::evaluate_duration(info_, *rp, m, scalar_args);
-      if (!d) {
-        fail_input(entry.process + ": the duration of " + am.text + " is no positive number");
-        return std::nullopt;
-      }
-      am.duration = *d;
-    }
-    std::size_t with_trajectory = 0;
-    for (const std::string& v : frontend::modified_states(*rp->type, m)) {
-      am.modifies.insert(entry.process + "." + v);
-      for (const frontend::TrajectoryDecl& t : m.trajectories) {
-        if (t.var.text != v) continue;
-        am.trajectories[entry.process + "." + v] = &t;
-        ++with_trajectory;
-      }
-    }
-    if (with_trajectory == am.modifies.size()) {
-      am.end = state_;  // every variable follows its trajectory
-      return am;
-    }
-    // The variables without a trajectory go linearly to the post-state nearest to the start.
-    const PostSearch target = nearest_post(info_, entry.process, m, state_, am.bindings, opt_.eps);
-    if (!target.end) {
-      fail_input((target.error.empty() ? entry.process + ": no state satisfies the post of " + am.text : target.error) +
-                 "; give the motion a trajectory (docs/model-language.md)");
+    if (!entry.motion || p >= system_.size()) return std::nullopt;
+    std::vector<const frontend::Expr*> args;
+    if (const auto st = checker::motion_statement(*system_[p].program, entry.loc)) args = st->args;
+    std::string error;
+    auto am = begin_motion(info_, entry.process, *entry.motion, args, entry.waiting, data_[p], stores_[p], state_,
+                           now_.value(), opt_.eps, &error);
+    if (!am) {
+      if (!error.empty()) fail_input(error);
       return std::nullopt;
     }
-    am.end = *target.end;
+    am->label = entry.label;
     return am;
-  }
-
-  // The value of trajectory `t` of motion `m` at normalised time s: evaluated at the motion's start state,
-  // with its parameters and its time bound.
-  std::optional<double> trajectory_value(const ActiveMotion& m, const frontend::TrajectoryDecl& t, double s) {
-    geometry::ModelEvaluator ev(info_, m.start);
-    ev.set_start_state(m.start);
-    std::map<std::string, geometry::Value> b = m.bindings;
-    b[t.time.text] = s;
-    frontend::Diagnostic err;
-    const auto v = ev.evaluate(*t.value, m.name(), &err, b);
-    const double* d = v ? std::get_if<double>(&*v) : nullptr;
-    if (!d || !std::isfinite(*d)) {
-      if (!input_error_) {
-        result_.diagnostics.error(err.file, err.pos, v ? "the trajectory of " + t.var.text + " is no finite number at " + t.time.text + " = " + std::to_string(s) : err.message);
-        fail_input(m.name() + ": the trajectory of " + t.var.text + " in " + m.text + " cannot be followed");
-      }
-      return std::nullopt;
-    }
-    return *d;
   }
 
   void fail_input(std::string message) {
@@ -424,21 +325,14 @@ class Simulator {
     input_error_message_ = std::move(message);
   }
 
-  // The physical state at time t: each motion's modified variables on the line from its start to its
-  // target, at the fraction of its duration elapsed.
+  // The physical state at time t: each motion's modified variables where its behaviour has them at the
+  // fraction of its duration elapsed.
   bool move_to(double t) {
     for (const auto& [name, m] : active_) {
-      const double s = std::clamp((t - m.t_start) / m.duration, 0.0, 1.0);
-      for (const std::string& key : m.modifies) {
-        if (const auto tr = m.trajectories.find(key); tr != m.trajectories.end()) {
-          const auto v = trajectory_value(m, *tr->second, s);
-          if (!v) return false;
-          state_[key] = *v;
-          continue;
-        }
-        const double a = m.start.count(key) ? m.start.at(key) : 0.0;
-        const double b = m.end.count(key) ? m.end.at(key) : a;
-        state_[key] = s >= 1.0 ? b : a + s * (b - a);
+      std::string error;
+      if (!follow(info_, m, (t - m.t_start) / m.duration, state_, result_.diagnostics, &error)) {
+        if (!input_error_) fail_input(error);
+        return false;
       }
     }
     return true;
