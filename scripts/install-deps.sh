@@ -11,6 +11,10 @@ packages=(
   nlohmann-json3-dev
   clang libclang-rt-14-dev
   spin
+  # pgcd-run's ROS 1 backend (Debian's ROS 1 packages; rosbag's headers reach into pluginlib's ROS 2 side)
+  libroscpp-dev libtf2-ros-dev libtf2-msgs-dev libtf2-geometry-msgs-dev librosbag-dev
+  libsensor-msgs-dev libgeometry-msgs-dev libstd-msgs-dev python3-rosmaster
+  librcpputils-dev librcutils-dev libament-index-cpp-dev
 )
 
 missing=()

@@ -7,6 +7,8 @@
 #include <optional>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +16,7 @@
 #include "pgcd/cli/run.h"
 #include "pgcd/geometry/evaluator.h"
 #include "pgcd/geometry/model_state.h"
+#include "pgcd/runtime/ros_backend.h"
 #include "pgcd/runtime/simulation.h"
 // --html: the recorder is runtime-private (runtime/src), used by this command only.
 #include "pgcd/runtime/html_report.h"
@@ -98,6 +101,77 @@ std::optional<std::vector<runtime::ReplayStep>> read_replay(const std::string& p
   return steps;
 }
 
+// The end of a run, as the exit code says it: the event log (or one JSON result) and the verdict.
+int report(const runtime::SimulationResult& r, const std::string& model, bool json, bool quiet, std::ostream& out, std::ostream& err) {
+  int code = kExitOk;
+  switch (r.status) {
+    case RunStatus::Completed:
+    case RunStatus::UntilReached: code = r.undecided.empty() ? kExitOk : kExitUnknown; break;
+    case RunStatus::Violation:
+    case RunStatus::Deadlock:
+    case RunStatus::IdleForever: code = kExitViolation; break;
+    case RunStatus::Limit:
+    case RunStatus::ReplayDiverged: code = kExitUnknown; break;
+    case RunStatus::ReplayEnded: code = r.undecided.empty() ? kExitOk : kExitUnknown; break;
+    case RunStatus::InputError: code = kExitInputError; break;
+  }
+  r.diagnostics.print(err);
+  if (json) {
+    nlohmann::json j;
+    j["model"] = model;
+    j["status"] = runtime::to_string(r.status);
+    j["exit"] = code;
+    j["message"] = r.message;
+    j["end_time"] = r.end_time;
+    j["samples"] = r.samples;
+    j["time_steps"] = r.time_steps;
+    nlohmann::json events = nlohmann::json::array();
+    for (const runtime::Event& e : r.events)
+      events.push_back({{"kind", event_kind(e.kind)}, {"time", e.time}, {"t", e.t}, {"process", e.process}, {"what", e.what}, {"where", e.where}});
+    j["events"] = events;
+    nlohmann::json violations = nlohmann::json::array();
+    for (const runtime::Violation& v : r.violations)
+      violations.push_back({{"time", v.time}, {"t", v.t}, {"check", v.check}, {"components", v.components}, {"message", v.message}, {"state", state_json(v.state)}});
+    j["violations"] = violations;
+    j["undecided"] = r.undecided;
+    nlohmann::json stuck = nlohmann::json::array();
+    for (const checker::ProcessStatus& p : r.deadlocked)
+      stuck.push_back({{"process", p.process}, {"status", p.status}, {"statement", p.text}, {"line", p.loc.line}, {"detail", p.detail}});
+    j["deadlocked"] = stuck;
+    j["final_state"] = state_json(r.final_state);
+    out << j.dump(2) << "\n";
+    return code;
+  }
+  if (!quiet) {
+    for (const runtime::Event& e : r.events) {
+      out << padded("t=" + e.time, 10) << padded(e.process.empty() ? "-" : e.process, 8) << e.what;
+      if (!e.where.empty()) out << "   [" << e.where << "]";
+      out << "\n";
+    }
+  }
+  for (const runtime::Violation& v : r.violations) {
+    out << "violation at t=" << v.time << ": " << v.check << ": " << v.message << "\n";
+    out << "  state:";
+    for (const auto& [k, x] : v.state) out << " " << k << "=" << x;
+    out << "\n";
+  }
+  for (const checker::ProcessStatus& p : r.deadlocked) {
+    out << "  " << p.process << ": " << p.status;
+    if (!p.text.empty()) out << " at " << p.text << " (line " << p.loc.line << ")";
+    if (!p.detail.empty()) out << ": " << p.detail;
+    out << "\n";
+  }
+  if (!r.deadlocked.empty()) {
+    out << "  state:";
+    for (const auto& [k, x] : r.final_state) out << " " << k << "=" << x;
+    out << "\n";
+  }
+  for (const std::string& u : r.undecided) out << "undecided: " << u << "\n";
+  out << "pgcd-run: " << runtime::to_string(r.status) << ": " << r.message << " (t=" << r.end_time << ", " << r.samples
+      << " samples, " << r.violations.size() << " violation(s), " << r.undecided.size() << " undecided check(s))\n";
+  return code;
+}
+
 }  // namespace
 
 int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -106,7 +180,8 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
   std::uint64_t seed = 0, max_steps = 1000000;
   std::vector<std::string> sets;
   std::string html_path;
-  std::string backend = "sim", trace_path, replay_path;
+  std::string backend = "sim", trace_path, replay_path, bag_path, ros_node;
+  double time_scale = 1.0, ros_timeout = 600;
   visible.add_options()
       ("help,h", "this help")
       ("dt", po::value<double>(&dt), "time between two samples of the monitor (default 0.01 time units)")
@@ -119,12 +194,17 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
       ("trace", po::value<std::string>(&trace_path), "write every sample as one JSON line (time, state, root frames) to FILE")
       ("html", po::value<std::string>(&html_path), "write one self-contained HTML page to FILE that animates the run (top and side views, time slider, the violations marked)")
       ("replay", po::value<std::string>(&replay_path), "follow the trace of `pgcd-mc --deadlock --json` in FILE step by step and show where it ends")
-      ("backend", po::value<std::string>(&backend), "sim (the embedded simulator, the default)")
+      ("backend", po::value<std::string>(&backend), "sim (the embedded simulator, the default) or ros (one ROS 1 node per process)")
+      ("time-scale", po::value<double>(&time_scale), "--backend ros: wall seconds per time unit (default 1)")
+      ("bag", po::value<std::string>(&bag_path), "--backend ros: record every topic of the run to this rosbag FILE")
+      ("ros-timeout", po::value<double>(&ros_timeout), "--backend ros: give up after this many wall seconds (exit 3; default 600)")
       ("json", "print one JSON result on stdout instead of the event log")
       ("quiet,q", "print only how the run ended");
   po::options_description hidden;
   std::vector<std::string> positional;
-  hidden.add_options()("model", po::value<std::vector<std::string>>(&positional));
+  hidden.add_options()("model", po::value<std::vector<std::string>>(&positional))
+      // One node of --backend ros: started by the coordinator, never by hand (ros_backend.h).
+      ("ros-node", po::value<std::string>(&ros_node));
   po::options_description all;
   all.add(visible).add(hidden);
   po::positional_options_description pos;
@@ -144,9 +224,21 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
   if (!(dt > 0) || !std::isfinite(dt)) return usage_error(err, "--dt must be a positive number");
   if (!(eps >= 0) || !std::isfinite(eps)) return usage_error(err, "--eps must be a number >= 0");
   if (vm.count("until") && !(until >= 0 && std::isfinite(until))) return usage_error(err, "--until must be a number >= 0");
-  if (backend != "sim") {
-    if (backend == "ros") return usage_error(err, "--backend ros is not available in this build yet; the embedded simulator is --backend sim");
-    return usage_error(err, "unknown --backend '" + backend + "' (sim)");
+  if (backend != "sim" && backend != "ros") return usage_error(err, "unknown --backend '" + backend + "' (sim or ros)");
+  const bool ros = backend == "ros";
+  if (ros) {
+    if (!runtime::ros_backend_built())
+      return usage_error(err, "--backend ros: this pgcd-run was built without the ROS backend (configure with -DPGCD_WITH_ROS=ON)");
+    for (const char* only_sim : {"seed", "replay", "html", "trace", "max-steps"})
+      if (vm.count(only_sim))
+        return usage_error(err, std::string("--") + only_sim + " is an option of the embedded simulator, not of --backend ros" +
+                                    (std::string(only_sim) == "seed" ? " (the nodes run concurrently: no scheduler picks the order)" : "") +
+                                    (std::string(only_sim) == "html" || std::string(only_sim) == "trace" ? " (record the run with --bag)" : ""));
+    if (!(time_scale > 0) || !std::isfinite(time_scale)) return usage_error(err, "--time-scale must be a positive number");
+    if (!(ros_timeout > 0) || !std::isfinite(ros_timeout)) return usage_error(err, "--ros-timeout must be a positive number");
+  } else {
+    for (const char* only_ros : {"time-scale", "bag", "ros-timeout", "ros-node"})
+      if (vm.count(only_ros)) return usage_error(err, std::string("--") + only_ros + " is an option of --backend ros");
   }
   const bool json = vm.count("json") > 0;
   const bool quiet = vm.count("quiet") > 0;
@@ -176,6 +268,38 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
   opt.initial = *initial;
   for (const std::string& s : sets) {
     if (!geometry::apply_assignment(*loaded.info, s, opt.initial, &error)) return usage_error(err, "--set " + s + ": " + error);
+  }
+
+  if (ros) {
+    runtime::RosOptions ro;
+    ro.dt = dt;
+    ro.eps = eps;
+    ro.time_scale = time_scale;
+    ro.timeout = ros_timeout;
+    ro.until = opt.until;
+    ro.keep_going = opt.keep_going;
+    ro.bag = bag_path;
+    ro.initial = opt.initial;
+    if (!ros_node.empty()) return runtime::run_ros_node(*loaded.info, loaded.system, ros_node, ro, std::cin, out);
+    char exe[4096];
+    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) return usage_error(err, "--backend ros: cannot find this program's path to start the nodes");
+    ro.executable.assign(exe, static_cast<std::size_t>(n));
+    std::ostringstream num;
+    num.precision(17);
+    auto text = [&num](double x) {
+      num.str("");
+      num << x;
+      return num.str();
+    };
+    ro.node_arguments = {positional[0], "--backend", "ros", "--dt", text(dt), "--eps", text(eps), "--time-scale", text(time_scale)};
+    for (const std::string& a : sets) {
+      ro.node_arguments.push_back("--set");
+      ro.node_arguments.push_back(a);
+    }
+    std::ostringstream progress;
+    const runtime::SimulationResult r = runtime::run_over_ros(*loaded.info, loaded.system, ro, quiet || json ? progress : err);
+    return report(r, positional[0], json, quiet, out, err);
   }
 
   if (!replay_path.empty()) {
@@ -229,73 +353,7 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
     if (!html_file) return usage_error(err, "cannot write --html file '" + html_path + "'");
   }
 
-  int code = kExitOk;
-  switch (r.status) {
-    case RunStatus::Completed:
-    case RunStatus::UntilReached: code = r.undecided.empty() ? kExitOk : kExitUnknown; break;
-    case RunStatus::Violation:
-    case RunStatus::Deadlock:
-    case RunStatus::IdleForever: code = kExitViolation; break;
-    case RunStatus::Limit:
-    case RunStatus::ReplayDiverged: code = kExitUnknown; break;
-    case RunStatus::ReplayEnded: code = r.undecided.empty() ? kExitOk : kExitUnknown; break;
-    case RunStatus::InputError: code = kExitInputError; break;
-  }
-  r.diagnostics.print(err);
-  if (json) {
-    nlohmann::json j;
-    j["model"] = positional[0];
-    j["status"] = runtime::to_string(r.status);
-    j["exit"] = code;
-    j["message"] = r.message;
-    j["end_time"] = r.end_time;
-    j["samples"] = r.samples;
-    j["time_steps"] = r.time_steps;
-    nlohmann::json events = nlohmann::json::array();
-    for (const runtime::Event& e : r.events)
-      events.push_back({{"kind", event_kind(e.kind)}, {"time", e.time}, {"t", e.t}, {"process", e.process}, {"what", e.what}, {"where", e.where}});
-    j["events"] = events;
-    nlohmann::json violations = nlohmann::json::array();
-    for (const runtime::Violation& v : r.violations)
-      violations.push_back({{"time", v.time}, {"t", v.t}, {"check", v.check}, {"components", v.components}, {"message", v.message}, {"state", state_json(v.state)}});
-    j["violations"] = violations;
-    j["undecided"] = r.undecided;
-    nlohmann::json stuck = nlohmann::json::array();
-    for (const checker::ProcessStatus& p : r.deadlocked)
-      stuck.push_back({{"process", p.process}, {"status", p.status}, {"statement", p.text}, {"line", p.loc.line}, {"detail", p.detail}});
-    j["deadlocked"] = stuck;
-    j["final_state"] = state_json(r.final_state);
-    out << j.dump(2) << "\n";
-    return code;
-  }
-  if (!quiet) {
-    for (const runtime::Event& e : r.events) {
-      out << padded("t=" + e.time, 10) << padded(e.process.empty() ? "-" : e.process, 8) << e.what;
-      if (!e.where.empty()) out << "   [" << e.where << "]";
-      out << "\n";
-    }
-  }
-  for (const runtime::Violation& v : r.violations) {
-    out << "violation at t=" << v.time << ": " << v.check << ": " << v.message << "\n";
-    out << "  state:";
-    for (const auto& [k, x] : v.state) out << " " << k << "=" << x;
-    out << "\n";
-  }
-  for (const checker::ProcessStatus& p : r.deadlocked) {
-    out << "  " << p.process << ": " << p.status;
-    if (!p.text.empty()) out << " at " << p.text << " (line " << p.loc.line << ")";
-    if (!p.detail.empty()) out << ": " << p.detail;
-    out << "\n";
-  }
-  if (!r.deadlocked.empty()) {
-    out << "  state:";
-    for (const auto& [k, x] : r.final_state) out << " " << k << "=" << x;
-    out << "\n";
-  }
-  for (const std::string& u : r.undecided) out << "undecided: " << u << "\n";
-  out << "pgcd-run: " << runtime::to_string(r.status) << ": " << r.message << " (t=" << r.end_time << ", " << r.samples
-      << " samples, " << r.violations.size() << " violation(s), " << r.undecided.size() << " undecided check(s))\n";
-  return code;
+  return report(r, positional[0], json, quiet, out, err);
 }
 
 int run_simulator(int argc, char** argv) {
