@@ -168,13 +168,38 @@ class Node {
     }
   }
 
+  // The own state variables and the stamp they were published at: every message of the rendezvous carries
+  // them, so that at a rendezvous each side knows the other's state exactly (the joint states travel on
+  // other connections and may arrive later).
+  json own_state() const {
+    json s = json::object();
+    for (const std::string& v : own_) {
+      const double x = state_.count(name_ + "." + v) ? state_.at(name_ + "." + v) : NAN;
+      s[v] = std::isfinite(x) ? json(x) : json(nullptr);
+    }
+    return json{{"process", name_}, {"stamp", stamp_}, {"values", s}};
+  }
+
+  void take_state(const json& m) {
+    if (!m.is_object() || !m.contains("state")) return;
+    const json& st = m["state"];
+    const std::string q = st.value("process", "");
+    const double stamp = st.value("stamp", 0.0);
+    if (q.empty() || q == name_ || stamp < seen_[q]) return;
+    seen_[q] = stamp;
+    for (const auto& [v, x] : st["values"].items())
+      if (x.is_number()) state_[q + "." + v] = x.get<double>();
+  }
+
   // --- topics ---------------------------------------------------------------------------------------
 
   void connect() {
     for (const checker::ProcessSpec& q : system_) {
       if (q.name == name_) continue;
       link_->subscribe_joint_states(joint_states_topic(q.name), [this, q = q.name](const std::vector<std::string>& names,
-                                                                                    const std::vector<double>& xs) {
+                                                                                    const std::vector<double>& xs, double stamp) {
+        if (stamp < seen_[q]) return;  // older than what a rendezvous message told us
+        seen_[q] = stamp;
         for (std::size_t i = 0; i < names.size() && i < xs.size(); ++i) state_[q + "." + names[i]] = xs[i];
       });
     }
@@ -189,11 +214,13 @@ class Node {
         ready_[receiver] = json::object();
         link_->subscribe_text(ready_topic(receiver), [this, receiver = receiver](const std::string& m) {
           ready_[receiver] = json::parse(m, nullptr, false);
+          take_state(ready_[receiver]);
         });
       }
     }
     link_->subscribe_text(ack_topic(name_), [this](const std::string& m) {
       const json j = json::parse(m, nullptr, false);
+      take_state(j);
       if (j.is_object() && j.contains("seq")) acks_[j["seq"].get<std::uint64_t>()] = j.value("accepted", false);
     });
   }
@@ -384,8 +411,8 @@ class Node {
         if (epoch < 0) idle_sample();
       }
       const std::uint64_t seq = ++seq_;
-      const json message{{"from", name_}, {"seq", seq}, {"epoch", epoch}, {"label", s.message},
-                         {"values", values}, {"stamp", stamp_}, {"frame", tf_name(name_, std::string(frontend::kRootFrame))}};
+      const json message{{"from", name_}, {"seq", seq}, {"epoch", epoch}, {"label", s.message}, {"values", values},
+                         {"stamp", stamp_}, {"frame", tf_name(name_, std::string(frontend::kRootFrame))}, {"state", own_state()}};
       link_->publish_text(label_topic(receiver, s.message), message.dump());
       double resend = link_->now() + kAckTimeout;
       while (!acks_.count(seq)) {
@@ -426,8 +453,9 @@ class Node {
       }
       answered_[key] = accepted;
     }
+    if (accepted) take_state(m);
     if (wiring_.senders[name_].count(from))
-      link_->publish_text(ack_topic(from), json{{"from", name_}, {"seq", seq}, {"accepted", accepted}}.dump());
+      link_->publish_text(ack_topic(from), json{{"from", name_}, {"seq", seq}, {"accepted", accepted}, {"state", own_state()}}.dump());
   }
 
   void receive(const frontend::Stmt& s) {
@@ -448,7 +476,9 @@ class Node {
     std::vector<Finding> found;
     monitor_.at_start(m, state_, found);
     report(found);
-    link_->publish_text(ready_topic(name_), json{{"epoch", epoch_}, {"labels", labels}, {"sender", s.sender.value_or("")}}.dump());
+    publish_state();
+    link_->publish_text(ready_topic(name_),
+                        json{{"epoch", epoch_}, {"labels", labels}, {"sender", s.sender.value_or("")}, {"state", own_state()}}.dump());
     while (!message_) {
       check_ok();
       follow_to(m, (model_now() - m.t_start) / m.duration);
@@ -504,6 +534,7 @@ class Node {
   double stamp_ = 0;
   std::uint64_t samples_ = 0;
   std::set<std::string> reported_;
+  std::map<std::string, double> seen_;  // other process -> the stamp of the newest state we hold of it
   // The sender's side.
   std::uint64_t seq_ = 0;
   std::map<std::string, json> ready_;        // receiver -> its latest readiness

@@ -92,9 +92,12 @@ void Link::publish_joint_state(const std::string& topic, const std::vector<std::
 }
 
 void Link::subscribe_joint_states(
-    const std::string& topic, std::function<void(const std::vector<std::string>&, const std::vector<double>&)> callback) {
+    const std::string& topic,
+    std::function<void(const std::vector<std::string>&, const std::vector<double>&, double)> callback) {
   impl_->subscribers[topic] = impl_->nh->subscribe<sensor_msgs::JointState>(
-      topic, 100, [cb = std::move(callback)](const sensor_msgs::JointState::ConstPtr& m) { cb(m->name, m->position); });
+      topic, 100, [cb = std::move(callback)](const sensor_msgs::JointState::ConstPtr& m) {
+        cb(m->name, m->position, m->header.stamp.toSec());
+      });
 }
 
 int Link::subscribers(const std::string& topic) const {

@@ -43,8 +43,9 @@ class Link {
   void advertise_joint_states(const std::string& topic);
   void publish_joint_state(const std::string& topic, const std::vector<std::string>& names,
                            const std::vector<double>& positions, double stamp);
+  // The callback gets the names, the positions and the message's stamp.
   void subscribe_joint_states(const std::string& topic,
-                              std::function<void(const std::vector<std::string>&, const std::vector<double>&)> callback);
+                              std::function<void(const std::vector<std::string>&, const std::vector<double>&, double)> callback);
   // Connections: subscribers of a topic this node advertises, publishers of a topic it subscribes to.
   int subscribers(const std::string& topic) const;
   int publishers(const std::string& topic) const;
