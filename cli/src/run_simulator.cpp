@@ -35,6 +35,9 @@ of SEMANTICS §3, each motion following its trajectory (or moving linearly to th
 its start), and a monitor that checks every sample and event (pre, inv, post, annotations, invariants,
 footprint containment, collisions, exactly on the concrete shapes). Prints the event log.
 
+With --backend ros the programs run instead as one ROS 1 node per process (rendezvous on topics, tf2
+frames, sensor_msgs/JointState, --bag to record), on the master of ROS_MASTER_URI or on one of its own.
+
 Exit codes: 0 the run ended with no violation, 1 a violation, a deadlock or waiting forever,
 2 usage or input error, 3 a limit, or a monitor check without an exact answer.
 

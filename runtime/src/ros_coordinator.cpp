@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -39,6 +40,10 @@ namespace {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
+
+// SIGINT or SIGTERM to the coordinator: stop the nodes and the master before leaving, not orphan them.
+volatile std::sig_atomic_t interrupted = 0;
+void on_signal(int) { interrupted = 1; }
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -229,6 +234,11 @@ class Coordinator {
     const auto released = Clock::now();
     while (true) {
       if (!pump(0.01)) return finish();
+      if (interrupted || (link_ && !link_->ok())) {
+        result_.status = RunStatus::Limit;
+        result_.message = "interrupted: the nodes and the master were stopped";
+        return finish();
+      }
       if (decided()) return finish();
       if (seconds_since(released) > opt_.timeout) {
         result_.status = RunStatus::Limit;
@@ -407,6 +417,14 @@ class Coordinator {
     } else if (type == "error") {
       result_.status = RunStatus::InputError;
       result_.message = j.value("message", "a node failed");
+      if (j.contains("diagnostic")) {
+        // At its place in the program, as the simulator reports it.
+        const json& d = j["diagnostic"];
+        frontend::SourceFilePtr file;
+        for (const checker::ProcessSpec& p : system_)
+          if (p.program && p.program->file && p.program->file->path == d.value("file", "")) file = p.program->file;
+        result_.diagnostics.error(file, frontend::SourcePos{d.value("line", 0u), d.value("col", 0u)}, d.value("message", ""));
+      }
       return false;
     }
     return true;
@@ -522,8 +540,20 @@ class Coordinator {
 
 SimulationResult run_over_ros(const frontend::ModelInfo& info, const checker::SystemSpec& system, const RosOptions& options,
                               std::ostream& progress) {
-  Coordinator c(info, system, options, progress);
-  return c.run();
+  struct sigaction action {}, old_int{}, old_term{};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+  interrupted = 0;
+  SimulationResult r;
+  {
+    Coordinator c(info, system, options, progress);
+    r = c.run();
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  return r;
 }
 
 }  // namespace pgcd::runtime

@@ -106,7 +106,9 @@ class Node {
       while (link_->ok()) idle_sample();
     } catch (const Stopped&) {
     } catch (const DataError& e) {
-      line({{"type", "error"}, {"message", frontend::format_diagnostic(e.diagnostic)}});
+      line({{"type", "error"}, {"message", "a program cannot go on"},
+            {"diagnostic", {{"file", e.diagnostic.file ? e.diagnostic.file->path : ""}, {"line", e.diagnostic.pos.line},
+                            {"col", e.diagnostic.pos.col}, {"message", e.diagnostic.message}}}});
       while (link_->ok()) idle_sample();
     } catch (const std::exception& e) {
       line({{"type", "error"}, {"message", name_ + ": " + e.what()}});

@@ -278,6 +278,29 @@ TEST(RosBackend, WithoutRosMasterUriItStartsAndStopsItsOwnMaster) {
   EXPECT_EQ(ros.result["status"], "completed") << ros.out;
 }
 
+TEST(RosBackend, AProgramErrorIsReportedAtItsPlace) {
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-ros-error-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.pgcdm") << R"(type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Go(t: scalar) { modifies x; post x == t; }
+}
+process A : Block on world program { Go(y); }
+initial A { x = 0; }
+)";
+  const std::string path = (dir / "model.pgcdm").string();
+  FILE* p = popen((std::string(PGCD_RUN_BINARY) + " " + path + " --backend ros 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  std::array<char, 4096> buf;
+  for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+  const int st = pclose(p);
+  fs::remove_all(dir);
+  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << out;
+  EXPECT_NE(out.find(path + ":6:41: error: 'y' has no value here"), std::string::npos) << out;
+}
+
 TEST(RosBackend, SimulatorOnlyOptionsAreRejected) {
   EXPECT_EQ(pgcd_run(model("fetch") + " --backend ros --seed 3").status, 2);
   EXPECT_EQ(pgcd_run(model("fetch") + " --backend ros --html /tmp/x.html").status, 2);
