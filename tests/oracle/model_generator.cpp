@@ -56,14 +56,17 @@ struct Proc {
 
 class Gen {
  public:
-  explicit Gen(std::uint64_t seed) : rng_(seed * 0x9E3779B97F4A7C15ull + 12345) {}
+  Gen(std::uint64_t seed, const GeneratorProfile& profile) : rng_(seed * 0x9E3779B97F4A7C15ull + 12345), prof_(profile) {}
 
   double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
   bool chance(double p) { return std::bernoulli_distribution(p)(rng_); }
   int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
 
   std::string run(std::string* features) {
-    const int n = chance(0.5) ? 2 : 3;
+    // Every profile draws the same random numbers in the same order; a profile only changes what some
+    // of them decide (so the default profile's seeds give the files they always gave).
+    int n = chance(1.0 - prof_.three_processes) ? 2 : 3;
+    if (prof_.three_processes <= 0) n = 2;
     std::vector<Proc> ps(n);
     const char* names[] = {"A", "B", "C"};
     int lanes = 0;
@@ -71,6 +74,7 @@ class Gen {
       Proc& p = ps[i];
       p.name = names[i];
       p.annot_style = chance(0.65) ? "exact" : chance(0.75) ? "interval" : "none";
+      if (prof_.always_annotated && p.annot_style == "none") p.annot_style = "interval";
       std::vector<int> movers;  // movers before this process that carry no arm yet
       for (int j = 0; j < i; ++j) {
         bool carries = false;
@@ -90,35 +94,36 @@ class Gen {
       p.on_mount = chance(0.4);
       p.has_theta = chance(0.2);
       p.has_input = chance(0.15);
-      p.ranged = chance(0.9);
+      p.ranged = chance(0.9) || prof_.always_ranged;
       p.h = r3(uni(0.15, 0.5));
       p.mount_h = p.h;
       p.x = r3(uni(-3, 3));
       if (p.on_mount) {
         p.root.ox = 0;
-        p.root.oy = 3.0 * p.lane;
+        p.root.oy = prof_.lane_spacing * p.lane;
         p.root.rz = chance(0.5) ? 0.0 : r3(uni(-0.3, 0.3));
         p.y = 0;
       } else {
-        p.y = 3.0 * p.lane;
+        p.y = prof_.lane_spacing * p.lane;
       }
     }
     for (const Proc& p : ps) initial_[p.name] = p.arm ? std::vector<double>{p.a} : std::vector<double>{p.x, p.y};
     // Traps of the audit, each rare.
     Proc& lead = ps[0];
-    if (chance(0.05)) lead.ring_trap = true;
-    if (chance(0.04)) lead.creep = true;
-    if (chance(0.04)) {
+    const double traps = prof_.traps;
+    if (chance(0.05 * traps)) lead.ring_trap = true;
+    if (chance(0.04 * traps)) lead.creep = true;
+    if (chance(0.04 * traps)) {
       lead.far = true;
       lead.ranged = false;
     }
     bool embedded = false;
     for (Proc& p : ps) {
-      if (p.arm && chance(0.08)) p.world_fp_trap = true;
+      if (p.arm && chance(0.08 * traps)) p.world_fp_trap = true;
       if (chance(0.04)) p.start_annot = true;
     }
     for (Proc& p : ps)
-      if (!p.arm && chance(0.05)) {
+      if (!p.arm && chance(0.05 * traps)) {
         p.mount_h = r3(p.h / 2);
         embedded = true;
       }
@@ -166,13 +171,13 @@ class Gen {
       Proc& p = ps[i];
       if (p.annot_style == "none") return;
       // At most one wrong annotation per model (one in ten models), so that most models can be proved.
-      const bool wrong = !wrong_done_ && chance(0.03);
+      const bool wrong = !wrong_done_ && chance(prof_.wrong_annotation);
       wrong_done_ = wrong_done_ || wrong;
       auto atom = [&](const std::string& var, double v) {
         if (wrong) v += 0.5;
         const std::string lhs = p.start_annot ? "start(" + var + ")" : var;
         if (p.annot_style == "exact") return lhs + " == " + num(v);
-        const double d = chance(0.5) ? 0.01 : 0.1;
+        const double d = chance(0.5) && !prof_.wide_intervals ? 0.01 : 0.1;
         return num(v - d) + " <= " + lhs + " && " + lhs + " <= " + num(v + d);
       };
       std::string f;
@@ -310,14 +315,14 @@ class Gen {
     }
     for (const auto& c : connects) out << c << "\n";
     for (const Proc& p : ps)
-      if (p.arm && (chance(0.85) || embedded)) out << "touching " << p.name << ", " << ps[p.parent].name << ";\n";
+      if (p.arm && (chance(0.85) || embedded || prof_.always_touching)) out << "touching " << p.name << ", " << ps[p.parent].name << ";\n";
     // Initial states (planned values are the ones before any motion: recompute from the first annotation).
     for (const Proc& p : ps) {
       out << "initial " << p.name << " { ";
       if (p.arm) {
         out << "a = " << num(initial_.at(p.name)[0]) << "; ";
       } else {
-        if (!chance(0.08)) out << "x = " << num(initial_.at(p.name)[0]) << "; ";
+        if (!chance(prof_.missing_initial_x)) out << "x = " << num(initial_.at(p.name)[0]) << "; ";
         out << "y = " << num(initial_.at(p.name)[1]) << "; ";
         if (p.has_theta) out << "th = 0; ";
       }
@@ -356,6 +361,7 @@ class Gen {
       }
       if (embedded) f << "; embedded";
       f << "; " << obstacles << " obstacles";
+      if (prof_.name != "default") f << "; profile " << prof_.name;
       *features = f.str();
     }
     return out.str();
@@ -419,7 +425,10 @@ class Gen {
       else
         o << "  footprint own = union(cylinder(root, " << num(2 * t) << ", " << num(2 * t) << "), box(link, point(" << num(L / 2)
           << ", 0, " << num(t) << "), vector(" << num(L / 2) << ", " << num(t) << ", " << num(t) << ")));\n";
-      if (chance(0.25)) o << "  footprint abstract = cylinder(root, " << num(r3(L * (chance(0.85) ? 1.2 : 0.6))) << ", " << num(2 * t + 0.01) << ");\n";
+      if (chance(0.25)) {
+        const double scale = chance(0.85) || prof_.large_abstract ? 1.2 : 0.6;
+        o << "  footprint abstract = cylinder(root, " << num(r3(L * scale)) << ", " << num(2 * t + 0.01) << ");\n";
+      }
       o << "  motion Idle() { modifies; }\n";
       o << "  motion Swing(phi: scalar) {\n    modifies a;\n";
       duration();
@@ -431,7 +440,10 @@ class Gen {
       o << "  }\n}\n";
       return o.str();
     }
-    const std::string lo = num(p.y - 2), hi = num(p.y + 2);
+    // The default profile takes the range around the planned y after the plan (a plan that left its
+    // lane can then start outside it: the model is rejected); the others around the lane's y.
+    const double range_y = prof_.ranges_around_lane ? initial_.at(p.name)[1] : p.y;
+    const std::string lo = num(range_y - 2), hi = num(range_y + 2);
     if (p.ranged) {
       o << "  state x between -4 and 4;\n";
       o << "  state y between " << (p.on_mount ? "-2" : lo) << " and " << (p.on_mount ? "2" : hi) << ";\n";
@@ -447,8 +459,10 @@ class Gen {
     o << "  frame pose = root * translate(x, y, 0)" << rot << ";\n";
     o << "  mount top = root * translate(x, y, " << num(p.mount_h) << ")" << rot << ";\n";
     o << "  footprint own = " << own_shape(p, p.has_input) << ";\n";
-    if (chance(0.3)) {
-      const double R = chance(0.9) ? 0.6 + (p.has_input ? 0.2 : 0.0) : 0.12;
+    bool carries = false;
+    for (const Proc& q : ps) carries = carries || (q.arm && q.parent == i);
+    if (chance(0.3) && !(carries && prof_.no_abstract_under_arm)) {
+      const double R = chance(0.9) || prof_.large_abstract ? 0.6 + (p.has_input ? 0.2 : 0.0) : 0.12;
       o << "  footprint abstract = cylinder(pose * translate(0, 0, -0.01), " << num(R) << ", " << num(p.h + 0.02) << ");\n";
     }
     o << "  motion Stay() {\n    modifies;\n";
@@ -464,7 +478,7 @@ class Gen {
       if (chance(0.85))
         o << "    inv min(start(x), " << tx << ") - 0.01 <= x && x <= max(start(x), " << tx << ") + 0.01 && min(start(y), " << ty
           << ") - 0.01 <= y && y <= max(start(y), " << ty << ") + 0.01;\n";
-      if (chance(0.85)) o << "    post x == " << tx << " && y == " << ty << ";\n";
+      if (chance(0.85) || prof_.exact_posts) o << "    post x == " << tx << " && y == " << ty << ";\n";
       else o << "    post " << tx << " - 0.05 <= x && x <= " << tx << " + 0.05 && y == " << ty << ";\n";
       o << "  }\n";
     };
@@ -478,7 +492,8 @@ class Gen {
   std::string obstacle_text(const std::vector<Proc>& ps, int k) {
     const int movers = static_cast<int>(std::count_if(ps.begin(), ps.end(), [](const Proc& p) { return !p.arm; }));
     const double ox = r3(uni(-4, 4));
-    const double oy = chance(0.5) ? 1.5 + 3.0 * pick(std::max(1, movers)) : r3(uni(-1.5, 3.0 * movers - 1.5));
+    const double s = prof_.lane_spacing;
+    const double oy = chance(0.5) ? s / 2 + s * pick(std::max(1, movers)) : r3(uni(-s / 2, s * movers - s / 2));
     const double oz = r3(uni(0, 0.8));
     std::ostringstream o;
     o << "obstacle O" << k;
@@ -507,13 +522,39 @@ class Gen {
   }
 
   std::mt19937_64 rng_;
+  GeneratorProfile prof_;
   bool wrong_done_ = false;
 };
 
 }  // namespace
 
-std::string generate_model(std::uint64_t seed, std::string* features) {
-  Gen g(seed);
+std::optional<GeneratorProfile> generator_profile(const std::string& name) {
+  GeneratorProfile p;
+  if (name == "default") return p;
+  if (name == "provable") {
+    p.name = name;
+    p.three_processes = 0.0;
+    p.lane_spacing = 6.0;
+    p.traps = 0.0;
+    p.wrong_annotation = 0.0;
+    p.missing_initial_x = 0.0;
+    p.always_ranged = true;
+    p.always_annotated = true;
+    p.large_abstract = true;
+    p.always_touching = true;
+    p.ranges_around_lane = true;
+    p.wide_intervals = true;
+    p.exact_posts = true;
+    p.no_abstract_under_arm = true;
+    return p;
+  }
+  return std::nullopt;
+}
+
+std::string generate_model(std::uint64_t seed, std::string* features) { return generate_model(seed, GeneratorProfile{}, features); }
+
+std::string generate_model(std::uint64_t seed, const GeneratorProfile& profile, std::string* features) {
+  Gen g(seed, profile);
   return g.run(features);
 }
 

@@ -13,6 +13,16 @@
 //                       they disagree, unless --keep
 //     --found DIR       copies every disagreeing model here with a comment saying what is wrong
 //     --known FILE      known_bugs.txt: disagreements of the models it lists do not fail the run
+//     --profile NAME    the generator's profile for --random: default, provable (model_generator.h)
+//     --cli-jobs N      passes `-j N` to pgcd-mc (default: none, pgcd-mc's own default)
+//
+// The runtime property (issue 14, run_oracle.h): with --run PATH/pgcd-run, every model that pgcd-mc
+// proves is also run K times in pgcd-run's embedded simulator, each with its own seed; an eligible run
+// (no motion left its inv or post) that shows a collision, an obstacle hit, a violated pre, annotation
+// or containment, or a deadlock is a RUN DISAGREEMENT, printed with the command that reproduces it.
+//     --run PATH        pgcd-run            --run-seeds K      runs per proved model (3)
+//     --run-first-seed S  seeds S..S+K-1 (1)  --run-until T      simulated time bound (30)
+//     --run-timeout SEC wall-clock bound per run (60)  --run-dt DT   the monitor's sample period (pgcd-run's)
 //
 // The last line is a summary, `SUMMARY key=value ...`, which bench/oracle/run.sh adds up.
 #include <sys/wait.h>
@@ -35,6 +45,7 @@
 
 #include "model_generator.h"
 #include "oracle.h"
+#include "run_oracle.h"
 
 namespace fs = std::filesystem;
 using pgcd::oracle::ExecutionResult;
@@ -49,7 +60,16 @@ struct Counts {
     for (const char* k : {"models", "proved", "refuted", "unknown", "input_error", "timeout", "deadlock_verdict", "rejected",
                           "executions", "rounds", "states", "stuck", "deadlock", "zeno", "unsupported", "violations",
                           "violating_models", "violations_in_proved", "known_in_proved", "marginal", "witnesses",
-                          "witnesses_plausible"}) {
+                          "witnesses_plausible",
+                          // The runtime property (--run): run_models proved models run, runs in all; every run
+                          // is exactly one of clean, disagreement, ineligible, idle_forever, limit, undecided,
+                          // input_error, error; run_eligible = runs - ineligible - input_error - error.
+                          "run_models", "runs", "run_distinct", "run_eligible", "run_clean", "run_disagreements",
+                          "run_disagreeing_models", "run_known", "run_ineligible", "run_ineligible_inv",
+                          "run_ineligible_post", "run_ineligible_invariant", "run_before_ineligible", "run_idle_forever",
+                          "run_limit", "run_undecided", "run_input_error", "run_error", "run_dis_collision",
+                          "run_dis_obstacle", "run_dis_pre", "run_dis_annotation", "run_dis_containment",
+                          "run_dis_deadlock", "run_dis_other", "cli_ms", "run_ms"}) {
       const auto it = c.find(k);
       s += std::string(" ") + k + "=" + std::to_string(it == c.end() ? 0 : it->second);
     }
@@ -70,11 +90,11 @@ struct CliResult {
   bool json_ok = false;
 };
 
-CliResult run_cli(const std::string& cli, const std::string& model, double timeout, const fs::path& tmp) {
+CliResult run_cli(const std::string& cli, const std::string& model, double timeout, const fs::path& tmp, const std::string& extra) {
   CliResult r;
   const fs::path out = tmp / "cli.json";
   const std::string cmd = "timeout " + std::to_string(static_cast<int>(timeout)) + " " + shell_quote(cli) + " --collisions " +
-                          shell_quote(model) + " --json -q > " + shell_quote(out.string()) + " 2>/dev/null";
+                          shell_quote(model) + extra + " --json -q > " + shell_quote(out.string()) + " 2>/dev/null";
   const int status = std::system(cmd.c_str());
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.timeout = r.rc == 124;
@@ -85,6 +105,41 @@ CliResult run_cli(const std::string& cli, const std::string& model, double timeo
   } catch (...) {
     r.json_ok = false;
   }
+  return r;
+}
+
+struct RunOptions {
+  std::string exe;  // pgcd-run; empty: no runs
+  int seeds = 3;
+  std::uint64_t first_seed = 1;
+  double until = 30;
+  double timeout = 60;
+  std::string dt;  // empty: pgcd-run's default
+};
+
+// The pgcd-run command of one run (also printed with a disagreement, to reproduce it).
+std::string run_command(const RunOptions& o, const std::string& model, std::uint64_t seed) {
+  std::ostringstream until;
+  until << o.until;
+  return shell_quote(o.exe) + " " + shell_quote(model) + " --json --keep-going --seed " + std::to_string(seed) + " --until " +
+         until.str() + (o.dt.empty() ? "" : " --dt " + o.dt);
+}
+
+struct RunResult {
+  int rc = -1;
+  nlohmann::json json;
+};
+
+RunResult run_sim(const RunOptions& o, const std::string& model, std::uint64_t seed, const fs::path& tmp) {
+  RunResult r;
+  const fs::path out = tmp / "run.json";
+  fs::remove(out);
+  const std::string cmd = "timeout " + std::to_string(static_cast<int>(o.timeout)) + " " + run_command(o, model, seed) + " > " +
+                          shell_quote(out.string()) + " 2>/dev/null";
+  const int status = std::system(cmd.c_str());
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(out);
+  r.json = nlohmann::json::parse(in, nullptr, false);
   return r;
 }
 
@@ -122,6 +177,9 @@ int main(int argc, char** argv) {
   bool keep = false, verbose = false;
   pgcd::oracle::OracleOptions options;
   options.max_rounds = 8;
+  pgcd::oracle::GeneratorProfile profile;
+  std::string cli_extra;
+  RunOptions run;
   int executions = 8;
   std::vector<std::string> models;
   for (int i = 1; i < argc; ++i) {
@@ -143,7 +201,14 @@ int main(int argc, char** argv) {
                    "  --timeout SEC     per pgcd-mc run (60)           --seed S        the executions' seed (1)\n"
                    "  --out DIR         keep generated models there    --found DIR     copy disagreements there\n"
                    "  --known FILE      known disagreements (tests/oracle/known_bugs.txt)\n"
-                   "  --keep            keep temporary files           --verbose       every execution's log\n";
+                   "  --keep            keep temporary files           --verbose       every execution's log\n"
+                   "  --profile NAME    generator profile: default, provable\n"
+                   "  --cli-jobs N      pass -j N to pgcd-mc\n"
+                   "  --run PGCD_RUN    also run every proved model in pgcd-run (issue 14): an eligible run with a\n"
+                   "                    collision, obstacle, pre, annotation, containment or deadlock disagrees\n"
+                   "  --run-seeds K     runs per proved model (3)      --run-first-seed S  seeds S.. (1)\n"
+                   "  --run-until T     simulated time bound (30)      --run-timeout SEC   per run (60)\n"
+                   "  --run-dt DT       pgcd-run --dt (its default)\n";
       return 0;
     }
     if (a == "--cli") cli = next();
@@ -158,6 +223,24 @@ int main(int argc, char** argv) {
     else if (a == "--known") known_file = next();
     else if (a == "--keep") keep = true;
     else if (a == "--verbose") verbose = true;
+    else if (a == "--profile") {
+      const std::string name = next();
+      const auto p = pgcd::oracle::generator_profile(name);
+      if (!p) {
+        std::cerr << "pgcd-oracle: unknown --profile " << name << " (default, provable)\n";
+        return 2;
+      }
+      profile = *p;
+    } else if (a == "--cli-jobs") cli_extra = " -j " + std::to_string(std::stoi(next()));
+    else if (a == "--run") run.exe = next();
+    else if (a == "--run-seeds") run.seeds = std::stoi(next());
+    else if (a == "--run-first-seed") run.first_seed = std::stoull(next());
+    else if (a == "--run-until") run.until = std::stod(next());
+    else if (a == "--run-timeout") run.timeout = std::stod(next());
+    else if (a == "--run-dt") {
+      run.dt = next();
+      (void)std::stod(run.dt);
+    }
     else if (!a.empty() && a[0] == '-') {
       std::cerr << "pgcd-oracle: unknown option " << a << "\n";
       return 2;
@@ -189,8 +272,9 @@ int main(int argc, char** argv) {
       path = models[m];
     } else {
       const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(m - static_cast<long>(models.size()));
-      const std::string text = pgcd::oracle::generate_model(seed, &features);
-      path = (gen_dir / ("random-" + std::to_string(seed) + ".pgcdm")).string();
+      const std::string text = pgcd::oracle::generate_model(seed, profile, &features);
+      const std::string prefix = profile.name == "default" ? "random-" : profile.name + "-";
+      path = (gen_dir / (prefix + std::to_string(seed) + ".pgcdm")).string();
       std::ofstream(path) << "# seed " << seed << ": " << features << "\n" << text;
       generated = true;
     }
@@ -203,7 +287,13 @@ int main(int argc, char** argv) {
       if (generated && !keep) continue;  // kept: a generator bug to look at
       continue;
     }
-    const CliResult verdict = run_cli(cli, path, timeout, tmp);
+    const auto cli_t0 = std::chrono::steady_clock::now();
+    const CliResult verdict = run_cli(cli, path, timeout, tmp, cli_extra);
+    const auto ms_since = [](std::chrono::steady_clock::time_point t) {
+      return static_cast<long>(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
+    };
+    const long cli_ms = ms_since(cli_t0);
+    counts.add("cli_ms", cli_ms);
     const bool proved = verdict.rc == 0;
     std::string verdict_name;
     if (verdict.timeout) verdict_name = "timeout";
@@ -282,11 +372,87 @@ int main(int argc, char** argv) {
         model_disagrees = true;
       }
     }
+    // The runtime property (issue 14): a proved model's eligible runs must be clean.
+    bool model_run_disagrees = false;
+    if (proved && !run.exe.empty()) {
+      counts.add("run_models");
+      std::set<std::string> fingerprints;
+      const std::string* k = known.find(path);
+      for (int e = 0; e < run.seeds; ++e) {
+        const std::uint64_t seed = run.first_seed + static_cast<std::uint64_t>(e);
+        const auto run_t0 = std::chrono::steady_clock::now();
+        const RunResult rr = run_sim(run, path, seed, tmp);
+        counts.add("run_ms", ms_since(run_t0));
+        const pgcd::oracle::RunVerdict rv = pgcd::oracle::classify_run(rr.json, rr.rc);
+        counts.add("runs");
+        using C = pgcd::oracle::RunVerdict::Class;
+        if (rv.cls != C::Error && rv.cls != C::InputError) fingerprints.insert(pgcd::oracle::run_fingerprint(rr.json));
+        switch (rv.cls) {
+          case C::Clean: counts.add("run_clean"); break;
+          case C::Disagreement: break;  // below
+          case C::Ineligible:
+            counts.add("run_ineligible");
+            for (const auto& [check, n] : rv.ineligible) counts.add("run_ineligible_" + check);
+            break;
+          case C::IdleForever: counts.add("run_idle_forever"); break;
+          case C::Limit: counts.add("run_limit"); break;
+          case C::Undecided: counts.add("run_undecided"); break;
+          case C::InputError: counts.add("run_input_error"); break;
+          case C::Error: counts.add("run_error"); break;
+        }
+        if (rv.cls != C::Ineligible && rv.cls != C::InputError && rv.cls != C::Error) counts.add("run_eligible");
+        const std::string command = run_command(run, path, seed);
+        if (rv.cls == C::InputError || rv.cls == C::Error || rv.cls == C::Limit || rv.cls == C::Undecided)
+          std::cout << "RUN " << to_string(rv.cls) << " " << path << " (seed " << seed << ", exit " << rr.rc << "): " << rv.message
+                    << "\n";
+        if (!rv.before_ineligible.empty()) {
+          counts.add("run_before_ineligible");
+          std::cout << "RUN NOTE: pgcd-mc proves " << path << "; `" << command << "` leaves an inv/post (";
+          for (const auto& [check, n] : rv.ineligible) std::cout << check << " x" << n << " ";
+          std::cout << "), and before that shows\n";
+          for (const auto& f : rv.before_ineligible) std::cout << "  " << f.kind << ": " << f.line << "\n";
+        }
+        if (rv.cls != C::Disagreement) continue;
+        if (k) {
+          counts.add("run_known");
+          std::cout << "KNOWN RUN DISAGREEMENT (" << *k << ") " << path << " seed " << seed << ": " << rv.disagreements.front().line
+                    << "\n";
+          continue;
+        }
+        counts.add("run_disagreements");
+        ++unknown_disagreements;
+        std::cout << "RUN DISAGREEMENT: pgcd-mc proves " << path << (features.empty() ? "" : " (" + features + ")")
+                  << " but an eligible run\n  " << command
+                  << "\n  ends " << rv.status << " (" << rv.message << ") and shows\n";
+        for (const auto& f : rv.disagreements) {
+          static const std::set<std::string> kinds{"collision", "obstacle", "pre", "annotation", "containment", "deadlock"};
+          counts.add("run_dis_" + (kinds.count(f.kind) ? f.kind : std::string("other")));
+          std::cout << "  " << f.kind << ": " << f.line << "\n";
+        }
+        if (!model_run_disagrees && !model_disagrees && !found_dir.empty()) {
+          const fs::path dst = fs::path(found_dir) / fs::path(path).filename();
+          std::ifstream in(path);
+          std::ofstream o(dst);
+          o << "# pgcd-mc --collisions proves this model (exit 0), but an eligible pgcd-run run (every motion within its\n"
+               "# inv and post; tests/oracle/run_oracle.h) shows, with pgcd-run MODEL --json --keep-going --seed "
+            << seed << " --until " << run.until << (run.dt.empty() ? "" : " --dt " + run.dt) << ":\n";
+          for (const auto& f : rv.disagreements) {
+            std::istringstream vs(f.line);
+            for (std::string line; std::getline(vs, line);) o << "#   " << line << "\n";
+          }
+          o << in.rdbuf();
+        }
+        model_run_disagrees = true;
+      }
+      counts.add("run_distinct", static_cast<long>(fingerprints.size()));
+      if (model_run_disagrees) counts.add("run_disagreeing_models");
+    }
+    if (model_run_disagrees) model_disagrees = true;
     if (model_violates) counts.add("violating_models");
     if (model_disagrees) disagreeing.push_back(path);
     if (verbose || m < static_cast<long>(models.size()))
       std::cout << "MODEL " << path << ": pgcd-mc " << verdict_name << ", oracle " << (model_violates ? "violation" : "no violation")
-                << "\n";
+                << " (pgcd-mc " << cli_ms << " ms)\n";
     if (generated && !keep && !model_disagrees) fs::remove(path);
     // Long runs: the counts so far, so that an interrupted run still says what it did.
     if ((m + 1) % 50 == 0) std::cout << "PROGRESS " << counts.line().substr(8) << std::endl;
@@ -296,6 +462,12 @@ int main(int argc, char** argv) {
   std::cout << "oracle: " << counts.c["models"] << " models, " << counts.c["executions"] << " executions in " << seconds << " s; "
             << counts.c["proved"] << " proved, " << counts.c["violations_in_proved"] << " violations in proved models ("
             << counts.c["known_in_proved"] << " known bugs), " << counts.c["stuck"] << " stuck executions\n";
+  if (!run.exe.empty())
+    std::cout << "runtime property: " << counts.c["runs"] << " pgcd-run runs of " << counts.c["run_models"] << " proved models, "
+              << counts.c["run_eligible"] << " eligible, " << counts.c["run_ineligible"] << " ineligible, "
+              << counts.c["run_disagreements"] << " disagreements (" << counts.c["run_known"] << " known), "
+              << counts.c["run_input_error"] << " input errors, " << counts.c["run_error"] << " errors, "
+              << counts.c["run_limit"] + counts.c["run_undecided"] << " limits/undecided\n";
   for (const auto& d : disagreeing) std::cout << "disagreeing model: " << d << "\n";
   std::cout << counts.line() << "\n";
   return unknown_disagreements > 0 ? 1 : 0;
