@@ -43,7 +43,7 @@ if(PGCD_WITH_ROS)
   target_include_directories(pgcd_ros_link SYSTEM PRIVATE ${PGCD_PLUGINLIB_INCLUDE} ${PGCD_CLASS_LOADER_INCLUDE}
     ${PGCD_RCPPUTILS_INCLUDE} ${PGCD_RCUTILS_INCLUDE} ${PGCD_AMENT_INDEX_INCLUDE})
   target_link_libraries(pgcd_ros_link PRIVATE PkgConfig::PGCD_ROS ${PGCD_ROSBAG_STORAGE})
-  target_sources(pgcd_runtime PRIVATE src/ros_wiring.cpp src/ros_node.cpp src/ros_coordinator.cpp)
+  target_sources(pgcd_runtime PRIVATE src/loopback.cpp src/ros_wiring.cpp src/ros_node.cpp src/ros_coordinator.cpp)
   target_link_libraries(pgcd_runtime PRIVATE pgcd_ros_link nlohmann_json::nlohmann_json)
 else()
   target_sources(pgcd_runtime PRIVATE src/ros_unavailable.cpp)

@@ -1,13 +1,10 @@
 // The coordinator of the ROS backend (ros_backend.h): a master, one OS process per node, their release at
 // one moment, their events gathered, and the end of the run decided (every process terminated, a deadlock,
 // --until, the timeout).
-#include <arpa/inet.h>
 #include <fcntl.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -28,6 +25,7 @@
 
 #include "pgcd/runtime/ros_backend.h"
 #include "pgcd/runtime/ros_link.h"
+#include "loopback.h"
 #include "ros_wiring.h"
 
 extern char** environ;
@@ -133,33 +131,6 @@ void reap(Child& c, double timeout) {
   waitpid(c.pid, &st, 0);
   c.exited = true;
   c.exit_status = st;
-}
-
-int free_loopback_port() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return -1;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  socklen_t len = sizeof a;
-  int port = -1;
-  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-    port = ntohs(a.sin_port);
-  close(fd);
-  return port;
-}
-
-bool port_answers(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return false;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  close(fd);
-  return ok;
 }
 
 // What the coordinator knows of one process from its lines.
@@ -290,7 +261,7 @@ class Coordinator {
         return false;
       }
       const auto start = Clock::now();
-      while (!port_answers(port)) {
+      while (!loopback_port_answers(port)) {
         int st = 0;
         if (waitpid(master_.pid, &st, WNOHANG) == master_.pid) {
           master_.exited = true;

@@ -2,13 +2,10 @@
 // here): the as-intended Fetch and Handover run as one node per process, and their events, the payloads
 // after tf2's shift and the final states are those of the embedded simulator's run of the same model;
 // twenty runs in a row lose no message; a deadlock is found and reported; --bag records the topics.
-#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,6 +24,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "loopback.h"
+
 extern char** environ;
 
 namespace {
@@ -34,34 +33,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-int free_port() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  close(fd);
-  return ntohs(a.sin_port);
-}
-
-bool answers(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  close(fd);
-  return ok;
-}
-
 // A real ROS master on 127.0.0.1 for the whole suite.
 class RosMaster : public ::testing::Environment {
  public:
   void SetUp() override {
-    port_ = free_port();
+    port_ = pgcd::runtime::free_loopback_port();
     uri_ = "http://127.0.0.1:" + std::to_string(port_) + "/";
     log_dir_ = fs::temp_directory_path() / ("pgcd-ros-test-" + std::to_string(getpid()));
     fs::create_directories(log_dir_);
@@ -79,8 +55,8 @@ class RosMaster : public ::testing::Environment {
     posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
     ASSERT_EQ(posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0) << "cannot start rosmaster";
     posix_spawn_file_actions_destroy(&actions);
-    for (int i = 0; i < 400 && !answers(port_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    ASSERT_TRUE(answers(port_)) << "rosmaster does not answer on port " << port_;
+    for (int i = 0; i < 400 && !pgcd::runtime::loopback_port_answers(port_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_TRUE(pgcd::runtime::loopback_port_answers(port_)) << "rosmaster does not answer on port " << port_;
   }
   void TearDown() override {
     if (pid_ > 0) {
@@ -106,9 +82,10 @@ struct RunOutput {
   json result;
 };
 
-// pgcd-run as a user runs it (its own OS process: the ROS backend starts one more per node).
-RunOutput pgcd_run(const std::string& arguments, const std::string& env_prefix = "") {
-  const std::string command = env_prefix + std::string(PGCD_RUN_BINARY) + " " + arguments + " 2>/dev/null";
+// pgcd-run as a user runs it (its own OS process: the ROS backend starts one more per node); its stderr
+// is dropped, or read with stdout when `with_stderr`.
+RunOutput pgcd_run(const std::string& arguments, const std::string& env_prefix = "", bool with_stderr = false) {
+  const std::string command = env_prefix + std::string(PGCD_RUN_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
   RunOutput r;
   FILE* p = popen(command.c_str(), "r");
   if (!p) return r;
@@ -197,12 +174,30 @@ int receipts(const json& result) {
   return n;
 }
 
-TEST(RosBackend, FetchRunsAsInTheSimulator) {
-  const RunOutput sim = pgcd_run(model("fetch") + " --json");
-  const RunOutput ros = pgcd_run(model("fetch") + " --backend ros --time-scale 0.02 --json");
+// The model's run in the simulator and over ROS, each exit 0 and the two the same run.
+RunOutput expect_ros_run_as_simulated(const std::string& name) {
+  const RunOutput sim = pgcd_run(model(name) + " --json");
+  const RunOutput ros = pgcd_run(model(name) + " --backend ros --time-scale 0.02 --json");
   EXPECT_EQ(sim.status, 0) << sim.out;
   EXPECT_EQ(ros.status, 0) << ros.out;
   expect_same_run(sim.result, ros.result);
+  return ros;
+}
+
+// A model file of its own, removed at the end of the scope.
+struct TempModel {
+  explicit TempModel(const std::string& name, const std::string& text)
+      : dir(fs::temp_directory_path() / ("pgcd-ros-" + name + "-" + std::to_string(getpid()))) {
+    fs::create_directories(dir);
+    std::ofstream(dir / "model.pgcdm") << text;
+  }
+  ~TempModel() { fs::remove_all(dir); }
+  std::string path() const { return (dir / "model.pgcdm").string(); }
+  fs::path dir;
+};
+
+TEST(RosBackend, FetchRunsAsInTheSimulator) {
+  const RunOutput ros = expect_ros_run_as_simulated("fetch");
   // The grab point goes from the cart's frame into the arm's through tf2: the cart has driven to x = 2
   // and the arm sits on it, so Pnt(2.2, 0, 0) of the world is Pnt(0.2, 0, -0.09) in the arm's root frame.
   bool shifted = false;
@@ -211,13 +206,7 @@ TEST(RosBackend, FetchRunsAsInTheSimulator) {
   EXPECT_TRUE(shifted) << ros.out;
 }
 
-TEST(RosBackend, HandoverRunsAsInTheSimulator) {
-  const RunOutput sim = pgcd_run(model("handover") + " --json");
-  const RunOutput ros = pgcd_run(model("handover") + " --backend ros --time-scale 0.02 --json");
-  EXPECT_EQ(sim.status, 0) << sim.out;
-  EXPECT_EQ(ros.status, 0) << ros.out;
-  expect_same_run(sim.result, ros.result);
-}
+TEST(RosBackend, HandoverRunsAsInTheSimulator) { expect_ros_run_as_simulated("handover"); }
 
 TEST(RosBackend, TwentyRunsLoseNoMessage) {
   const RunOutput sim = pgcd_run(model("handover") + " --json");
@@ -234,9 +223,7 @@ TEST(RosBackend, TwentyRunsLoseNoMessage) {
 }
 
 TEST(RosBackend, ADeadlockIsFoundAndEveryProcessListed) {
-  const fs::path dir = fs::temp_directory_path() / ("pgcd-ros-deadlock-" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / "model.pgcdm") << R"(
+  const TempModel m("deadlock", R"(
 type Block {
   state x between -10 and 10;
   footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
@@ -248,9 +235,8 @@ process B : Block on world.m program { send(A, pong, 0); receive(Stay) { case pi
 world { mount m = translate(0, 5, 0); }
 initial A { x = 0; }
 initial B { x = 0; }
-)";
-  const RunOutput ros = pgcd_run((dir / "model.pgcdm").string() + " --backend ros --time-scale 0.02 --json");
-  fs::remove_all(dir);
+)");
+  const RunOutput ros = pgcd_run(m.path() + " --backend ros --time-scale 0.02 --json");
   EXPECT_EQ(ros.status, 1) << ros.out;
   EXPECT_EQ(ros.result["status"], "deadlock") << ros.out;
   ASSERT_EQ(ros.result["deadlocked"].size(), 2u) << ros.out;
@@ -279,26 +265,17 @@ TEST(RosBackend, WithoutRosMasterUriItStartsAndStopsItsOwnMaster) {
 }
 
 TEST(RosBackend, AProgramErrorIsReportedAtItsPlace) {
-  const fs::path dir = fs::temp_directory_path() / ("pgcd-ros-error-" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / "model.pgcdm") << R"(type Block {
+  const TempModel m("error", R"(type Block {
   state x between -10 and 10;
   footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
   motion Go(t: scalar) { modifies x; post x == t; }
 }
 process A : Block on world program { Go(y); }
 initial A { x = 0; }
-)";
-  const std::string path = (dir / "model.pgcdm").string();
-  FILE* p = popen((std::string(PGCD_RUN_BINARY) + " " + path + " --backend ros 2>&1").c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  std::array<char, 4096> buf;
-  for (std::size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
-  const int st = pclose(p);
-  fs::remove_all(dir);
-  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << out;
-  EXPECT_NE(out.find(path + ":6:41: error: 'y' has no value here"), std::string::npos) << out;
+)");
+  const RunOutput r = pgcd_run(m.path() + " --backend ros", "", true);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(m.path() + ":6:41: error: 'y' has no value here"), std::string::npos) << r.out;
 }
 
 TEST(RosBackend, SimulatorOnlyOptionsAreRejected) {
