@@ -190,8 +190,9 @@ Bounds bounds_of(const std::vector<ConvexPiece>& pieces) {
 
 class Decider {
  public:
-  Decider(const VcSet& set, const DischargeOptions& options, SymFrame identity)
-      : ctx_(*set.ctx), options_(options), identity_(identity) {}
+  Decider(const VcSet& set, const DischargeOptions& options, SymFrame identity,
+          std::optional<std::chrono::steady_clock::time_point> deadline)
+      : ctx_(*set.ctx), options_(options), identity_(identity), deadline_(deadline) {}
 
   VcResult decide(const Vc& vc, const Query& q) const {
     const auto t0 = std::chrono::steady_clock::now();
@@ -211,8 +212,11 @@ class Decider {
     solver::Options o;
     o.max_boxes = options_.solver_boxes;
     o.eps = options_.eps;
+    o.deadline = deadline_;
     return o;
   }
+
+  bool out_of_time() const { return deadline_ && std::chrono::steady_clock::now() >= *deadline_; }
 
   VcResult implication(const Query& q) const {
     VcResult r;
@@ -660,6 +664,11 @@ class Decider {
         for (Pending& b : work) stuck.push_back(std::move(b.box));
         break;
       }
+      if (enclosure_boxes % 16 == 0 && out_of_time()) {
+        r.boxes = enclosure_boxes;
+        r.how = "not decided: the time limit was reached after " + std::to_string(enclosure_boxes) + " state boxes";
+        return r;
+      }
       // Ahead of time only in a long search that has met no stuck box: a search that stops at its
       // eighth stuck box (a refuted VC, often after a few dozen boxes) would waste what it examined ahead.
       if (!work.back().examined && (enclosure_boxes < kSequentialFirst || !stuck.empty())) {
@@ -699,6 +708,10 @@ class Decider {
     }
     if (q.formula < 0 && q.proof < 0) {
       r.how = "undecided by the enclosures after " + std::to_string(enclosure_boxes) + " boxes; a hull has no membership formula";
+      return r;
+    }
+    if (out_of_time()) {
+      r.how = "not decided: the time limit was reached after " + std::to_string(enclosure_boxes) + " state boxes";
       return r;
     }
     // Witness candidates: the stuck boxes (tiny, often on the boundary of the meeting region) and the
@@ -770,6 +783,7 @@ class Decider {
   const solver::Context& ctx_;
   const DischargeOptions& options_;
   SymFrame identity_;  // the world frame as constant terms
+  std::optional<std::chrono::steady_clock::time_point> deadline_;  // the time limit (none: no limit)
 };
 
 // Whether a and b are the same shape term for term (terms are interned, so the same expression at the
@@ -810,10 +824,13 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   queries.reserve(set.vcs.size());
   for (const Vc& vc : set.vcs) queries.push_back(prepare(set, vc, options.eps));
   std::vector<VcResult> results(set.vcs.size());
-  const Decider decider(set, options, world_frame(*set.ctx));
   std::mutex progress;
   std::size_t done = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (options.time_limit_seconds > 0)
+    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(options.time_limit_seconds));
+  const Decider decider(set, options, world_frame(*set.ctx), deadline);
   const auto out_of_time = [&] {
     return options.time_limit_seconds > 0 &&
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > options.time_limit_seconds;

@@ -241,6 +241,22 @@ TEST(Cli, NoPorAndJobsGiveTheSameResult) {
 }  // namespace
 
 // --time-limit bounds the VCs too: those not started by then are unknown, and so is the verdict.
+// The limit also stops a VC under way: Fetch's abstraction VC of the arm takes thousands of state boxes,
+// more than fit in 0.3 s, and it ends unknown where the limit found it (before, it ran to its budget).
+TEST(Cli, TimeLimitStopsAVcUnderWay) {
+  const auto r = pgcd_mc("--collisions models/fetch/as-intended.pgcdm --time-limit 0.3 --json --quiet");
+  EXPECT_EQ(r.status, 3) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::size_t stopped = 0;
+  for (const auto& vc : j.at("vcs")) {
+    const std::string how = vc.at("how");
+    stopped += how.find("the time limit was reached after") != std::string::npos;
+    EXPECT_NE(vc.at("verdict"), "refuted") << how;
+  }
+  EXPECT_GT(stopped, 0u) << r.out;
+  EXPECT_EQ(j.at("verdict"), "unknown");
+}
+
 TEST(Cli, TimeLimitBoundsTheVcs) {
   const auto r = pgcd_mc("--collisions models/twist-and-turn/as-intended.pgcdm --time-limit 0.05 --json --quiet");
   EXPECT_EQ(r.status, 3) << r.err;

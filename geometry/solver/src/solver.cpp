@@ -470,6 +470,7 @@ Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& 
 
   while (!stack.empty()) {
     if (result.stats.boxes >= options.max_boxes) break;
+    if (options.deadline && result.stats.boxes % 32 == 0 && std::chrono::steady_clock::now() >= *options.deadline) break;
     Item item = std::move(stack.back());
     stack.pop_back();
     Box& box = item.box;

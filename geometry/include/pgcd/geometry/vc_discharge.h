@@ -45,7 +45,7 @@ struct DischargeOptions {
   std::size_t solver_boxes = 100000;   // branch-and-prune budget per solver call
   unsigned jobs = 0;                 // threads (0: all cores)
   // Wall-clock seconds for the whole discharge (0: none). A VC not started by then is unknown ("the
-  // time limit was reached"); one being decided runs to its own budget.
+  // time limit was reached"), and one being decided stops there, unknown, as when its box budget runs out.
   double time_limit_seconds = 0.0;
   // Called after each VC (from the worker threads, serialised): the CLI's progress line.
   std::function<void(const Vc&, const VcResult&, std::size_t done, std::size_t total)> on_done;

@@ -8,7 +8,9 @@
 //   unknown - the budget ran out or boxes became too small to split; the remaining boxes are returned.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "pgcd/solver/formula.h"
@@ -36,6 +38,9 @@ struct Options {
   // its minimum, the interval enclosure a lower bound -- instead of the widest variable overall. Keeps
   // splits off variables that the undecided conjunct does not depend on.
   bool gap_guided_split = true;
+  // Stop at this moment as when the box budget runs out (Unknown unless decided by then): a time limit
+  // bounds a search under way, not only the searches not yet started.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 struct Stats {
