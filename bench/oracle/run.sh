@@ -16,7 +16,8 @@
 #                                           RUN (path of pgcd-run; default: no runs, or $BUILD/cli/pgcd-run
 #                                                with RUN=1), RUN_SEEDS (3), RUN_UNTIL (30),
 #                                           RUN_DT (pgcd-run's --dt; default its own 0.01),
-#                                           RUN_TIMEOUT (60 s per run)
+#                                           RUN_TIMEOUT (60 s per run), RUN_REFUTED (1: also run the
+#                                                refuted models as a control, counted as control_*)
 #   The binaries are taken from BUILD (tests/oracle/pgcd-oracle, cli/pgcd-mc, cli/pgcd-run): for a long run
 #   copy them to a folder of their own with that layout so that a rebuild does not change them mid-run.
 #   Example (bench/results/runtime-oracle.md):
@@ -36,6 +37,7 @@ run=${RUN:-}
 if [[ -n "$run" ]]; then
   extra+=(--run "$run" --run-seeds "${RUN_SEEDS:-3}" --run-until "${RUN_UNTIL:-30}" --run-timeout "${RUN_TIMEOUT:-60}")
   [[ -n "${RUN_DT:-}" ]] && extra+=(--run-dt "$RUN_DT")
+  [[ "${RUN_REFUTED:-}" == 1 ]] && extra+=(--run-refuted)
 fi
 mkdir -p "$out/found"
 per=$(( (n + jobs - 1) / jobs ))

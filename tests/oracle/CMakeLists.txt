@@ -12,6 +12,9 @@
 #   run_oracle_tests - unit tests of that classifier on fabricated runs (label oracle).
 #   oracle_run_short - ctest, label `oracle`: the property end to end on a few models of the provable
 #                    profile and models/ (pgcd-mc proves them, pgcd-run runs them, 3 seeds each).
+#   oracle_run_control - ctest, label `oracle`: --run-refuted on a head-on collision (run_fixtures/head-on.pgcdm):
+#                    pgcd-mc refutes it and all 3 runs must show the collision (pgcd-run's JSON as the
+#                    classifier reads it).
 #   oracle_run_detects, oracle_run_ineligible - ctests of the wiring with a stand-in pgcd-mc (/bin/true: "proved")
 #                    and a stand-in pgcd-run (fake_pgcd_run.sh printing a fixture of run_fixtures/): a fabricated
 #                    eligible run with a collision must be a RUN DISAGREEMENT (exit 1), one that leaves its
@@ -78,4 +81,11 @@ if(TARGET pgcd-mc AND TARGET pgcd-run)
                    --known ${CMAKE_CURRENT_SOURCE_DIR}/known_bugs.txt
                    ${PROJECT_SOURCE_DIR}/models/durations/model.pgcdm)
   set_tests_properties(oracle_run_short PROPERTIES LABELS oracle TIMEOUT 60)
+  # The control with the real tools: a head-on collision that pgcd-mc refutes and pgcd-run must show in
+  # every (eligible) run; it fails if pgcd-run's JSON stops saying so in the shape the classifier reads.
+  add_test(NAME oracle_run_control
+           COMMAND pgcd-oracle --cli $<TARGET_FILE:pgcd-mc> --cli-jobs 1 --run $<TARGET_FILE:pgcd-run> --run-refuted
+                   --executions 0 --timeout 20 ${PGCD_RUN_FIXTURES}/head-on.pgcdm)
+  set_tests_properties(oracle_run_control PROPERTIES LABELS oracle TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "refuted=1 .*control_runs=3 control_ineligible=0 control_violating_runs=3 control_violating_models=1 ")
 endif()

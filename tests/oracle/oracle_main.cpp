@@ -23,6 +23,8 @@
 //     --run PATH        pgcd-run            --run-seeds K      runs per proved model (3)
 //     --run-first-seed S  seeds S..S+K-1 (1)  --run-until T      simulated time bound (30)
 //     --run-timeout SEC wall-clock bound per run (60)  --run-dt DT   the monitor's sample period (pgcd-run's)
+//     --run-refuted     the control: also run the models pgcd-mc refutes and count (control_*) how many of
+//                       their eligible runs show a violation; never a disagreement
 //
 // The last line is a summary, `SUMMARY key=value ...`, which bench/oracle/run.sh adds up.
 #include <sys/wait.h>
@@ -69,7 +71,8 @@ struct Counts {
                           "run_ineligible_post", "run_ineligible_invariant", "run_before_ineligible", "run_idle_forever",
                           "run_limit", "run_undecided", "run_input_error", "run_error", "run_dis_collision",
                           "run_dis_obstacle", "run_dis_pre", "run_dis_annotation", "run_dis_containment",
-                          "run_dis_deadlock", "run_dis_other", "cli_ms", "run_ms"}) {
+                          "run_dis_deadlock", "run_dis_other", "control_models", "control_runs", "control_ineligible",
+                          "control_violating_runs", "control_violating_models", "cli_ms", "run_ms"}) {
       const auto it = c.find(k);
       s += std::string(" ") + k + "=" + std::to_string(it == c.end() ? 0 : it->second);
     }
@@ -115,6 +118,7 @@ struct RunOptions {
   double until = 30;
   double timeout = 60;
   std::string dt;  // empty: pgcd-run's default
+  bool refuted = false;  // also run refuted models, as a control
 };
 
 // The pgcd-run command of one run (also printed with a disagreement, to reproduce it).
@@ -208,7 +212,8 @@ int main(int argc, char** argv) {
                    "                    collision, obstacle, pre, annotation, containment or deadlock disagrees\n"
                    "  --run-seeds K     runs per proved model (3)      --run-first-seed S  seeds S.. (1)\n"
                    "  --run-until T     simulated time bound (30)      --run-timeout SEC   per run (60)\n"
-                   "  --run-dt DT       pgcd-run --dt (its default)\n";
+                   "  --run-dt DT       pgcd-run --dt (its default)\n"
+                   "  --run-refuted     also run refuted models, as a control (control_* counts, never a disagreement)\n";
       return 0;
     }
     if (a == "--cli") cli = next();
@@ -233,6 +238,7 @@ int main(int argc, char** argv) {
       profile = *p;
     } else if (a == "--cli-jobs") cli_extra = " -j " + std::to_string(std::stoi(next()));
     else if (a == "--run") run.exe = next();
+    else if (a == "--run-refuted") run.refuted = true;
     else if (a == "--run-seeds") run.seeds = std::stoi(next());
     else if (a == "--run-first-seed") run.first_seed = std::stoull(next());
     else if (a == "--run-until") run.until = std::stod(next());
@@ -374,6 +380,28 @@ int main(int argc, char** argv) {
     }
     // The runtime property (issue 14): a proved model's eligible runs must be clean.
     bool model_run_disagrees = false;
+    // The control (--run-refuted): the same runs of models pgcd-mc refutes, to see that pgcd-run finds what
+    // is wrong in this population. Counted apart (control_*), never a disagreement.
+    if (verdict_name == "refuted" && run.refuted && !run.exe.empty()) {
+      counts.add("control_models");
+      bool violating = false;
+      for (int e = 0; e < run.seeds; ++e) {
+        const std::uint64_t seed = run.first_seed + static_cast<std::uint64_t>(e);
+        const RunResult rr = run_sim(run, path, seed, tmp);
+        const pgcd::oracle::RunVerdict rv = pgcd::oracle::classify_run(rr.json, rr.rc);
+        counts.add("control_runs");
+        using C = pgcd::oracle::RunVerdict::Class;
+        if (rv.cls == C::Ineligible) counts.add("control_ineligible");
+        if (rv.cls == C::Disagreement) {
+          counts.add("control_violating_runs");
+          violating = true;
+        }
+        if (verbose)
+          std::cout << "CONTROL " << path << " seed " << seed << ": " << to_string(rv.cls)
+                    << (rv.disagreements.empty() ? "" : ": " + rv.disagreements.front().line.substr(0, 200)) << "\n";
+      }
+      if (violating) counts.add("control_violating_models");
+    }
     if (proved && !run.exe.empty()) {
       counts.add("run_models");
       std::set<std::string> fingerprints;
