@@ -9,7 +9,7 @@
 #include "pgcd/checker/motion_paths.h"
 #include "pgcd/frontend/program_names.h"
 #include "pgcd/geometry/evaluator.h"
-#include "pgcd/geometry/shape_membership.h"
+#include "pgcd/geometry/hull_membership.h"
 
 namespace pgcd::geometry {
 
@@ -598,10 +598,11 @@ class Recheck {
       }
     }
     for (const Eigen::Vector3d& q : probes) {
-      const auto in_a = contains(*a, q);
-      const auto in_b = contains(*b, q);
+      // A hull is judged by hull_membership.h: certified, or undecided (near its boundary, an unreadable part).
+      const auto in_a = membership(*a, q);
+      const auto in_b = membership(*b, q);
       if (!in_a || !in_b) {
-        skipped_->insert("the witness point (a hull has no numeric membership)");
+        skipped_->insert("the witness point (its membership in a hull is undecided there)");
         return;
       }
       if (!*in_a) fail("the witness point is not in " + vc_.first + "'s footprint");

@@ -3,7 +3,9 @@
 //   Swept  - a point or segment swept by a ball (sphere, capsule);
 //   Curved - cylinder, halfsphere, ring, sector, hull with a curved part: known through a circumscribed and
 //            an inscribed polytope (several pieces for ring and sector, which are not convex), and closed
-//            forms for point queries where they are cheap (cylinder, halfsphere).
+//            forms for point queries where they are cheap (cylinder, halfsphere); a hull with a curved
+//            part answers point queries through its parts' support functions (hull_membership.h, the
+//            witness re-check's membership too), its polytopes where that leaves one undecided.
 // Pairs of Poly go to separation.h. Pairs of Poly/Swept are decided from the distance of their cores (the
 // vertices or the segment; Wolfe's minimum-norm point of the Minkowski difference, with a certified lower
 // bound along its direction and an upper bound from the point itself): for a core swept by radius R at
@@ -16,6 +18,7 @@
 #include <cstdio>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +26,7 @@
 #include <Eigen/Dense>
 
 #include "pgcd/frontend/model_builtins.h"
+#include "pgcd/geometry/hull_membership.h"
 #include "pgcd/geometry/separation.h"
 
 namespace pgcd::runtime {
@@ -51,7 +55,7 @@ struct Halfspace {
 };
 
 enum class LeafKind { Poly, Swept, Curved };
-enum class Closed { None, Cylinder, HalfSphere };
+enum class Closed { None, Cylinder, HalfSphere, Hull };
 
 struct Leaf {
   LeafKind kind = LeafKind::Poly;
@@ -63,6 +67,7 @@ struct Leaf {
   std::vector<Poly> inner;          // convex polytopes inside the shape
   bool convex = true;
   Closed closed = Closed::None;     // Curved with closed-form point queries
+  std::shared_ptr<const geometry::HullMembership> hull;  // Closed::Hull: certified point queries
   Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
   double r = 0, zlo = 0, zhi = 0;   // cylinder: radius, z range; halfsphere: radius
   double scale = 1;                 // 1 + the largest coordinate or radius (for the margin)
@@ -296,7 +301,13 @@ bool within(const Leaf& l, const Vec& p, double t) {
     }
     case LeafKind::Swept: return point_segment_distance(p, l.core) <= l.radius - t - m;
     case LeafKind::Curved:
-      if (l.closed != Closed::None) return closed_signed_distance(l, p) <= -t - m;
+      if (l.closed == Closed::Hull) {
+        // The signed distance to the hull is at most -t - m: within that distance, or a ball that deep inside.
+        const double d = -t - m;
+        if (d >= 0 ? l.hull->within(p, d) : l.hull->contains_ball(p, -d)) return true;
+      } else if (l.closed != Closed::None) {
+        return closed_signed_distance(l, p) <= -t - m;
+      }
       for (const Poly& piece : l.inner) {
         Leaf pl;
         pl.core = piece;
@@ -325,7 +336,11 @@ bool outside(const Leaf& l, const Vec& p, double s) {
     }
     case LeafKind::Swept: return point_segment_distance(p, l.core) - l.radius > s + m;
     case LeafKind::Curved:
-      if (l.closed != Closed::None) return closed_signed_distance(l, p) > s + m;
+      if (l.closed == Closed::Hull) {
+        if (l.hull->farther_than(p, s + m)) return true;
+      } else if (l.closed != Closed::None) {
+        return closed_signed_distance(l, p) > s + m;
+      }
       return std::all_of(l.outer.begin(), l.outer.end(), far_from_hull);
   }
   return false;
@@ -483,6 +498,11 @@ std::optional<Leaf> hull_leaf(const PlacedShape& s, Flat& f) {
   }
   l.outer = {out};
   if (!in.empty()) l.inner = {in};
+  auto hull = std::make_shared<const geometry::HullMembership>(s);
+  if (hull->error().empty()) {
+    l.closed = Closed::Hull;
+    l.hull = std::move(hull);
+  }
   finish(l);
   return l;
 }

@@ -5,8 +5,10 @@
 // box_corners, hexprism, prism, hull of points and polytopes) is the convex hull of its vertices in world
 // coordinates (frame * local vertex, computed in doubles); separation.h decides those exactly. Curved shapes
 // use closed forms (a sphere and a capsule are a point or a segment swept by a ball) or, where none is
-// cheap, a circumscribed polytope (proves Disjoint) and an inscribed one (proves Overlapping). Closed forms
-// carry a rounding margin m = 1e-12 * (1 + the largest coordinate): a gap or depth within m decides nothing.
+// cheap, a circumscribed polytope (proves Disjoint) and an inscribed one (proves Overlapping); a hull with a
+// curved part answers the point queries of containment from its parts' support functions
+// (pgcd/geometry/hull_membership.h, certified). Closed forms carry a rounding margin
+// m = 1e-12 * (1 + the largest coordinate): a gap or depth within m decides nothing.
 //
 // Touching is separation.h's: the shapes meet (or come within m) and some plane leaves each on its side
 // up to an overlap of at most `slack` in all (the penetration depth is <= slack). For unions (SEMANTICS

@@ -538,3 +538,76 @@ annotate B { B0: x == 0; B1: x == 0; B2: x == 4; }
 
 }  // namespace
 }  // namespace pgcd::geometry
+
+namespace pgcd::geometry {
+namespace {
+
+// A ball that rolls along x, its inv footprint the hull of the ball at the start and at the target (the
+// swept form of docs/model-language.md §4), past a wall at x = 2.
+const char* const kRoller = R"(
+type Ball {
+  state x between -10 and 10;
+  footprint own = sphere(root * translate(x, 0, 0.25), 0.25);
+  motion Stay() { modifies; }
+  motion Go(t: scalar) {
+    modifies x;
+    inv start(x) <= x && x <= t;
+    post x == t;
+    footprint inv = hull(sphere(root * translate(start(x), 0, 0.25), 0.25), sphere(root * translate(t, 0, 0.25), 0.25));
+  }
+}
+process A : Ball on world program { A0: Go(4); A1: Stay; }
+obstacle wall = box(world, point(2, 0, 0.25), vector(0.1, 1, 0.5));
+initial A { x = 0; }
+annotate A { A0: x == 0; A1: x == 4; }
+)";
+
+// The re-check of `vc` with a witness at A.x = 2 (started at 0) and `point`: how it judged it.
+VcResult recheck_at(const Run& run, const std::string& vc, const Point3& point) {
+  const CollisionReport& r = *run.report;
+  std::vector<VcResult> results = r.results;
+  std::size_t at = r.set.vcs.size();
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i)
+    if (r.set.vcs[i].id == vc) at = i;
+  EXPECT_LT(at, r.set.vcs.size()) << vc << "\n" << listing(r);
+  if (at == r.set.vcs.size()) return {};
+  VcWitness w;
+  const auto& vars = r.set.ctx->variables();
+  w.values.assign(vars.size(), 0.0);
+  for (std::size_t v = 0; v < vars.size(); ++v) {
+    if (vars[v].name == "A.x") w.values[v] = 2;
+    if (vars[v].name == "A.x@start") w.values[v] = 0;
+  }
+  w.state = {{"A.x", 2}, {"A.x@start", 0}};
+  w.point = point;
+  results[at].verdict = VcVerdict::Refuted;
+  results[at].how = "a witness given by the test";
+  results[at].witness = w;
+  recheck_witnesses(*run.checked->info, r.set, results, 1e-9);
+  return results[at];
+}
+
+// A witness point in a hull footprint is judged (hull_membership.h): the witness re-check used to name
+// it as skipped ("a hull has no numeric membership") and let any such refutation stand. The discharge
+// leaves these VCs unknown (a hull has no membership formula), so the witnesses are given here.
+TEST(WitnessRecheck, AWitnessPointInAHullIsJudged) {
+  const auto run = run_model("hull-recheck", kRoller);
+  ASSERT_TRUE(run && run->report);
+  EXPECT_EQ(verdict_of(*run->report, "c1/inv-collision/A/wall"), VcVerdict::Unknown);
+  // Between the two balls, in neither of them but in their hull, and in the wall: a real collision.
+  const VcResult real = recheck_at(*run, "c1/inv-collision/A/wall", {2, 0.2, 0.3});
+  EXPECT_EQ(real.verdict, VcVerdict::Refuted) << real.how;
+  EXPECT_NE(real.how.find("re-checked by the numeric evaluator"), std::string::npos) << real.how;
+  EXPECT_EQ(real.how.find("not re-checked there"), std::string::npos) << real.how;
+  // In the wall, but beside the hull: no collision, no refutation.
+  const VcResult beside = recheck_at(*run, "c1/inv-collision/A/wall", {2, 0.5, 0.25});
+  EXPECT_EQ(beside.verdict, VcVerdict::Unknown) << beside.how;
+  EXPECT_NE(beside.how.find("the witness point is not in A's footprint"), std::string::npos) << beside.how;
+  // Containment: a point of the ball at x = 2 claimed outside the hull, which holds it.
+  const VcResult inside = recheck_at(*run, "c1/inv-containment/A", {2, 0.1, 0.25});
+  EXPECT_EQ(inside.verdict, VcVerdict::Unknown) << inside.how;
+  EXPECT_NE(inside.how.find("inside the outer footprint"), std::string::npos) << inside.how;
+}
+
+}  // namespace
+}  // namespace pgcd::geometry

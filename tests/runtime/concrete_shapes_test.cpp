@@ -3,19 +3,27 @@
 // the decision's boundary, where an approximate test (bounding boxes, circumscribed polytopes, pairs of
 // pieces judged one by one) gives the other answer.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "concrete_shapes.h"
+#include "pgcd/cli/run_simulator.h"
 #include "pgcd/frontend/model_check.h"
 #include "pgcd/frontend/model_loader.h"
 #include "pgcd/geometry/evaluator.h"
+#include "pgcd/geometry/hull_membership.h"
 
 namespace pgcd::runtime {
 namespace {
@@ -258,6 +266,132 @@ TEST(ConcreteShapes, Containment) {
   const std::string tight = box + "obstacle in = box(world, point(0, 0, 0), vector(1 + 1e-10, 1, 1));\n";
   EXPECT_EQ(Containment::Inside, contained_of(tight, 1e-9));
   EXPECT_EQ(Containment::NotInside, contained_of(tight, 0));
+}
+
+// Containment in a hull with curved parts, the swept form of a motion footprint (hull(S at the start,
+// S at the end), docs/model-language.md §4): the monitor's point queries on such a hull go through its
+// parts' support functions (hull_membership.h). Through the hull's inscribed polytopes alone, as before,
+// every Inside case but the one in the middle of the cylinders' hull was Unknown: a cylinder's
+// circumscribed 32-gon lies 0.48% of its radius outside it, the hull's inscribed 32-gons 0.48% inside,
+// and a ball's 26 inscribed points far inside.
+TEST(ConcreteShapes, ContainmentInAHullWithCurvedParts) {
+  const std::string cylinders =
+      "obstacle out = hull(cylinder(world, 0.1, 0.2, 0.0007), cylinder(world * translate(2, 0, 0), 0.1, 0.2, 0.0007));\n";
+  EXPECT_EQ(Containment::Inside, contained_of(cylinders + "obstacle in = cylinder(world, 0.1, 0.2);\n"));
+  EXPECT_EQ(Containment::Inside, contained_of(cylinders + "obstacle in = cylinder(world * translate(2, 0, 0), 0.1, 0.2);\n"));
+  EXPECT_EQ(Containment::Inside, contained_of(cylinders + "obstacle in = cylinder(world * translate(1.3, 0, 0) * rotz(1), 0.1, 0.2);\n"));
+  // Lifted by 1e-3, its top leaves the hull's (0.2007).
+  EXPECT_EQ(Containment::NotInside, contained_of(cylinders + "obstacle in = cylinder(world * translate(0.5, 0, 0.001), 0.1, 0.2);\n"));
+
+  const std::string balls = "obstacle out = hull(sphere(world, 0.501), sphere(world * translate(2, 0, 0), 0.501));\n";
+  EXPECT_EQ(Containment::Inside, contained_of(balls + "obstacle in = sphere(world, 0.5);\n"));
+  EXPECT_EQ(Containment::Inside, contained_of(balls + "obstacle in = sphere(world * translate(0.7, 0, 0), 0.5);\n"));
+  EXPECT_EQ(Containment::Inside, contained_of(balls + "obstacle in = capsule(world * translate(0.3, 0, 0) * roty(pi / 2), 0.5, 1.2);\n"));
+  EXPECT_EQ(Containment::NotInside, contained_of(balls + "obstacle in = sphere(world * translate(0.7, 0, 0), 0.502);\n"));
+  // With no margin at all, the ball swept by its own hull: inside within the slack, out by 1e-6 beyond it.
+  const std::string own = "obstacle out = hull(sphere(world, 0.5), sphere(world * translate(2, 0, 0), 0.5));\n";
+  EXPECT_EQ(Containment::Inside, contained_of(own + "obstacle in = sphere(world * translate(0.7, 0, 0), 0.5);\n"));
+  EXPECT_EQ(Containment::NotInside, contained_of(own + "obstacle in = sphere(world * translate(0.7, 0, 0), 0.5 + 1e-6);\n"));
+  // A box swept between two poses by a turning arm: inside the hull of a halfsphere and a cylinder.
+  EXPECT_EQ(Containment::Inside,
+            contained_of("obstacle out = hull(halfsphere(world, 1), cylinder(world * translate(1, 0, 0), 0.5, 1));\n"
+                         "obstacle in = box(world, point(0.7, 0, 0.4), vector(0.6, 0.4, 0.35));\n"));
+}
+
+// The monitor on a run: a ball rolls past a wall, its inv footprint the hull of the ball at the start and
+// at the target. At every sample its own footprint lies in that hull with no margin; the monitor said
+// "undecided" there (exit 3) before it judged hulls through hull_membership.h.
+TEST(ConcreteShapes, TheMonitorJudgesASweptHullFootprint) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pgcd-hull-monitor-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "model.pgcdm") << R"(
+type Ball {
+  state x between -10 and 10;
+  footprint own = sphere(root * translate(x, 0, 0.25), 0.25);
+  motion Stay() { modifies; }
+  motion Go(t: scalar) {
+    modifies x;
+    inv start(x) <= x && x <= t;
+    post x == t;
+    footprint inv = hull(sphere(root * translate(start(x), 0, 0.25), 0.25), sphere(root * translate(t, 0, 0.25), 0.25));
+  }
+}
+process A : Ball on world program { A0: Go(4); A1: Stay; }
+obstacle wall = box(world, point(2, 2, 0.25), vector(0.1, 1, 0.5));
+initial A { x = 0; }
+)";
+  std::ostringstream out, err;
+  const int status = cli::run_simulator({(dir / "model.pgcdm").string(), "--json", "--keep-going"}, out, err);
+  fs::remove_all(dir);
+  const nlohmann::json r = nlohmann::json::parse(out.str(), nullptr, false);
+  ASSERT_FALSE(r.is_discarded()) << out.str() << err.str();
+  EXPECT_EQ(status, 0) << r.dump(1);
+  EXPECT_EQ(r["status"], "completed") << r["message"];
+  EXPECT_TRUE(r["violations"].empty()) << r["violations"].dump(1);
+  EXPECT_TRUE(r["undecided"].empty()) << r["undecided"].dump(1);
+  EXPECT_GT(r["samples"].get<int>(), 100);
+}
+
+// The one implementation of hull membership (hull_membership.h), which the monitor above and the witness
+// re-check call: inside, outside, or undecided within rounding of the boundary, never a guess.
+TEST(HullMembership, InsideOutsideUndecided) {
+  Shapes s("obstacle pill = hull(sphere(world, 0.5), sphere(world * translate(2, 0, 0), 0.5));\n"
+           "obstacle cone = hull(halfsphere(world, 1), point(0, 0, -1));\n"
+           "obstacle arc = hull(sector(world, 0.5, 1, 0.2, 0, pi / 2));\n"
+           "obstacle mixed = hull(point(3, 0, 0), box(world * rotz(0.4), point(0, 0, 0), vector(0.1, 0.1, 0.1)), "
+           "union(capsule(world * translate(0, 2, 0) * rotx(pi / 2), 0.1, 1), hexprism(world * translate(0, -1, 0), 0.15, 0.25, 0.1)));\n"
+           "obstacle bent = hull(prism(world, 1, point(0, 0, 0), point(2, 0, 0), point(1, 0.2, 0), point(2, 1, 0), point(0, 1, 0)));\n"
+           "obstacle u = union(box(world, point(5, 0, 0), vector(0.1, 0.1, 0.1)), hull(sphere(world, 0.5), sphere(world * translate(2, 0, 0), 0.5)));\n");
+  const geometry::HullMembership pill(s["pill"]);
+  ASSERT_TRUE(pill.error().empty()) << pill.error();
+  using V = Eigen::Vector3d;
+  // Between the balls, in neither of them.
+  EXPECT_EQ(pill.contains(V(1, 0.499, 0)), std::optional<bool>(true));
+  EXPECT_EQ(pill.contains(V(1, 0.501, 0)), std::optional<bool>(false));
+  EXPECT_EQ(pill.contains(V(1, 0.3, 0.3999)), std::optional<bool>(true));
+  EXPECT_EQ(pill.contains(V(-0.5 + 1e-7, 0, 0)), std::optional<bool>(true));
+  EXPECT_EQ(pill.contains(V(-0.5 - 1e-7, 0, 0)), std::optional<bool>(false));
+  EXPECT_EQ(pill.contains(V(1, 0.5, 0)), std::nullopt);  // on the boundary
+  EXPECT_TRUE(pill.contains_ball(V(1, 0, 0), 0.499));
+  EXPECT_FALSE(pill.contains_ball(V(1, 0, 0), 0.501));
+  EXPECT_TRUE(pill.within(V(1, 0.6, 0), 0.1 + 1e-7));
+  EXPECT_FALSE(pill.within(V(1, 0.6, 0), 0.1 - 1e-7));
+  EXPECT_TRUE(pill.farther_than(V(1, 0.6, 0), 0.1 - 1e-7));
+  EXPECT_FALSE(pill.farther_than(V(1, 0.6, 0), 0.1 + 1e-7));
+  // A halfsphere's rim and a point below: a cone (radius 0.5 at z = -0.5) under a dome.
+  const geometry::HullMembership cone(s["cone"]);
+  EXPECT_EQ(cone.contains(V(0.49, 0, -0.5)), std::optional<bool>(true));
+  EXPECT_EQ(cone.contains(V(0.51, 0, -0.5)), std::optional<bool>(false));
+  EXPECT_EQ(cone.contains(V(0, 0.7, 0.7)), std::optional<bool>(true));
+  EXPECT_EQ(cone.contains(V(0, 0.71, 0.71)), std::optional<bool>(false));
+  // A quarter annulus: its hull is cut by the chord x + y = 0.5 of the inner arc.
+  const geometry::HullMembership arc(s["arc"]);
+  EXPECT_EQ(arc.contains(V(0.26, 0.26, 0.1)), std::optional<bool>(true));   // in the hull, not in the sector
+  EXPECT_EQ(arc.contains(V(0.24, 0.24, 0.1)), std::optional<bool>(false));
+  EXPECT_EQ(arc.contains(V(0.7, 0.7, 0.1)), std::optional<bool>(true));
+  EXPECT_EQ(arc.contains(V(0.71, 0.71, 0.1)), std::optional<bool>(false));  // beyond the outer arc
+  EXPECT_EQ(arc.contains(V(-0.01, 0.7, 0.1)), std::optional<bool>(false));
+  // Points, polytopes and a union inside a hull.
+  const geometry::HullMembership mixed(s["mixed"]);
+  EXPECT_EQ(mixed.contains(V(1.5, 0, 0)), std::optional<bool>(true));        // on the way to the point
+  EXPECT_EQ(mixed.contains(V(0, 1.5, 0)), std::optional<bool>(true));        // between the box and the capsule
+  EXPECT_EQ(mixed.contains(V(0, 2.11, 0)), std::optional<bool>(false));      // beyond the capsule's end cap
+  EXPECT_EQ(mixed.contains(V(0, -1, 0.05)), std::optional<bool>(true));      // in the hexprism
+  EXPECT_EQ(mixed.contains(V(0, -1, 0.11)), std::optional<bool>(false));
+  // A prism whose polygon is not convex: its hull is not what the prism's membership test means.
+  const geometry::HullMembership bent(s["bent"]);
+  EXPECT_FALSE(bent.error().empty());
+  EXPECT_EQ(bent.contains(V(1, 0.5, 0.5)), std::nullopt);
+  // membership(): the kinematics' exact membership with hulls decided, also inside a union.
+  EXPECT_EQ(geometry::membership(s["u"], V(1, 0.499, 0)), std::optional<bool>(true));
+  EXPECT_EQ(geometry::membership(s["u"], V(5, 0.05, 0)), std::optional<bool>(true));
+  EXPECT_EQ(geometry::membership(s["u"], V(3.5, 0, 0)), std::optional<bool>(false));
+  EXPECT_EQ(geometry::membership(s["u"], V(1, 0.5, 0)), std::nullopt);
+  // A non-finite number decides nothing.
+  geometry::PlacedShape broken = s["pill"];
+  broken.parts.at(0).scalars.at(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(geometry::HullMembership(broken).contains(V(1, 0, 0)), std::nullopt);
 }
 
 TEST(ConcreteShapes, NonFiniteIsUnknown) {
