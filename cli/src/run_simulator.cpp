@@ -177,7 +177,7 @@ int report(const runtime::SimulationResult& r, const std::string& model, bool js
 
 }  // namespace
 
-int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::string& node_program) {
   po::options_description visible(kUsage);
   double dt = 0.01, eps = 1e-9, until = 0;
   std::uint64_t seed = 0, max_steps = 1000000;
@@ -284,10 +284,9 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
     ro.bag = bag_path;
     ro.initial = opt.initial;
     if (!ros_node.empty()) return runtime::run_ros_node(*loaded.info, loaded.system, ros_node, ro, std::cin, out);
-    char exe[4096];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) return usage_error(err, "--backend ros: cannot find this program's path to start the nodes");
-    ro.executable.assign(exe, static_cast<std::size_t>(n));
+    if (node_program.empty())
+      return usage_error(err, "--backend ros starts the pgcd-run program once per process; run it as pgcd-run");
+    ro.executable = node_program;
     std::ostringstream num;
     num.precision(17);
     auto text = [&num](double x) {
@@ -361,8 +360,12 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
 
 int run_simulator(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  // This program's own path: the ROS backend starts it once per process (--ros-node).
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  const std::string self = n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : std::string(argv[0]);
   try {
-    return run_simulator(args, std::cout, std::cerr);
+    return run_simulator(args, std::cout, std::cerr, self);
   } catch (const std::exception& e) {
     std::cerr << "pgcd-run: internal error: " << e.what() << "\n";
     return kExitInternalError;

@@ -202,8 +202,11 @@ TEST(Simulator, UsageErrorsExitTwo) {
   const RunResult dt = pgcd_run("dt", std::string(kBlock) + "process A : Block on world program { Stay; }\n", {"--dt", "0"});
   EXPECT_EQ(dt.status, 2);
   EXPECT_NE(dt.err.find("--dt must be a positive number"), std::string::npos) << dt.err;
+  // In-process (as here) the ROS backend has no pgcd-run program to start as its nodes: it must refuse,
+  // not start this test binary once per process (it did, and the test ran itself again).
   const RunResult ros = pgcd_run("ros", std::string(kBlock) + "process A : Block on world program { Stay; }\n", {"--backend", "ros"});
   EXPECT_EQ(ros.status, 2);
+  EXPECT_NE(ros.err.find("run it as pgcd-run"), std::string::npos) << ros.err;
   const RunResult bad = pgcd_run("bad", "type T {\n", {});
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("model.pgcdm:"), std::string::npos) << bad.err;

@@ -10,7 +10,11 @@
 
 namespace pgcd::cli {
 
-int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+// `node_program`: the pgcd-run executable that --backend ros starts once per process (the main passes
+// its own path). Empty, as when the command runs inside another program (a test), --backend ros is a
+// usage error: starting that other program as a ROS node would run it again.
+int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                  const std::string& node_program = "");
 int run_simulator(int argc, char** argv);
 
 }  // namespace pgcd::cli
