@@ -8,6 +8,7 @@ add_library(pgcd_solver
   src/formula.cpp
   src/trig_inverse.cpp
   src/solver.cpp
+  src/sub_dag.cpp
   src/ceres_search.cpp
   src/smt2.cpp
 )

@@ -12,8 +12,9 @@ add_executable(solver_tests
   solver_test.cpp
   sampling_test.cpp
   contract_test.cpp
+  sub_dag_test.cpp
 )
-target_include_directories(solver_tests PRIVATE ${PGCD_MPFR_INCLUDE})
+target_include_directories(solver_tests PRIVATE ${PGCD_MPFR_INCLUDE} ${PROJECT_SOURCE_DIR}/geometry/solver/src)
 target_link_libraries(solver_tests PRIVATE pgcd_solver ${PGCD_MPFR_LIBRARY} ${PGCD_GMP_LIBRARY}
   GTest::gtest_main)
 # >= 10^6 MPFR-checked samples in Release; the sanitizer build checks a tenth of them.

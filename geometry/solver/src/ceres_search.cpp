@@ -10,10 +10,10 @@
 #include <memory>
 #include <utility>
 
+#include "sub_dag.h"
+
 namespace pgcd::solver::detail {
 namespace {
-
-std::size_t idx(TermId t) { return static_cast<std::size_t>(t); }
 
 // Value part of a scalar: the double itself, or a Jet's real part (branching looks at values only).
 inline double value(double x) { return x; }
@@ -35,17 +35,18 @@ T ipow(const T& a, int n) {
   return r;
 }
 
-// One operator on real (or dual) operands: the templated counterpart of apply() over TermNode.
+// One operator on real (or dual) operands: the templated counterpart of apply() over TermNode. `la` and
+// `lb` are the operands' places in `v` (a SubDag's local indices).
 template <class T>
-T eval_node(const TermNode& n, const std::vector<T>& v, const std::vector<T>& x) {
+T eval_node(const TermNode& n, std::int32_t la, std::int32_t lb, const std::vector<T>& v, const std::vector<T>& x) {
   using std::abs;
   using std::atan2;
   using std::cos;
   using std::sin;
   using std::sqrt;
   using std::tan;
-  const auto a = [&]() -> const T& { return v[idx(n.a)]; };
-  const auto b = [&]() -> const T& { return v[idx(n.b)]; };
+  const auto a = [&]() -> const T& { return v[static_cast<std::size_t>(la)]; };
+  const auto b = [&]() -> const T& { return v[static_cast<std::size_t>(lb)]; };
   switch (n.op) {
     case Op::Const: return T(n.value);
     case Op::Var: return x[static_cast<std::size_t>(n.n)];
@@ -77,18 +78,7 @@ class Violations {
       : ctx_(ctx), free_(std::move(free)), margin_(margin) {
     for (const Interval& d : box) fixed_.push_back(d.mid());
     flatten(f);
-    // The cone of every atom, in ascending (topological) order.
-    std::vector<char> in(ctx.term_count(), 0);
-    mark_atoms(f, in);
-    for (std::size_t i = ctx.term_count(); i-- > 0;) {
-      if (!in[i]) continue;
-      const TermNode& n = ctx.term(static_cast<TermId>(i));
-      if (n.a >= 0) in[idx(n.a)] = 1;
-      if (n.b >= 0) in[idx(n.b)] = 1;
-    }
-    for (std::size_t i = 0; i < ctx.term_count(); ++i) {
-      if (in[i]) order_.push_back(static_cast<TermId>(i));
-    }
+    dag_ = sub_dag_of_formula(ctx, f);  // the cone of every atom, in ascending (topological) order
   }
 
   [[nodiscard]] std::size_t residuals() const { return items_.size(); }
@@ -99,8 +89,8 @@ class Violations {
     x.reserve(fixed_.size());
     for (double c : fixed_) x.emplace_back(c);
     for (std::size_t j = 0; j < free_.size(); ++j) x[free_[j]] = p[0][j];
-    std::vector<T> v(ctx_.term_count(), T(0.0));
-    for (TermId t : order_) v[idx(t)] = eval_node(ctx_.term(t), v, x);
+    std::vector<T> v(dag_.terms.size(), T(0.0));
+    for (std::size_t i = 0; i < dag_.terms.size(); ++i) v[i] = eval_node(ctx_.term(dag_.terms[i]), dag_.a[i], dag_.b[i], v, x);
     for (std::size_t i = 0; i < items_.size(); ++i) {
       r[i] = violation(items_[i], v);
       if (!std::isfinite(value(r[i]))) return false;  // Ceres rejects the step
@@ -118,12 +108,6 @@ class Violations {
     }
   }
 
-  void mark_atoms(FormulaId f, std::vector<char>& in) const {
-    const FormulaNode& n = ctx_.formula(f);
-    if (n.kind == FKind::Atom) in[idx(n.term)] = 1;
-    for (FormulaId c : n.children) mark_atoms(c, in);
-  }
-
   template <class T>
   T violation(FormulaId f, const std::vector<T>& v) const {
     const FormulaNode& n = ctx_.formula(f);
@@ -131,7 +115,9 @@ class Violations {
       case FKind::True: return T(0.0);
       case FKind::False: return T(1.0);
       case FKind::Atom: {
-        const T& t = v[idx(n.term)];
+        const std::int32_t l = dag_.local(n.term);
+        if (l < 0) return T(0.0);
+        const T& t = v[static_cast<std::size_t>(l)];
         switch (n.rel) {
           case Rel::Lt:
           case Rel::Le: {
@@ -176,7 +162,7 @@ class Violations {
   double margin_;
   std::vector<double> fixed_;
   std::vector<FormulaId> items_;
-  std::vector<TermId> order_;
+  SubDag dag_;  // the terms the atoms read, with local indices
 };
 
 }  // namespace

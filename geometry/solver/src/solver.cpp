@@ -7,8 +7,10 @@
 #include <cmath>
 #include <deque>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "ceres_search.h"
+#include "sub_dag.h"
 #include "trig_inverse.h"
 
 namespace pgcd::solver {
@@ -16,24 +18,32 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::size_t idx(TermId t) { return static_cast<std::size_t>(t); }
-
-// Forward evaluation with a "may be undefined" flag per term.
-void forward(const Context& ctx, const Box& box, std::vector<Interval>& v, std::vector<char>* undef) {
-  ctx.evaluate(box, v);
-  if (undef == nullptr) return;
-  undef->assign(ctx.term_count(), 0);
-  for (std::size_t i = 0; i < ctx.term_count(); ++i) {
-    const TermNode& n = ctx.term(static_cast<TermId>(i));
+// Forward evaluation of the terms of `dag` (by local index) with a "may be undefined" flag per term.
+void forward(const Context& ctx, const SubDag& dag, const Box& box, std::vector<Interval>& v, std::vector<char>* undef) {
+  const std::size_t size = dag.terms.size();
+  v.resize(size);
+  if (undef != nullptr) undef->assign(size, 0);
+  const Interval none = Interval::empty();
+  for (std::size_t i = 0; i < size; ++i) {
+    const TermNode& n = ctx.term(dag.terms[i]);
+    const std::int32_t la = dag.a[i], lb = dag.b[i];
+    if (n.op == Op::Var) {
+      v[i] = box[static_cast<std::size_t>(n.n)];
+    } else {
+      v[i] = apply(n, la >= 0 ? v[static_cast<std::size_t>(la)] : none, lb >= 0 ? v[static_cast<std::size_t>(lb)] : none);
+    }
+    if (undef == nullptr) continue;
+    const Interval& a = la >= 0 ? v[static_cast<std::size_t>(la)] : none;
+    const Interval& b = lb >= 0 ? v[static_cast<std::size_t>(lb)] : none;
     char u = v[i].is_empty() ? 1 : 0;
-    if (n.a >= 0) u |= (*undef)[idx(n.a)];
-    if (n.b >= 0) u |= (*undef)[idx(n.b)];
+    if (la >= 0) u |= (*undef)[static_cast<std::size_t>(la)];
+    if (lb >= 0) u |= (*undef)[static_cast<std::size_t>(lb)];
     switch (n.op) {
-      case Op::Sqrt: u |= v[idx(n.a)].lo < 0 ? 1 : 0; break;
-      case Op::Div: u |= v[idx(n.b)].contains(0.0) ? 1 : 0; break;
-      case Op::Pow: u |= (n.n < 0 && v[idx(n.a)].contains(0.0)) ? 1 : 0; break;
+      case Op::Sqrt: u |= a.lo < 0 ? 1 : 0; break;
+      case Op::Div: u |= b.contains(0.0) ? 1 : 0; break;
+      case Op::Pow: u |= (n.n < 0 && a.contains(0.0)) ? 1 : 0; break;
       case Op::Tan: u |= std::isinf(v[i].lo) ? 1 : 0; break;  // a pole may lie in the argument
-      case Op::Atan2: u |= (v[idx(n.a)].contains(0.0) && v[idx(n.b)].contains(0.0)) ? 1 : 0; break;
+      case Op::Atan2: u |= (a.contains(0.0) && b.contains(0.0)) ? 1 : 0; break;
       default: break;
     }
     (*undef)[i] = u;
@@ -62,17 +72,21 @@ Truth atom_truth(const Interval& z, Rel rel, bool maybe_undefined, double eps, b
   return t;
 }
 
-Truth eval_formula(const Context& ctx, FormulaId f, const std::vector<Interval>& v,
+Truth eval_formula(const Context& ctx, const SubDag& dag, FormulaId f, const std::vector<Interval>& v,
                    const std::vector<char>& undef, double eps, bool* exact) {
   const FormulaNode& n = ctx.formula(f);
   switch (n.kind) {
     case FKind::True: return Truth::True;
     case FKind::False: return Truth::False;
-    case FKind::Atom: return atom_truth(v[idx(n.term)], n.rel, undef[idx(n.term)] != 0, eps, exact);
+    case FKind::Atom: {
+      const std::int32_t l = dag.local(n.term);
+      if (l < 0) return Truth::Unknown;  // not a term of this evaluation's formula
+      return atom_truth(v[static_cast<std::size_t>(l)], n.rel, undef[static_cast<std::size_t>(l)] != 0, eps, exact);
+    }
     case FKind::And: {
       Truth r = Truth::True;
       for (FormulaId c : n.children) {
-        const Truth t = eval_formula(ctx, c, v, undef, eps, exact);
+        const Truth t = eval_formula(ctx, dag, c, v, undef, eps, exact);
         if (t == Truth::False) return Truth::False;
         if (t == Truth::Unknown) r = Truth::Unknown;
       }
@@ -82,7 +96,7 @@ Truth eval_formula(const Context& ctx, FormulaId f, const std::vector<Interval>&
       Truth r = Truth::False;
       for (FormulaId c : n.children) {
         bool child_exact = true;
-        const Truth t = eval_formula(ctx, c, v, undef, eps, &child_exact);
+        const Truth t = eval_formula(ctx, dag, c, v, undef, eps, &child_exact);
         if (t == Truth::True) {
           if (exact != nullptr && !child_exact) *exact = false;
           return Truth::True;
@@ -97,8 +111,8 @@ Truth eval_formula(const Context& ctx, FormulaId f, const std::vector<Interval>&
 
 class Contractor {
  public:
-  Contractor(const Context& ctx, FormulaId root) : ctx_(ctx) {
-    collect_atoms(root);
+  Contractor(const Context& ctx, FormulaId root) : ctx_(ctx), dag_(sub_dag_of_formula(ctx, root)) {
+    v_.resize(dag_.terms.size());
   }
 
   // Narrows box to a superset of the points of box that satisfy f; returns false when none does.
@@ -131,50 +145,47 @@ class Contractor {
   }
 
   std::size_t revisions = 0;
+  // The terms of the formula the contractor was built for (evaluations of it on a box reuse it).
+  [[nodiscard]] const SubDag& dag() const { return dag_; }
 
  private:
-  void collect_atoms(FormulaId f) {
-    const FormulaNode& n = ctx_.formula(f);
-    if (n.kind == FKind::Atom) {
-      atoms_.push_back(f);
-      return;
+  // The local terms an atom reads, descending (parents before children).
+  const std::vector<std::int32_t>& cone(FormulaId f) {
+    std::vector<std::int32_t>& c = cones_[f];
+    if (!c.empty()) return c;
+    const std::int32_t root = dag_.local(ctx_.formula(f).term);
+    if (root < 0) return c;
+    std::vector<char> in(dag_.terms.size(), 0);
+    in[static_cast<std::size_t>(root)] = 1;
+    for (std::size_t i = static_cast<std::size_t>(root) + 1; i-- > 0;) {
+      if (!in[i]) continue;
+      c.push_back(static_cast<std::int32_t>(i));
+      if (dag_.a[i] >= 0) in[static_cast<std::size_t>(dag_.a[i])] = 1;
+      if (dag_.b[i] >= 0) in[static_cast<std::size_t>(dag_.b[i])] = 1;
     }
-    for (FormulaId c : n.children) collect_atoms(c);
+    return c;
   }
 
-  const std::vector<TermId>& cone(FormulaId f) {
-    if (idx(f) >= cones_.size()) cones_.resize(idx(f) + 1);
-    std::vector<TermId>& c = cones_[idx(f)];
-    if (!c.empty()) return c;
-    std::vector<char> in(ctx_.term_count(), 0);
-    in[idx(ctx_.formula(f).term)] = 1;
-    for (std::size_t i = ctx_.term_count(); i-- > 0;) {
-      if (!in[i]) continue;
-      c.push_back(static_cast<TermId>(i));
-      const TermNode& n = ctx_.term(static_cast<TermId>(i));
-      if (n.a >= 0) in[idx(n.a)] = 1;
-      if (n.b >= 0) in[idx(n.b)] = 1;
-    }
-    return c;  // descending ids: parents before children
-  }
+  Interval& v(std::int32_t l) { return v_[static_cast<std::size_t>(l)]; }
 
   // HC4-revise of one atom: forward evaluation, narrowing of the root, backward projection.
   bool revise(FormulaId f, Box& box) {
     ++revisions;
     const FormulaNode& atom = ctx_.formula(f);
-    const std::vector<TermId>& order = cone(f);
-    v_.resize(ctx_.term_count());
+    const std::vector<std::int32_t>& order = cone(f);
+    if (order.empty()) return true;  // not in the formula this contractor was built for: no narrowing
     // Forward, in ascending order (children first).
+    const Interval none = Interval::empty();
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
-      const TermNode& n = ctx_.term(*it);
+      const std::size_t l = static_cast<std::size_t>(*it);
+      const TermNode& n = ctx_.term(dag_.terms[l]);
       if (n.op == Op::Var) {
-        v_[idx(*it)] = box[static_cast<std::size_t>(n.n)];
+        v_[l] = box[static_cast<std::size_t>(n.n)];
       } else {
-        const Interval none = Interval::empty();
-        v_[idx(*it)] = apply(n, n.a >= 0 ? v_[idx(n.a)] : none, n.b >= 0 ? v_[idx(n.b)] : none);
+        v_[l] = apply(n, dag_.a[l] >= 0 ? v(dag_.a[l]) : none, dag_.b[l] >= 0 ? v(dag_.b[l]) : none);
       }
     }
-    Interval& z = v_[idx(atom.term)];
+    Interval& z = v(dag_.local(atom.term));
     switch (atom.rel) {
       case Rel::Lt:
         if (!z.is_empty() && z.lo >= 0) return false;
@@ -187,25 +198,27 @@ class Contractor {
         break;
     }
     if (z.is_empty()) return false;
-    for (TermId t : order) {
-      if (!project(t, box)) return false;
+    for (const std::int32_t l : order) {
+      if (!project(l, box)) return false;
     }
     return true;
   }
 
-  bool narrow(TermId t, const Interval& by) {
-    Interval& x = v_[idx(t)];
+  bool narrow(std::int32_t l, const Interval& by) {
+    Interval& x = v(l);
     x = intersect(x, by);
     return !x.is_empty();
   }
 
-  // Backward projection of node t onto its operands (its own value is final: parents come first).
-  bool project(TermId t, Box& box) {
-    const TermNode& n = ctx_.term(t);
-    const Interval z = v_[idx(t)];
+  // Backward projection of local term l onto its operands (its own value is final: parents come first).
+  bool project(std::int32_t l, Box& box) {
+    const std::size_t i = static_cast<std::size_t>(l);
+    const TermNode& n = ctx_.term(dag_.terms[i]);
+    const Interval z = v_[i];
     if (z.is_empty()) return false;
-    const Interval a = n.a >= 0 ? v_[idx(n.a)] : Interval::empty();
-    const Interval b = n.b >= 0 ? v_[idx(n.b)] : Interval::empty();
+    const std::int32_t la = dag_.a[i], lb = dag_.b[i];
+    const Interval a = la >= 0 ? v(la) : Interval::empty();
+    const Interval b = lb >= 0 ? v(lb) : Interval::empty();
     switch (n.op) {
       case Op::Const: return z.contains(n.value);
       case Op::Var: {
@@ -213,28 +226,28 @@ class Contractor {
         x = intersect(x, z);
         return !x.is_empty();
       }
-      case Op::Neg: return narrow(n.a, -z);
-      case Op::Add: return narrow(n.a, z - b) && narrow(n.b, z - v_[idx(n.a)]);
-      case Op::Sub: return narrow(n.a, z + b) && narrow(n.b, v_[idx(n.a)] - z);
+      case Op::Neg: return narrow(la, -z);
+      case Op::Add: return narrow(la, z - b) && narrow(lb, z - v(la));
+      case Op::Sub: return narrow(la, z + b) && narrow(lb, v(la) - z);
       case Op::Mul:
-        if (!b.contains(0.0) && !narrow(n.a, z / b)) return false;
-        if (!v_[idx(n.a)].contains(0.0) && !narrow(n.b, z / v_[idx(n.a)])) return false;
+        if (!b.contains(0.0) && !narrow(la, z / b)) return false;
+        if (!v(la).contains(0.0) && !narrow(lb, z / v(la))) return false;
         return true;
       case Op::Div:
         // z = a / b at defined points (b != 0): a = z b, and b = a / z when z excludes 0.
-        if (!narrow(n.a, z * b)) return false;
-        if (!z.contains(0.0) && !narrow(n.b, v_[idx(n.a)] / z)) return false;
+        if (!narrow(la, z * b)) return false;
+        if (!z.contains(0.0) && !narrow(lb, v(la) / z)) return false;
         return true;
       case Op::Pow:
-        if (n.n >= 1) return narrow(n.a, pow_inverse(z, a, n.n));
+        if (n.n >= 1) return narrow(la, pow_inverse(z, a, n.n));
         if (n.n < 0 && !z.contains(0.0)) {
-          return narrow(n.a, pow_inverse(Interval::point(1.0) / z, a, -n.n));
+          return narrow(la, pow_inverse(Interval::point(1.0) / z, a, -n.n));
         }
         return true;
       case Op::Sqrt: {
         const Interval zp = intersect(z, {0.0, kInf});
         if (zp.is_empty()) return false;
-        return narrow(n.a, intersect(sqr(zp), {0.0, kInf}));
+        return narrow(la, intersect(sqr(zp), {0.0, kInf}));
       }
       case Op::Abs: {
         const Interval zp = intersect(z, {0.0, kInf});
@@ -246,35 +259,35 @@ class Contractor {
           const Interval negp = intersect(x, {-kInf, -zp.lo});
           x = hull(pos, negp);
         }
-        return narrow(n.a, x);
+        return narrow(la, x);
       }
       case Op::Min:
-        if (!narrow(n.a, {z.lo, kInf}) || !narrow(n.b, {z.lo, kInf})) return false;
-        if (v_[idx(n.b)].lo > z.hi && !narrow(n.a, z)) return false;
-        if (v_[idx(n.a)].lo > z.hi && !narrow(n.b, z)) return false;
+        if (!narrow(la, {z.lo, kInf}) || !narrow(lb, {z.lo, kInf})) return false;
+        if (v(lb).lo > z.hi && !narrow(la, z)) return false;
+        if (v(la).lo > z.hi && !narrow(lb, z)) return false;
         return true;
       case Op::Max:
-        if (!narrow(n.a, {-kInf, z.hi}) || !narrow(n.b, {-kInf, z.hi})) return false;
-        if (v_[idx(n.b)].hi < z.lo && !narrow(n.a, z)) return false;
-        if (v_[idx(n.a)].hi < z.lo && !narrow(n.b, z)) return false;
+        if (!narrow(la, {-kInf, z.hi}) || !narrow(lb, {-kInf, z.hi})) return false;
+        if (v(lb).hi < z.lo && !narrow(la, z)) return false;
+        if (v(la).hi < z.lo && !narrow(lb, z)) return false;
         return true;
-      case Op::Sin: return narrow(n.a, detail::sin_preimage(z, a));
-      case Op::Cos: return narrow(n.a, detail::cos_preimage(z, a));
-      case Op::Tan: return narrow(n.a, detail::tan_preimage(z, a));
+      case Op::Sin: return narrow(la, detail::sin_preimage(z, a));
+      case Op::Cos: return narrow(la, detail::cos_preimage(z, a));
+      case Op::Tan: return narrow(la, detail::tan_preimage(z, a));
       case Op::Atan2: {
         Interval y = a;
         Interval x = b;
         if (!detail::atan2_preimage(z, y, x)) return false;
-        return narrow(n.a, y) && narrow(n.b, x);
+        return narrow(la, y) && narrow(lb, x);
       }
     }
     return true;
   }
 
   const Context& ctx_;
-  std::vector<FormulaId> atoms_;
-  std::vector<std::vector<TermId>> cones_;
-  std::vector<Interval> v_;
+  SubDag dag_;
+  std::unordered_map<FormulaId, std::vector<std::int32_t>> cones_;
+  std::vector<Interval> v_;  // per local term
 };
 
 double scale(const Interval& x) {
@@ -323,7 +336,7 @@ bool split_variable(const Box& box, double min_width, std::size_t& best, double&
 // t on the box a certified lower bound L (t = 0 alike with |t|). Among the conjuncts that p violates
 // (U > 0) the one with the widest gap U - L is where the intervals overestimate most: returns the
 // variables (flags by index) its term depends on, or all zeros.
-std::vector<char> widest_gap_variables(const Context& ctx, FormulaId f, const Box& box,
+std::vector<char> widest_gap_variables(const Context& ctx, const SubDag& dag, FormulaId f, const Box& box,
                                        const std::vector<double>& p) {
   std::vector<FormulaId> atoms;
   std::vector<FormulaId> todo{f};
@@ -340,14 +353,16 @@ std::vector<char> widest_gap_variables(const Context& ctx, FormulaId f, const Bo
   for (double x : p) point.push_back(Interval::point(x));
   std::vector<Interval> on_box;
   std::vector<Interval> at_point;
-  ctx.evaluate(box, on_box);
-  ctx.evaluate(point, at_point);
-  TermId worst = -1;
+  forward(ctx, dag, box, on_box, nullptr);
+  forward(ctx, dag, point, at_point, nullptr);
+  std::int32_t worst = -1;
   double worst_gap = 0;
   for (FormulaId g : atoms) {
     const FormulaNode& n = ctx.formula(g);
-    Interval lo = on_box[idx(n.term)];
-    Interval up = at_point[idx(n.term)];
+    const std::int32_t l = dag.local(n.term);
+    if (l < 0) continue;
+    Interval lo = on_box[static_cast<std::size_t>(l)];
+    Interval up = at_point[static_cast<std::size_t>(l)];
     if (n.rel == Rel::Eq) {
       lo = abs(lo);
       up = abs(up);
@@ -356,33 +371,39 @@ std::vector<char> widest_gap_variables(const Context& ctx, FormulaId f, const Bo
     const double gap = up.hi - lo.lo;
     if (std::isfinite(gap) && gap > worst_gap) {
       worst_gap = gap;
-      worst = n.term;
+      worst = l;
     }
   }
   if (worst < 0) return vars;
-  std::vector<char> in(ctx.term_count(), 0);
-  in[idx(worst)] = 1;
-  for (std::size_t i = idx(worst) + 1; i-- > 0;) {
+  std::vector<char> in(dag.terms.size(), 0);
+  in[static_cast<std::size_t>(worst)] = 1;
+  for (std::size_t i = static_cast<std::size_t>(worst) + 1; i-- > 0;) {
     if (!in[i]) continue;
-    const TermNode& n = ctx.term(static_cast<TermId>(i));
+    const TermNode& n = ctx.term(dag.terms[i]);
     if (n.op == Op::Var) vars[static_cast<std::size_t>(n.n)] = 1;
-    if (n.a >= 0) in[idx(n.a)] = 1;
-    if (n.b >= 0) in[idx(n.b)] = 1;
+    if (dag.a[i] >= 0) in[static_cast<std::size_t>(dag.a[i])] = 1;
+    if (dag.b[i] >= 0) in[static_cast<std::size_t>(dag.b[i])] = 1;
   }
   return vars;
+}
+
+Truth evaluate_on(const Context& ctx, const SubDag& dag, FormulaId f, const Box& box, double eps) {
+  std::vector<Interval> v;
+  std::vector<char> undef;
+  forward(ctx, dag, box, v, &undef);
+  return eval_formula(ctx, dag, f, v, undef, eps, nullptr);
 }
 
 }  // namespace
 
 Truth evaluate(const Context& ctx, FormulaId f, const Box& box, double eps) {
-  std::vector<Interval> v;
-  std::vector<char> undef;
-  forward(ctx, box, v, &undef);
-  return eval_formula(ctx, f, v, undef, eps, nullptr);
+  return evaluate_on(ctx, sub_dag_of_formula(ctx, f), f, box, eps);
 }
 
-bool check_witness(const Context& ctx, FormulaId f, const std::vector<double>& point, double eps,
-                   bool* exact) {
+namespace {
+
+bool check_witness_on(const Context& ctx, const SubDag& dag, FormulaId f, const std::vector<double>& point, double eps,
+                      bool* exact) {
   Box box;
   for (double x : point) {
     if (!std::isfinite(x)) return false;
@@ -391,11 +412,17 @@ bool check_witness(const Context& ctx, FormulaId f, const std::vector<double>& p
   if (box.size() != ctx.variables().size()) return false;
   std::vector<Interval> v;
   std::vector<char> undef;
-  forward(ctx, box, v, &undef);
+  forward(ctx, dag, box, v, &undef);
   bool ex = true;
-  const bool ok = eval_formula(ctx, f, v, undef, eps, &ex) == Truth::True;
+  const bool ok = eval_formula(ctx, dag, f, v, undef, eps, &ex) == Truth::True;
   if (exact != nullptr) *exact = ex;
   return ok;
+}
+
+}  // namespace
+
+bool check_witness(const Context& ctx, FormulaId f, const std::vector<double>& point, double eps, bool* exact) {
+  return check_witness_on(ctx, sub_dag_of_formula(ctx, f), f, point, eps, exact);
 }
 
 bool contract(const Context& ctx, FormulaId f, Box& box, const Options& options) {
@@ -406,7 +433,7 @@ bool contract(const Context& ctx, FormulaId f, Box& box, const Options& options)
   }
   Contractor contractor(ctx, f);
   if (!fixpoint(contractor, f, box, options)) return false;
-  return evaluate(ctx, f, box, 0.0) != Truth::False;
+  return evaluate_on(ctx, contractor.dag(), f, box, 0.0) != Truth::False;
 }
 
 std::vector<Box> pave(const Context& ctx, FormulaId f, const Box& box, std::size_t max_boxes,
@@ -424,7 +451,7 @@ std::vector<Box> pave(const Context& ctx, FormulaId f, const Box& box, std::size
     Box b = std::move(queue.front());
     queue.pop_front();
     if (!fixpoint(contractor, f, b, options)) continue;
-    const Truth t = evaluate(ctx, f, b, 0.0);
+    const Truth t = evaluate_on(ctx, contractor.dag(), f, b, 0.0);
     if (t == Truth::False) continue;
     std::size_t var = 0;
     double m = 0;
@@ -476,7 +503,7 @@ Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& 
     Box& box = item.box;
     ++result.stats.boxes;
 
-    if (!fixpoint(contractor, f, box, options) || evaluate(ctx, f, box, 0.0) == Truth::False) {
+    if (!fixpoint(contractor, f, box, options) || evaluate_on(ctx, contractor.dag(), f, box, 0.0) == Truth::False) {
       ++result.stats.pruned;
       continue;
     }
@@ -484,7 +511,7 @@ Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& 
     std::vector<double> mid;
     for (const Interval& x : box) mid.push_back(x.mid());
     bool exact = true;
-    if (check_witness(ctx, f, mid, options.eps, &exact)) {
+    if (check_witness_on(ctx, contractor.dag(), f, mid, options.eps, &exact)) {
       result.witness = {mid, exact};
       return finish(Verdict::Sat);
     }
@@ -495,7 +522,7 @@ Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& 
         item.depth % stride == 0) {
       ++result.stats.ceres_runs;
       if (const auto found = detail::local_search(ctx, f, box, search)) {
-        if (check_witness(ctx, f, found->point, options.eps, &exact)) {
+        if (check_witness_on(ctx, contractor.dag(), f, found->point, options.eps, &exact)) {
           ++result.stats.ceres_witnesses;
           result.witness = {found->point, exact};
           return finish(Verdict::Sat);
@@ -511,7 +538,7 @@ Result solve(const Context& ctx, FormulaId f, const Box& domain, const Options& 
     }
     if (options.gap_guided_split) {
       // The local search's point gives the tighter upper bound; elsewhere the (re-checked) midpoint.
-      const std::vector<char> vars = widest_gap_variables(ctx, f, box, stuck.empty() ? mid : stuck);
+      const std::vector<char> vars = widest_gap_variables(ctx, contractor.dag(), f, box, stuck.empty() ? mid : stuck);
       std::size_t guided = best;
       double guided_w = -1;
       for (std::size_t i = 0; i < vars.size(); ++i) {
