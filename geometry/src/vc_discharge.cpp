@@ -835,10 +835,17 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
     return options.time_limit_seconds > 0 &&
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > options.time_limit_seconds;
   };
-  const auto run = [&] {
-    tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
+  // The VCs that are another's up to renaming (Vc::same_as) go second: a proof is copied.
+  std::vector<std::size_t> first, second;
+  for (std::size_t i = 0; i < set.vcs.size(); ++i) (set.vcs[i].same_as ? second : first).push_back(i);
+  const auto decide_one = [&](std::size_t i) {
       const Vc& vc = set.vcs[i];
-      if (out_of_time()) {
+      if (vc.same_as && *vc.same_as < results.size() && results[*vc.same_as].verdict == VcVerdict::Proved) {
+        const VcResult& rep = results[*vc.same_as];
+        results[i].verdict = VcVerdict::Proved;
+        results[i].vacuous = rep.vacuous;
+        results[i].how = "as " + set.vcs[*vc.same_as].id + " (the same type with the same parameters, in its own frame): " + rep.how;
+      } else if (out_of_time()) {
         results[i].verdict = VcVerdict::Unknown;
         results[i].how = "not decided: the time limit was reached before this VC was started";
       } else if (!vc.error.empty()) {
@@ -855,7 +862,10 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
         const std::lock_guard<std::mutex> lock(progress);
         options.on_done(set.vcs[i], results[i], ++done, set.vcs.size());
       }
-    });
+  };
+  const auto run = [&] {
+    for (const std::vector<std::size_t>* group : {&first, &second})
+      tbb::parallel_for(std::size_t{0}, group->size(), [&](std::size_t k) { decide_one((*group)[k]); });
   };
   if (options.jobs > 0) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);

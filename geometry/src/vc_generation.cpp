@@ -1,10 +1,12 @@
 // Generation of the VCs of SEMANTICS §5 (see vc.h for the naming of states and the frame rule).
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "pgcd/checker/motion_paths.h"
 #include "pgcd/frontend/model_builtins.h"
+#include "pgcd/frontend/printer.h"
 #include "pgcd/geometry/vc.h"
 #include "program_condition.h"
 #include "substitution.h"
@@ -435,10 +437,21 @@ class Generator {
     out_.vcs.push_back(std::move(vc));
   }
 
+  // What an abstraction VC depends on: the type (its footprints, invariants and ranges) and the values of
+  // its parameters. A process with inputs reads other processes' state: no key, never shared.
+  static std::optional<std::string> abstraction_key(const ResolvedProcess& p) {
+    if (!p.type->inputs.empty()) return std::nullopt;
+    std::string key = p.type->decl->name.text;
+    for (const auto& [param, value] : p.param_values) key += "|" + param + "=" + (value ? frontend::print_expr(*value) : "?");
+    return key;
+  }
+
   void abstraction_vcs() {
+    std::map<std::string, std::size_t> first_of_key;  // the first abstraction VC of each key
     for (const ResolvedProcess& p : info_.processes) {
       if (!p.type->abstract || !p.type->own) continue;
       const std::string& name = p.decl->name.text;
+      const std::optional<std::string> key = abstraction_key(p);
       // Containment does not depend on where the process stands: both footprints are compared in its
       // root frame (SEMANTICS §5: under P's invariant), so the ancestors' state plays no part.
       SymbolicModel detached(info_, *ctx_);
@@ -465,6 +478,10 @@ class Generator {
       if (!own || !abs || !why.empty()) {
         add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
         continue;
+      }
+      if (key) {
+        if (const auto it = first_of_key.find(*key); it != first_of_key.end()) vc.same_as = it->second;
+        else first_of_key[*key] = out_.vcs.size();
       }
       add_footprint_vc(std::move(vc), *own, *abs);
     }

@@ -67,6 +67,11 @@ struct Vc {
   // hypothesis assumes those that read only physical state; the witness re-check judges all of them.
   std::vector<checker::PathCondition> path;
   std::string note;             // a one-line remark (e.g. why a term is unconstrained)
+  // The index in VcSet::vcs of a VC that is this one up to the names of the process's variables (the
+  // abstraction VC of another process of the same type with the same parameters and no inputs): its
+  // proof is this VC's proof, so the discharge decides it first and copies a proof. Anything else (a
+  // refutation, unknown) is decided again here, so that a witness is always this VC's own.
+  std::optional<std::size_t> same_as;
   // Non-empty: the VC could not be built (an expression without a symbolic form, a missing footprint).
   // It is reported unknown with this reason, never skipped (SEMANTICS §5): one of VcSet::errors on one
   // line (frontend::located_message), so that the reason names the place in the model.
