@@ -21,6 +21,7 @@
 #include <cmath>
 #include <limits>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -696,13 +697,14 @@ class Inner {
   const EnclosureOptions& o_;
 };
 
-void collect(const solver::Context& ctx, TermId t, std::vector<char>& seen, std::vector<int>& vars) {
+// `seen`: the terms visited (a set, not a flag per term of the context: the context holds the whole
+// model, and a shape reads a few hundred terms).
+void collect(const solver::Context& ctx, TermId t, std::unordered_set<TermId>& seen, std::vector<int>& vars) {
   std::vector<TermId> stack{t};
   while (!stack.empty()) {
     const TermId u = stack.back();
     stack.pop_back();
-    if (u < 0 || static_cast<std::size_t>(u) >= ctx.term_count() || seen[static_cast<std::size_t>(u)]) continue;
-    seen[static_cast<std::size_t>(u)] = 1;
+    if (u < 0 || static_cast<std::size_t>(u) >= ctx.term_count() || !seen.insert(u).second) continue;
     const solver::TermNode& node = ctx.term(u);
     if (node.op == solver::Op::Var) vars.push_back(node.n);
     if (node.op == solver::Op::Const || node.op == solver::Op::Var) continue;
@@ -711,7 +713,7 @@ void collect(const solver::Context& ctx, TermId t, std::vector<char>& seen, std:
   }
 }
 
-void collect_shape(const solver::Context& ctx, const SymShape& s, std::vector<char>& seen, std::vector<int>& vars) {
+void collect_shape(const solver::Context& ctx, const SymShape& s, std::unordered_set<TermId>& seen, std::vector<int>& vars) {
   if (s.kind != ShapeKind::Hull && s.kind != ShapeKind::Union) {
     for (const TermId t : s.frame.r) collect(ctx, t, seen, vars);
     for (const TermId t : s.frame.t) collect(ctx, t, seen, vars);
@@ -789,7 +791,7 @@ std::optional<std::array<Point3, 2>> outer_bounds(const solver::Context& ctx, co
 }
 
 std::vector<int> shape_variables(const solver::Context& ctx, const SymShape& shape) {
-  std::vector<char> seen(ctx.term_count(), 0);
+  std::unordered_set<TermId> seen;
   std::vector<int> vars;
   collect_shape(ctx, shape, seen, vars);
   std::sort(vars.begin(), vars.end());

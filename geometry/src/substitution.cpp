@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace pgcd::geometry {
 
@@ -77,9 +78,9 @@ class Substituter {
   std::unordered_map<TermId, TermId> memo_;
 };
 
-void term_variables(const solver::Context& ctx, TermId t, std::vector<char>& seen, std::vector<int>& out) {
-  if (seen[static_cast<std::size_t>(t)]) return;
-  seen[static_cast<std::size_t>(t)] = 1;
+// `seen`: a set, not a flag per term of the context (which holds the whole model).
+void term_variables(const solver::Context& ctx, TermId t, std::unordered_set<TermId>& seen, std::vector<int>& out) {
+  if (!seen.insert(t).second) return;
   const solver::TermNode& n = ctx.term(t);
   if (n.op == Op::Var) {
     out.push_back(n.n);
@@ -89,7 +90,7 @@ void term_variables(const solver::Context& ctx, TermId t, std::vector<char>& see
   if (n.b >= 0) term_variables(ctx, n.b, seen, out);
 }
 
-void collect(const solver::Context& ctx, solver::FormulaId f, std::vector<char>& seen, std::vector<int>& out) {
+void collect(const solver::Context& ctx, solver::FormulaId f, std::unordered_set<TermId>& seen, std::vector<int>& out) {
   const solver::FormulaNode& n = ctx.formula(f);
   if (n.kind == FKind::Atom) term_variables(ctx, n.term, seen, out);
   for (const solver::FormulaId c : n.children) collect(ctx, c, seen, out);
@@ -110,14 +111,14 @@ TermId substitute_term(solver::Context& ctx, TermId t, const std::map<int, TermI
 }
 
 void formula_variables(const solver::Context& ctx, solver::FormulaId f, std::vector<int>& out) {
-  std::vector<char> seen(ctx.term_count(), 0);
+  std::unordered_set<TermId> seen;
   collect(ctx, f, seen, out);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
 void term_variables(const solver::Context& ctx, TermId t, std::vector<int>& out) {
-  std::vector<char> seen(ctx.term_count(), 0);
+  std::unordered_set<TermId> seen;
   term_variables(ctx, t, seen, out);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());

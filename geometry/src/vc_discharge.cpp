@@ -37,7 +37,46 @@ struct Query {
   std::vector<int> variables;      // the variables the query or the shapes read
   std::vector<int> shape_vars;     // footprint VCs: the state variables the two shapes read
   std::vector<int> point_vars;     // footprint VCs: p.x, p.y, p.z
+  // Footprint VCs: what the box search assumes, the conjuncts of the hypothesis linked to the shapes'
+  // variables through shared variables (a cone of influence). The rest constrains only variables the
+  // shapes cannot see; assuming less, a proof on the boxes holds for the VC. Witnesses are searched under
+  // the whole hypothesis (`formula`), so a refutation is always a state of the VC.
+  FormulaId box_hypothesis = -1;
 };
+
+// The top-level conjuncts of `f` linked to `seed` (variables) through shared variables, as one formula.
+FormulaId linked_conjuncts(solver::Context& ctx, FormulaId f, const std::vector<int>& seed) {
+  std::vector<FormulaId> conjuncts, todo{f};
+  while (!todo.empty()) {
+    const FormulaId g = todo.back();
+    todo.pop_back();
+    const solver::FormulaNode& n = ctx.formula(g);
+    if (n.kind == solver::FKind::And) todo.insert(todo.end(), n.children.begin(), n.children.end());
+    else conjuncts.push_back(g);
+  }
+  std::vector<std::vector<int>> vars(conjuncts.size());
+  for (std::size_t i = 0; i < conjuncts.size(); ++i) formula_variables(ctx, conjuncts[i], vars[i]);
+  std::vector<char> in(ctx.variables().size(), 0), kept(conjuncts.size(), 0);
+  for (const int v : seed) in[static_cast<std::size_t>(v)] = 1;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (std::size_t i = 0; i < conjuncts.size(); ++i) {
+      if (kept[i]) continue;
+      // A conjunct without variables (true, or false: the VC is then vacuous) always stays.
+      bool linked = vars[i].empty();
+      for (const int v : vars[i]) linked = linked || in[static_cast<std::size_t>(v)];
+      if (!linked) continue;
+      kept[i] = 1;
+      grew = true;
+      for (const int v : vars[i]) in[static_cast<std::size_t>(v)] = 1;
+    }
+  }
+  std::vector<FormulaId> out;
+  for (std::size_t i = 0; i < conjuncts.size(); ++i)
+    if (kept[i]) out.push_back(conjuncts[i]);
+  if (out.size() == conjuncts.size()) return f;
+  return ctx.conj(std::move(out));
+}
 
 SymPoint shifted(solver::Context& ctx, const SymPoint& p, int axis, double by) {
   SymPoint q = p;
@@ -106,6 +145,7 @@ Query prepare(VcSet& set, const Vc& vc, double eps) {
       for (const solver::TermId t : vc.point.c) q.point_vars.push_back(ctx.term(t).n);
       merge(q.shape_vars, shape_variables(ctx, *vc.a));
       merge(q.shape_vars, shape_variables(ctx, *vc.b));
+      q.box_hypothesis = linked_conjuncts(ctx, vc.hypothesis, q.shape_vars);
       if (vc.in_a < 0 || vc.in_b < 0) break;
       if (vc_shape(vc.kind) == VcShape::Contained) {
         q.formula = ctx.conj({vc.hypothesis, vc.in_a, ctx.negate(vc.in_b)});
@@ -611,7 +651,7 @@ class Decider {
   void examine(const Vc& vc, const Query& q, const ShapeReads& reads, Pending& p, int depth) const {
     p.examined = true;
     p.contracted = p.box;
-    if (!solver::contract(ctx_, vc.hypothesis, p.contracted, solver_options())) {
+    if (!solver::contract(ctx_, q.box_hypothesis >= 0 ? q.box_hypothesis : vc.hypothesis, p.contracted, solver_options())) {
       p.outcome = Pending::Gone;
       p.contracted = Box();
       return;
@@ -640,7 +680,7 @@ class Decider {
     VcResult r;
     Box root = domain_of_variables(ctx_, q.variables);
     const solver::Options so = solver_options();
-    if (!solver::contract(ctx_, vc.hypothesis, root, so)) {
+    if (!solver::contract(ctx_, q.box_hypothesis >= 0 ? q.box_hypothesis : vc.hypothesis, root, so)) {
       r.verdict = VcVerdict::Proved;
       r.how = "vacuous: no state satisfies the hypotheses (proved unsatisfiable)";
       return r;

@@ -139,14 +139,20 @@ FormulaId Context::push(FormulaNode n) {
 }
 
 FormulaId Context::truth() {
-  FormulaNode n;
-  n.kind = FKind::True;
-  return push(n);
+  if (true_ < 0) {
+    FormulaNode n;
+    n.kind = FKind::True;
+    true_ = push(n);
+  }
+  return true_;
 }
 FormulaId Context::falsity() {
-  FormulaNode n;
-  n.kind = FKind::False;
-  return push(n);
+  if (false_ < 0) {
+    FormulaNode n;
+    n.kind = FKind::False;
+    false_ = push(n);
+  }
+  return false_;
 }
 
 FormulaId Context::make_atom(TermId t, Rel rel) {

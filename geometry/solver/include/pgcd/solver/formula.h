@@ -141,6 +141,7 @@ class Context {
   std::unordered_map<TermNode, TermId, NodeHash> index_;
   std::vector<Variable> vars_;
   std::vector<FormulaNode> formulas_;
+  FormulaId true_ = -1, false_ = -1;  // one node each: every truth() and falsity() is the same formula
 };
 
 // Evaluate a single operator on interval operands (shared by evaluate() and the contractor).
