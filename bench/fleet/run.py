@@ -85,21 +85,25 @@ def main():
     md += ["", "![time and VCs against N](fleet.png)", ""]
     with open(os.path.join(args.out, "fleet.md"), "w") as f:
         f.write("\n".join(md))
-    data = os.path.join(args.out, "fleet.dat")
-    with open(data, "w") as f:
-        for r in rows:
-            if r["version"] == "proved" and r["verdict"] != "timeout":
-                f.write("%d %s %s\n" % (r["N"], r["seconds"], r["vcs"]))
+    data = {v: os.path.join(args.out, "fleet-%s.dat" % v) for v in ("proved", "collide")}
+    for version, path in data.items():
+        with open(path, "w") as f:
+            for r in rows:
+                if r["version"] == version and r["verdict"] != "timeout":
+                    f.write("%d %s %s\n" % (r["N"], r["seconds"], r["vcs"]))
     gp = ("set terminal pngcairo size 1400,600 font ',10'\nset output '%s'\nset multiplot layout 1,2\n"
-          "set logscale xy\nset xlabel 'N (carts)'\nset grid\n"
-          "set ylabel 'seconds'\nplot '%s' using 1:2 with linespoints title 'time (proved version)'\n"
-          "set ylabel 'VCs'\nplot '%s' using 1:3 with linespoints title 'VCs (proved version)'\n") % (
-              os.path.join(args.out, "fleet.png"), data, data)
+          "set logscale xy\nset key left top\nset xlabel 'N (carts)'\nset grid\n"
+          "set ylabel 'seconds (wall, whole command)'\n"
+          "plot '%s' using 1:2 with linespoints title 'proved version', '%s' using 1:2 with linespoints title 'collide version'\n"
+          "set ylabel 'VCs'\n"
+          "plot '%s' using 1:3 with linespoints title 'proved version', '%s' using 1:3 with linespoints title 'collide version'\n") % (
+              os.path.join(args.out, "fleet.png"), data["proved"], data["collide"], data["proved"], data["collide"])
     try:
         subprocess.run(["gnuplot"], input=gp, text=True, check=True)
     except (OSError, subprocess.CalledProcessError) as e:
-        print("no plot: %s" % e, file=sys.stderr)
-    os.remove(data)
+        print("no plot (apt-get install gnuplot-nox): %s" % e, file=sys.stderr)
+    for path in data.values():
+        os.remove(path)
 
 
 if __name__ == "__main__":
