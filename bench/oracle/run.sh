@@ -23,7 +23,10 @@
 #   Example (bench/results/runtime-oracle.md):
 #     RUN=1 PROFILE=provable EXECUTIONS=1 TIMEOUT=3 CLI_JOBS=1 RUN_DT=0.02 BUILD=/tmp/run-oracle-bin \
 #       nice -n 10 bench/oracle/run.sh 2400 2
+#   The whole script is one function, read before it runs: editing this file during a long run (bash reads
+#   a script as it goes) cannot break the run's last steps.
 set -euo pipefail
+main() {
 root=$(cd "$(dirname "$0")/../.." && pwd)
 n=${1:-10000}
 jobs=${2:-2}
@@ -59,3 +62,5 @@ grep -h "^RUN DISAGREEMENT" -A6 "$out"/worker*.log || true
   { for (i = 2; i <= NF; ++i) { split($i, kv, "="); sum[kv[1]] += kv[2]; if (!(kv[1] in seen)) { seen[kv[1]] = 1; order[++k] = kv[1] } } }
   END { line = "TOTAL"; for (i = 1; i <= k; ++i) line = line " " order[i] "=" sum[order[i]]; print line }'
 exit $status
+}
+main "$@"
