@@ -37,5 +37,24 @@ TEST(PaperModels, ProvedModelsRunWithoutViolation) {
   }
 }
 
+// Handover as published: the carts overlap (fact sheet; pgcd-mc refutes it), and the run finds it with its
+// time: the Cart and the Carrier meet at t = 0.84, while the Carrier drives in.
+TEST(PaperModels, AsPublishedHandoverShowsTheCartsOverlapWithItsTime) {
+  const nlohmann::json r = run_model("models/handover/as-published.pgcdm");
+  ASSERT_FALSE(r.is_discarded());
+  EXPECT_EQ(r["exit_status"], 1) << r["message"];
+  const nlohmann::json* first = nullptr;
+  for (const nlohmann::json& v : r["violations"]) {
+    if (v["check"] != "collision") continue;
+    const auto parts = v["components"].get<std::vector<std::string>>();
+    if (parts == std::vector<std::string>{"Cart", "Carrier"}) {
+      first = &v;
+      break;
+    }
+  }
+  ASSERT_NE(first, nullptr) << r["violations"].dump(1);
+  EXPECT_EQ((*first)["time"], "0.84");
+}
+
 }  // namespace
 }  // namespace pgcd::runtime
