@@ -146,7 +146,8 @@ class Simulator {
 
  private:
   SimulationResult finish(RunStatus status, std::string message) {
-    if (status == RunStatus::Completed && violations_seen_) status = RunStatus::Violation;
+    // --keep-going: a run that goes on after violations still ends as a violation (exit 1), also at --until.
+    if ((status == RunStatus::Completed || status == RunStatus::UntilReached) && violations_seen_) status = RunStatus::Violation;
     result_.status = status;
     result_.message = std::move(message);
     result_.end_time = time_text();  // a violation between two step boundaries ends the run at its sample

@@ -107,6 +107,19 @@ annotate A { A0: x == 0; A1: x == 0; }
   EXPECT_NE(r.json["violations"][0]["message"].get<std::string>().find("A1"), std::string::npos);
 }
 
+// --keep-going --until: violations found before the stop still make the run a violation (exit 1). It
+// exited 0 as "until-reached" (found by the runtime oracle, tests/oracle/run_oracle.h).
+TEST(Simulator, KeepGoingUntilAfterAViolationExitsOne) {
+  const RunResult r = pgcd_run("keep-going-until", std::string(kBlock) + R"(
+process A : Block on world program { A0: Go(5); }
+initial A { x = 0; }
+obstacle wall = box(world, point(3, 0, 0.25), vector(0.1, 1, 0.25));
+)", {"--json", "--keep-going", "--until", "4"});
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_EQ(r.json["status"], "violation") << r.out;
+  EXPECT_FALSE(r.json["violations"].empty()) << r.out;
+}
+
 TEST(Simulator, ADeadlockAtRunTimeListsEveryProcess) {
   // Crossed sends: each waits for the other to receive.
   const RunResult r = pgcd_run("deadlock", std::string(kBlock) + R"(
