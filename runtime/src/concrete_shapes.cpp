@@ -348,18 +348,8 @@ bool outside(const Leaf& l, const Vec& p, double s) {
 
 // ---- building the leaves ------------------------------------------------------------------------------
 
-bool finite_shape(const PlacedShape& s) {
-  if (!s.frame.matrix().allFinite()) return false;
-  for (double v : s.scalars)
-    if (!std::isfinite(v)) return false;
-  for (const Vec& p : s.points)
-    if (!p.allFinite()) return false;
-  for (const PlacedShape& p : s.parts)
-    if (!finite_shape(p)) return false;
-  return true;
-}
-
-double scalar(const PlacedShape& s, std::size_t i) { return i < s.scalars.size() ? s.scalars[i] : 0.0; }
+bool finite_shape(const PlacedShape& s) { return s.all_finite(); }
+double scalar(const PlacedShape& s, std::size_t i) { return s.scalar(i); }
 
 void finish(Leaf& l) {
   double big = l.radius;

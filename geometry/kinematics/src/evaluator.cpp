@@ -707,4 +707,15 @@ double ModelEvaluator::inside_violation(const Expr& e, const Context& ctx, bool 
   return depth ? violated(std::max(0.0, *depth) + strict_gap(local.norm(), 0.0)) : 1.0;
 }
 
+bool PlacedShape::all_finite() const {
+  if (!frame.matrix().allFinite()) return false;
+  for (double v : scalars)
+    if (!std::isfinite(v)) return false;
+  for (const Eigen::Vector3d& p : points)
+    if (!p.allFinite()) return false;
+  for (const PlacedShape& p : parts)
+    if (!p.all_finite()) return false;
+  return true;
+}
+
 }  // namespace pgcd::geometry

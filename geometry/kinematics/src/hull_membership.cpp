@@ -24,18 +24,8 @@ constexpr double kRel = 1e-11;    // eta = kRel * (1 + the largest coordinate or
 constexpr int kMaxSteps = 64;     // GJK steps per query
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool finite_shape(const PlacedShape& s) {
-  if (!s.frame.matrix().allFinite()) return false;
-  for (double v : s.scalars)
-    if (!std::isfinite(v)) return false;
-  for (const Vec& p : s.points)
-    if (!p.allFinite()) return false;
-  for (const PlacedShape& p : s.parts)
-    if (!finite_shape(p)) return false;
-  return true;
-}
-
-double scalar(const PlacedShape& s, std::size_t i) { return i < s.scalars.size() ? s.scalars[i] : 0.0; }
+bool finite_shape(const PlacedShape& s) { return s.all_finite(); }
+double scalar(const PlacedShape& s, std::size_t i) { return s.scalar(i); }
 
 // The corners of the convex polygon {v : n_i . v <= b_i} (unit normals spanning every direction): the
 // intersections of two lines that satisfy all (within a rounding tolerance far below eta).

@@ -28,6 +28,12 @@ struct PlacedShape {
   std::vector<double> scalars;           // the scalar arguments, in order
   std::vector<Eigen::Vector3d> points;   // point and vector arguments, in order
   std::vector<PlacedShape> parts;        // union and hull operands that are shapes
+
+  // Every number of the shape and its parts is finite (a shape with an infinite or NaN number decides
+  // nothing about membership or overlap).
+  [[nodiscard]] bool all_finite() const;
+  // Scalar argument i, or 0 when the shape has fewer.
+  [[nodiscard]] double scalar(std::size_t i) const { return i < scalars.size() ? scalars[i] : 0.0; }
 };
 
 struct PointValue { Eigen::Vector3d p; };
