@@ -6,6 +6,7 @@ add_library(pgcd_kinematics
   src/evaluator.cpp
   src/shape_membership.cpp
   src/hull_membership.cpp
+  src/ball_polytope.cpp
   src/model_state.cpp
   src/show.cpp
   src/outline.cpp

@@ -26,6 +26,7 @@
 #include <Eigen/Dense>
 
 #include "pgcd/frontend/model_builtins.h"
+#include "pgcd/geometry/ball_polytope.h"
 #include "pgcd/geometry/hull_membership.h"
 #include "pgcd/geometry/separation.h"
 
@@ -33,6 +34,8 @@ namespace pgcd::runtime {
 namespace {
 
 using frontend::ShapeKind;
+using geometry::ball_directions;
+using geometry::ball_outer_vertices;
 using geometry::PlacedShape;
 using geometry::Point3;
 using geometry::Separation;
@@ -89,45 +92,6 @@ Poly concat(const std::vector<Poly>& ps) {
   Poly r;
   for (const Poly& p : ps) r.insert(r.end(), p.begin(), p.end());
   return r;
-}
-
-// 26 unit directions (the cube's neighbours): the inscribed points of a unit ball, and the faces of a
-// polytope around it whose vertices are computed once.
-const std::vector<Vec>& ball_directions() {
-  static const std::vector<Vec> d = [] {
-    std::vector<Vec> r;
-    for (int i = -1; i <= 1; ++i)
-      for (int j = -1; j <= 1; ++j)
-        for (int k = -1; k <= 1; ++k)
-          if (i || j || k) r.push_back(Vec(i, j, k).normalized());
-    return r;
-  }();
-  return d;
-}
-
-// Vertices of {x : d . x <= 1 for the 26 directions}, a polytope around the unit ball, grown by 1e-9 so
-// that the rounding of their computation cannot cut the ball.
-const std::vector<Vec>& ball_outer_vertices() {
-  static const std::vector<Vec> v = [] {
-    const std::vector<Vec>& d = ball_directions();
-    std::vector<Vec> r;
-    for (std::size_t i = 0; i < d.size(); ++i)
-      for (std::size_t j = i + 1; j < d.size(); ++j)
-        for (std::size_t k = j + 1; k < d.size(); ++k) {
-          Eigen::Matrix3d a;
-          a.row(0) = d[i];
-          a.row(1) = d[j];
-          a.row(2) = d[k];
-          if (std::fabs(a.determinant()) < 1e-9) continue;
-          const Vec x = a.inverse() * Vec(1, 1, 1);
-          const bool ok = std::all_of(d.begin(), d.end(), [&](const Vec& n) { return n.dot(x) <= 1 + 1e-9; });
-          if (!ok) continue;
-          if (std::none_of(r.begin(), r.end(), [&](const Vec& y) { return (y - x).norm() < 1e-9; })) r.push_back(x);
-        }
-    for (Vec& x : r) x *= 1 + 1e-9;
-    return r;
-  }();
-  return v;
 }
 
 // ---- distances ----------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/../.." && pwd)}
 cd "$root"
 
-kinematics_headers='pgcd/geometry/(evaluator|model_state|shape_membership|hull_membership|show|outline)\.h'
+kinematics_headers='pgcd/geometry/(evaluator|model_state|shape_membership|hull_membership|ball_polytope|show|outline)\.h'
 status=0
 
 # check FOLDER ALLOWED_REGEX [EXCLUDED_SUBFOLDER...]

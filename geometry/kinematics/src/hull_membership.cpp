@@ -2,6 +2,8 @@
 // functions of the parts, Gilbert's algorithm for the distance, certified margins on every answer.
 #include "pgcd/geometry/hull_membership.h"
 
+#include "pgcd/geometry/ball_polytope.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -341,34 +343,6 @@ Vec part_support(const Part& p, const Vec& n) {
   return p.linear * x + p.translation;
 }
 
-// The 48 vertices of {x : d . x <= 1 for the 26 unit directions of the cube's neighbours}, a polytope
-// around the unit ball (the farthest vertex at 1.128), grown by 1e-9 so that rounding cannot cut it.
-const std::vector<Vec>& ball_polytope() {
-  static const std::vector<Vec> vertices = [] {
-    std::vector<Vec> d;
-    for (int i = -1; i <= 1; ++i)
-      for (int j = -1; j <= 1; ++j)
-        for (int k = -1; k <= 1; ++k)
-          if (i || j || k) d.push_back(Vec(i, j, k).normalized());
-    std::vector<Vec> r;
-    for (std::size_t i = 0; i < d.size(); ++i)
-      for (std::size_t j = i + 1; j < d.size(); ++j)
-        for (std::size_t k = j + 1; k < d.size(); ++k) {
-          Eigen::Matrix3d a;
-          a.row(0) = d[i];
-          a.row(1) = d[j];
-          a.row(2) = d[k];
-          if (std::fabs(a.determinant()) < 1e-9) continue;
-          const Vec x = a.inverse() * Vec(1, 1, 1);
-          if (!std::all_of(d.begin(), d.end(), [&](const Vec& n) { return n.dot(x) <= 1 + 1e-9; })) continue;
-          if (std::none_of(r.begin(), r.end(), [&](const Vec& y) { return (y - x).norm() < 1e-9; })) r.push_back(x);
-        }
-    for (Vec& x : r) x *= 1 + 1e-9;
-    return r;
-  }();
-  return vertices;
-}
-
 // The point of hull(w) nearest to p, over every subset of at most four of the points (their affine
 // nearest point where its weights are >= 0): the weights (summing to 1) replace `lambda`, the points
 // with zero weight are dropped. Any choice gives a point of the hull (the weights are checked), so
@@ -509,7 +483,7 @@ bool HullMembership::contains_ball(const Eigen::Vector3d& p, double radius) cons
   // those points lies in the hull and contains the polytope shrunk by delta, hence ball(p, rho - delta),
   // and rho - delta - (the rounding of c, far below delta) >= radius.
   const double rho = radius + 2 * delta;
-  for (const Vec& v : ball_polytope()) {
+  for (const Vec& v : ball_outer_vertices()) {
     if (nearest(parts_, p + rho * v).dist_hi > delta) return false;
   }
   return true;
