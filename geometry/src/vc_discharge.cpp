@@ -247,6 +247,9 @@ class Decider {
     return r;
   }
 
+  // The time limit has passed (never without one).
+  bool out_of_time() const { return deadline_ && std::chrono::steady_clock::now() >= *deadline_; }
+
  private:
   solver::Options solver_options() const {
     solver::Options o;
@@ -255,8 +258,6 @@ class Decider {
     o.deadline = deadline_;
     return o;
   }
-
-  bool out_of_time() const { return deadline_ && std::chrono::steady_clock::now() >= *deadline_; }
 
   VcResult implication(const Query& q) const {
     VcResult r;
@@ -871,37 +872,33 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   if (options.time_limit_seconds > 0)
     deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(options.time_limit_seconds));
   const Decider decider(set, options, world_frame(*set.ctx), deadline);
-  const auto out_of_time = [&] {
-    return options.time_limit_seconds > 0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > options.time_limit_seconds;
-  };
   // The VCs that are another's up to renaming (Vc::same_as) go second: a proof is copied.
   std::vector<std::size_t> first, second;
   for (std::size_t i = 0; i < set.vcs.size(); ++i) (set.vcs[i].same_as ? second : first).push_back(i);
   const auto decide_one = [&](std::size_t i) {
-      const Vc& vc = set.vcs[i];
-      if (vc.same_as && *vc.same_as < results.size() && results[*vc.same_as].verdict == VcVerdict::Proved) {
-        const VcResult& rep = results[*vc.same_as];
-        results[i].verdict = VcVerdict::Proved;
-        results[i].vacuous = rep.vacuous;
-        results[i].how = "as " + set.vcs[*vc.same_as].id + " (the same type with the same parameters, in its own frame): " + rep.how;
-      } else if (out_of_time()) {
-        results[i].verdict = VcVerdict::Unknown;
-        results[i].how = "not decided: the time limit was reached before this VC was started";
-      } else if (!vc.error.empty()) {
-        results[i].verdict = VcVerdict::Unknown;
-        results[i].how = "could not be generated: " + vc.error;
-      } else if (vc_shape(vc.kind) == VcShape::Contained && vc.a && vc.b && same_shape(*vc.a, *vc.b)) {
-        results[i].verdict = VcVerdict::Proved;
-        results[i].how = "the two footprints are the same shape";
-      } else {
-        results[i] = decider.decide(vc, queries[i]);
-        demote_unknown_argument_witness(set, vc, queries[i], results[i]);
-      }
-      if (options.on_done) {
-        const std::lock_guard<std::mutex> lock(progress);
-        options.on_done(set.vcs[i], results[i], ++done, set.vcs.size());
-      }
+    const Vc& vc = set.vcs[i];
+    if (vc.same_as && *vc.same_as < results.size() && results[*vc.same_as].verdict == VcVerdict::Proved) {
+      const VcResult& rep = results[*vc.same_as];
+      results[i].verdict = VcVerdict::Proved;
+      results[i].vacuous = rep.vacuous;
+      results[i].how = "as " + set.vcs[*vc.same_as].id + " (the same type with the same parameters, in its own frame): " + rep.how;
+    } else if (decider.out_of_time()) {
+      results[i].verdict = VcVerdict::Unknown;
+      results[i].how = "not decided: the time limit was reached before this VC was started";
+    } else if (!vc.error.empty()) {
+      results[i].verdict = VcVerdict::Unknown;
+      results[i].how = "could not be generated: " + vc.error;
+    } else if (vc_shape(vc.kind) == VcShape::Contained && vc.a && vc.b && same_shape(*vc.a, *vc.b)) {
+      results[i].verdict = VcVerdict::Proved;
+      results[i].how = "the two footprints are the same shape";
+    } else {
+      results[i] = decider.decide(vc, queries[i]);
+      demote_unknown_argument_witness(set, vc, queries[i], results[i]);
+    }
+    if (options.on_done) {
+      const std::lock_guard<std::mutex> lock(progress);
+      options.on_done(set.vcs[i], results[i], ++done, set.vcs.size());
+    }
   };
   const auto run = [&] {
     for (const std::vector<std::size_t>* group : {&first, &second})
