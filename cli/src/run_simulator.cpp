@@ -300,7 +300,7 @@ int run_simulator(const std::vector<std::string>& args, std::ostream& out, std::
       ro.node_arguments.push_back(a);
     }
     std::ostringstream progress;
-    const runtime::SimulationResult r = runtime::run_over_ros(*loaded.info, loaded.system, ro, quiet || json ? progress : err);
+    const runtime::SimulationResult r = runtime::run_over_ros(loaded.system, ro, quiet || json ? progress : err);
     return report(r, positional[0], json, quiet, out, err);
   }
 

@@ -143,8 +143,8 @@ struct NodeView {
 
 class Coordinator {
  public:
-  Coordinator(const frontend::ModelInfo& info, const checker::SystemSpec& system, const RosOptions& opt, std::ostream& progress)
-      : info_(info), system_(system), opt_(opt), progress_(progress), wiring_(ros_wiring(system)) {}
+  Coordinator(const checker::SystemSpec& system, const RosOptions& opt, std::ostream& progress)
+      : system_(system), opt_(opt), progress_(progress), wiring_(ros_wiring(system)) {}
 
   SimulationResult run() {
     result_.final_state = opt_.initial;
@@ -489,7 +489,6 @@ class Coordinator {
     }
   }
 
-  const frontend::ModelInfo& info_;
   const checker::SystemSpec& system_;
   const RosOptions& opt_;
   std::ostream& progress_;
@@ -509,8 +508,7 @@ class Coordinator {
 
 }  // namespace
 
-SimulationResult run_over_ros(const frontend::ModelInfo& info, const checker::SystemSpec& system, const RosOptions& options,
-                              std::ostream& progress) {
+SimulationResult run_over_ros(const checker::SystemSpec& system, const RosOptions& options, std::ostream& progress) {
   struct sigaction action {}, old_int{}, old_term{};
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
@@ -519,7 +517,7 @@ SimulationResult run_over_ros(const frontend::ModelInfo& info, const checker::Sy
   interrupted = 0;
   SimulationResult r;
   {
-    Coordinator c(info, system, options, progress);
+    Coordinator c(system, options, progress);
     r = c.run();
   }
   sigaction(SIGINT, &old_int, nullptr);

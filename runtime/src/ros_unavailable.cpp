@@ -7,7 +7,7 @@ namespace pgcd::runtime {
 
 bool ros_backend_built() { return false; }
 
-SimulationResult run_over_ros(const frontend::ModelInfo&, const checker::SystemSpec&, const RosOptions&, std::ostream&) {
+SimulationResult run_over_ros(const checker::SystemSpec&, const RosOptions&, std::ostream&) {
   SimulationResult r;
   r.status = RunStatus::InputError;
   r.message = "this pgcd-run was built without the ROS backend (configure with -DPGCD_WITH_ROS=ON)";

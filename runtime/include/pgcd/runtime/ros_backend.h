@@ -56,8 +56,8 @@ struct RosOptions {
 bool ros_backend_built();
 
 // Runs the model over ROS (the coordinator). `progress` gets one line per phase (master, nodes, start).
-SimulationResult run_over_ros(const frontend::ModelInfo& info, const checker::SystemSpec& system,
-                              const RosOptions& options, std::ostream& progress);
+// The nodes read the model themselves (each is pgcd-run with the same arguments), so it needs the programs only.
+SimulationResult run_over_ros(const checker::SystemSpec& system, const RosOptions& options, std::ostream& progress);
 
 // One node (the program of `process`): waits for `go T0` on `control`, runs, and writes its events,
 // status and state as JSON lines on `out` until it is stopped (SIGINT). Returns the exit status of the OS
