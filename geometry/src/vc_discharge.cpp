@@ -652,7 +652,7 @@ class Decider {
   void examine(const Vc& vc, const Query& q, const ShapeReads& reads, Pending& p, int depth) const {
     p.examined = true;
     p.contracted = p.box;
-    if (!solver::contract(ctx_, q.box_hypothesis >= 0 ? q.box_hypothesis : vc.hypothesis, p.contracted, solver_options())) {
+    if (!solver::contract(ctx_, q.box_hypothesis, p.contracted, solver_options())) {
       p.outcome = Pending::Gone;
       p.contracted = Box();
       return;
@@ -681,7 +681,7 @@ class Decider {
     VcResult r;
     Box root = domain_of_variables(ctx_, q.variables);
     const solver::Options so = solver_options();
-    if (!solver::contract(ctx_, q.box_hypothesis >= 0 ? q.box_hypothesis : vc.hypothesis, root, so)) {
+    if (!solver::contract(ctx_, q.box_hypothesis, root, so)) {
       r.verdict = VcVerdict::Proved;
       r.how = "vacuous: no state satisfies the hypotheses (proved unsatisfiable)";
       return r;
