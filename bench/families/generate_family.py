@@ -33,12 +33,39 @@ Families (N >= 1 unless noted):
   docking-repaired the same robots; a station accepts `arrive` at all times and queues the request
                    (one tracked flag per robot of the station), granting in turn on `leave`.
                    Deadlock-free.
+  patrol           N carts P1..PN and a base B: local nondeterminism between motions.  A cart scans,
+                   avoids an obstacle or not (`if (blocked)`, untracked: never assigned), drives while
+                   `far` (untracked) holds, counts its laps (tracked, 0..1) and every second lap reports
+                   to B and waits for `ok`.  B takes reports from any cart (an any-sender receive) and
+                   answers at once, in zero time.  Deadlock-free, loops forever.
+  patrol-deadlock  the same carts; B logs (a motion) after each answer, so a cart that reports while B
+                   logs blocks at its send: a DEADLOCK (N >= 2: two carts report in one round).
+  collect          N workers W1..WN and a collector C.  A worker works while `more` (untracked), then
+                   sends `result(i)` or, when `broken` (untracked), `fail(i)` to C, and waits for C's
+                   `ack`.  C takes both labels from any worker (an any-sender receive) and answers at
+                   once; after every second result (a tracked toggle) it waits in a receive whose
+                   waiting motion is Store, so it is never busy when a worker sends.  Deadlock-free,
+                   loops forever.
+  collect-deadlock the same, but a worker whose job failed asks C to `retry` before it waits for the ack,
+                   a label C never takes: a DEADLOCK once a job breaks.
+  pipeline         a producer P, N stages S1..SN and a sink K: N items in flight.  P loads and sends an
+                   item (its number, tracked) to S1 every round, N of them, then stops; stage i receives
+                   from its left neighbour, works on the item in one motion whose argument depends on
+                   `heavy` (untracked) and hands it to its right neighbour, forever; K takes items
+                   forever.  A stage is back at its receive when the next item comes.  Deadlock-free
+                   (idle forever at the end).
+  pipeline-deadlock the same, but a heavy item takes an extra motion (Inspect), so the next item finds
+                   the stage busy and its sender blocks: a DEADLOCK (N >= 2).
+
+The last six families are built to be hard for partial-order reduction (issue 16): branches on
+untracked data between motions, receives that accept several senders, several items in flight.
 """
 import math
 import os
 import sys
 
-FAMILIES = ("relay", "turntable", "fetch", "docking", "docking-repaired")
+FAMILIES = ("relay", "turntable", "fetch", "docking", "docking-repaired", "patrol", "patrol-deadlock",
+            "collect", "collect-deadlock", "pipeline", "pipeline-deadlock")
 
 
 def relay(n):
@@ -267,6 +294,156 @@ def release_chain(us, ind):
     return out
 
 
+def answer_chain(us, var, label, ind, prefix):
+    """if (var == u) send(<prefix>u, label, 0); else if ... for every u of us."""
+    out = []
+    for idx, u in enumerate(us):
+        if len(us) == 1:
+            out.append(ind + "send(%s%d, %s, 0);" % (prefix, u, label))
+        elif idx == 0:
+            out.append(ind + "if (%s == %d) send(%s%d, %s, 0);" % (var, u, prefix, u, label))
+        elif idx == len(us) - 1:
+            out.append(ind + "else send(%s%d, %s, 0);" % (prefix, u, label))
+        else:
+            out.append(ind + "else if (%s == %d) send(%s%d, %s, 0);" % (var, u, prefix, u, label))
+    return out
+
+
+def patrol(n, deadlock):
+    progs = {}
+    carts = list(range(1, n + 1))
+    b = ["# patrol, base B: answers every report at once%s." % (
+        " and then logs it (a motion: a cart reporting meanwhile blocks)" if deadlock else ""),
+         "while (true) {",
+         "  BW: receive(Idle) {",
+         "    case report(k) => {"]
+    b += answer_chain(carts, "k", "ok", "      ", "P")
+    if deadlock:
+        b += ["      BL: Log;"]
+    b += ["    }", "  }", "}"]
+    progs["B"] = b
+    for i in carts:
+        progs["P%d" % i] = [
+            "# patrol, cart P%d: scans, avoids when blocked, drives while far (both untracked)," % i,
+            "# reports every second lap.",
+            "laps = 0;",
+            "while (true) {",
+            "  P%dS: Scan(%d);" % (i, i),
+            "  if (blocked) {",
+            "    P%dA: Avoid;" % i,
+            "  } else {",
+            "    skip;",
+            "  }",
+            "  while (far) {",
+            "    P%dD: Drive(1);" % i,
+            "  }",
+            "  laps = laps + 1;",
+            "  if (laps == 2) {",
+            "    laps = 0;",
+            "    send(B, report, %d);" % i,
+            "    P%dW: receive(B, Idle) {" % i,
+            "      case ok() => skip;",
+            "    }",
+            "  }",
+            "}",
+        ]
+    return progs, ("deadlock" if deadlock and n >= 2 else "ok")
+
+
+def collect(n, deadlock):
+    progs = {}
+    ws = list(range(1, n + 1))
+    c = ["# collect, collector C: takes results and failures from any worker and answers the sender;",
+         "# after every second result it stores while it waits (the waiting motion of its receive).",
+         "got = 0;",
+         "while (true) {",
+         "  if (got == 0) {",
+         "    CW: receive(Idle) {",
+         "      case result(k) => {",
+         "        got = 1;"]
+    c += answer_chain(ws, "k", "ack", "        ", "W")
+    c += ["      }",
+          "      case fail(k) => {"]
+    c += answer_chain(ws, "k", "ack", "        ", "W")
+    c += ["      }",
+          "    }",
+          "  } else {",
+          "    CS: receive(Store) {",
+          "      case result(k) => {",
+          "        got = 0;"]
+    c += answer_chain(ws, "k", "ack", "        ", "W")
+    c += ["      }",
+          "      case fail(k) => {"]
+    c += answer_chain(ws, "k", "ack", "        ", "W")
+    c += ["      }", "    }", "  }", "}"]
+    progs["C"] = c
+    for i in ws:
+        w = ["# collect, worker W%d: works while more (untracked), reports a result or a failure," % i,
+             "# waits for the ack.",
+             "while (true) {",
+             "  W%dJ: Work(%d);" % (i, i),
+             "  while (more) {",
+             "    W%dM: Work(%d);" % (i, i),
+             "  }",
+             "  if (broken) {",
+             "    send(C, fail, %d);" % i]
+        if deadlock:
+            w += ["    send(C, retry, %d);" % i]
+        w += ["  } else {",
+              "    send(C, result, %d);" % i,
+              "  }",
+              "  W%dA: receive(C, Idle) {" % i,
+              "    case ack() => skip;",
+              "  }",
+              "}"]
+        progs["W%d" % i] = w
+    return progs, ("deadlock" if deadlock else "ok")
+
+
+def pipeline(n, deadlock):
+    progs = {}
+    progs["P"] = [
+        "# pipeline, producer P: loads %d items, one a round, and sends each to S1, then stops." % n,
+        "i = 0;",
+        "while (i < %d) {" % n,
+        "  PL: Load;",
+        "  send(S1, item, i);",
+        "  i = i + 1;",
+        "}",
+    ]
+    for i in range(1, n + 1):
+        left = "P" if i == 1 else "S%d" % (i - 1)
+        right = "K" if i == n else "S%d" % (i + 1)
+        body = [
+            "# pipeline%s, stage S%d: receives from %s, works on the item (harder when heavy," % (
+                "-deadlock" if deadlock else "", i, left),
+            "# untracked), hands it on to %s." % right,
+            "while (true) {",
+            "  S%dR: receive(%s, Idle) {" % (i, left),
+            "    case item(v) => skip;",
+            "  }",
+            "  if (heavy) {"]
+        if deadlock:
+            body += ["    S%dI: Inspect(%d);" % (i, i)]
+        body += [
+            "    S%dH: Work(2);" % i,
+            "  } else {",
+            "    S%dL: Work(1);" % i,
+            "  }",
+            "  send(%s, item, v);" % right,
+            "}",
+        ]
+        progs["S%d" % i] = body
+    progs["K"] = [
+        "# pipeline, sink K: takes items forever.",
+        "while (true) {",
+        "  KR: receive(S%d, Idle) {" % n,
+        "    case item(v) => skip;",
+        "  }",
+        "}",
+    ]
+    return progs, ("deadlock" if deadlock and n >= 2 else "ok")
+
 def main(argv):
     if len(argv) != 4 or argv[1] not in FAMILIES:
         sys.stderr.write("usage: generate_family.py {%s} N OUTDIR\n" % "|".join(FAMILIES))
@@ -278,6 +455,12 @@ def main(argv):
         progs, expected = turntable(n)
     elif family == "fetch":
         progs, expected = fetch(n)
+    elif family.startswith("patrol"):
+        progs, expected = patrol(n, family.endswith("-deadlock"))
+    elif family.startswith("collect"):
+        progs, expected = collect(n, family.endswith("-deadlock"))
+    elif family.startswith("pipeline"):
+        progs, expected = pipeline(n, family.endswith("-deadlock"))
     else:
         progs, expected = docking(n, family == "docking-repaired")
     os.makedirs(outdir, exist_ok=True)

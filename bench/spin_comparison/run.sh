@@ -18,7 +18,7 @@ TIMEOUT_S="${TIMEOUT_S:-120}"
 SPIN_STOP_S="${SPIN_STOP_S:-30}"
 MEM_MB="${MEM_MB:-8192}"
 WORK="${WORK:-$(mktemp -d /tmp/spin-comparison.XXXXXX)}"
-FAMILIES="${FAMILIES:-relay turntable fetch docking docking-repaired}"
+FAMILIES="${FAMILIES:-relay turntable fetch docking docking-repaired patrol patrol-deadlock collect collect-deadlock pipeline pipeline-deadlock}"
 TIME=/usr/bin/time
 
 for tool in "$PGCD" spin gcc python3 "$TIME"; do
@@ -33,6 +33,8 @@ ladder() {
     fetch) echo "2 8 32 64" ;;
     docking) echo "2 4 6 8 10 12" ;;
     docking-repaired) echo "2 4 5 6 7 8" ;;
+    patrol|patrol-deadlock|collect|collect-deadlock) echo "2 3 4 5 6 7" ;;
+    pipeline|pipeline-deadlock) echo "2 4 6 8 10 12 14 16" ;;
   esac
 }
 
