@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <tuple>
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -697,6 +698,7 @@ class Decider {
     std::vector<Pending> work(1);
     work[0].box = root;  // root is read again by the last resort
     std::vector<Box> stuck;  // undecided boxes that cannot be split further (or left by the budget)
+    std::size_t unsplittable = 0;  // stuck[0, unsplittable) could not be split; the rest were left unexamined
     std::size_t enclosure_boxes = 0;
     const std::size_t lookahead = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
     std::vector<Pending*> batch;
@@ -729,6 +731,7 @@ class Decider {
       if (item.outcome == Pending::Gone || item.outcome == Pending::Decided) continue;
       if (item.outcome == Pending::Stuck) {
         stuck.push_back(std::move(item.contracted));
+        unsplittable = stuck.size();
         if (stuck.size() >= 8) {
           for (Pending& b : work) stuck.push_back(std::move(b.box));
           break;
@@ -755,17 +758,20 @@ class Decider {
       r.how = "not decided: the time limit was reached after " + std::to_string(enclosure_boxes) + " state boxes";
       return r;
     }
-    // Witness candidates: the stuck boxes (tiny, often on the boundary of the meeting region) and the
-    // boxes left by the budget; those whose enclosures overlap most first, where a point deep in both
-    // footprints (or far outside the outer one) is likeliest.
+    // Witness candidates: the boxes that could not be split (tiny, where the enclosures are all but exact:
+    // a violation is likeliest there), then the boxes left by the budget or by the eighth stuck box; in
+    // each group those whose enclosures overlap most first, where a point deep in both footprints (or far
+    // outside the outer one) is likeliest. (Large boxes first sent the witness search to the states a
+    // box's first solution happens to be, far from the stuck corners of Fetch's inv-containment VCs.)
     std::optional<Point3> up = Point3{0, 0, 1};
-    std::vector<std::pair<double, std::size_t>> order;
+    std::vector<std::tuple<bool, double, std::size_t>> order;
     for (std::size_t k = 0; k < stuck.size() && k < 64; ++k) {
-      order.emplace_back(-undecidedness(vc, stuck[k], vc_shape(vc.kind) == VcShape::Disjoint ? up : std::nullopt), k);
+      order.emplace_back(k >= unsplittable,
+                         -undecidedness(vc, stuck[k], vc_shape(vc.kind) == VcShape::Disjoint ? up : std::nullopt), k);
     }
     std::sort(order.begin(), order.end());
     for (std::size_t k = 0; k < order.size() && k < 12 && q.formula >= 0; ++k) {
-      if (auto w = witness_in(vc, q, stuck[order[k].second], r.boxes)) {
+      if (auto w = witness_in(vc, q, stuck[std::get<2>(order[k])], r.boxes)) {
         r.verdict = VcVerdict::Refuted;
         r.how = witness_how(vc);
         r.witness = std::move(*w);

@@ -217,6 +217,15 @@ TEST_P(AsPublished, TheFactSheetViolationsAreRefuted) {
   // §6 item 1: the published AbsArm is not an over-approximation of the arm, in every experiment (at
   // the folded pose the base-rim point (0.13, 0, 0.229) of the mount frame is outside the half-ball).
   EXPECT_EQ(refuted_matching(r, "abstraction/(A|Arm)"), 1) << not_proved(r);
+  if (GetParam() == "fetch" || GetParam() == "underpass") {
+    // Every VC decided. The arm's footprint leaves its published half-ball where both joints are at
+    // -13π/18 (the upper arm's rim at the shoulder lies 0.296 from the mount, the half-ball's radius there
+    // is 0.278): the witness search must look at the boxes that could not be split, at that corner, before
+    // the large boxes the budget left (it looked at those first and left these VCs unknown).
+    EXPECT_EQ(r.summary.unknown, 0u) << not_proved(r);
+    const std::string containment = GetParam() == "fetch" ? "c3/(inv|post)-containment/A|c4/(pre|inv)-containment/A" : "c13/inv-containment/Arm";
+    EXPECT_EQ(refuted_matching(r, containment), GetParam() == "fetch" ? 4 : 1) << not_proved(r);
+  }
   if (GetParam() == "handover") {
     // §6 item 3: the carts overlap (the Carrier's mount at (1, 0) puts its box into the Cart's cylinders).
     EXPECT_GE(refuted_matching(r, "c[0-9]+/(pre|inv|post)-collision/Cart/Carrier"), 1) << not_proved(r);
