@@ -11,3 +11,9 @@ if(TARGET pgcd_differential)
   add_executable(differential_fuzz differential_fuzz.cpp)
   target_link_libraries(differential_fuzz PRIVATE pgcd_differential)
 endif()
+
+# Where the explorer's states come from (issue 16): the explorer's StateOrigins counters on programs.
+# It reads the checker's private headers on purpose (a measuring tool, not a user of the API).
+add_executable(explorer_states explorer_states.cpp)
+target_include_directories(explorer_states PRIVATE ${PROJECT_SOURCE_DIR}/checker/src)
+target_link_libraries(explorer_states PRIVATE pgcd_checker pgcd_frontend)

@@ -43,6 +43,7 @@ struct Candidate {
 struct Expansion {
   State s;
   bool reduced = false;  // POR used a reduced candidate
+  bool proviso = false;  // the cycle proviso replaced the reduced expansion by the full one
   // succ[0, count): the zero-time successors, or the round's. Entries past count keep their buffers
   // for the next state expanded into this slot.
   std::vector<Candidate> succ;
@@ -74,6 +75,7 @@ void expand(const Model& m, const PartialOrder* por, std::string_view stored, Ex
   decode_state(m, stored, e.s);
   e.count = 0;
   e.reduced = false;
+  e.proviso = false;
   e.round = false;
   e.children = 0;
   scratch.clear();
@@ -213,6 +215,7 @@ class Search {
         zero_time_steps(m_, e.s, succs_);
         e.count = 0;
         for (const auto& sc : succs_) e.push(m_, sc.step, sc.state);
+        e.proviso = true;
       }
     }
   }
@@ -351,6 +354,9 @@ class Search {
           x_.first_deadlock_bytes = std::string(stored(begin, done));
         }
       }
+      steps_.clear();
+      for (std::size_t k = 0; k < e.count; ++k) steps_.push_back(e.succ[k].step);
+      x_.origins.count(m_, s, steps_.data(), steps_.size(), e.proviso);
       x_.parents.push(e.children);
       if (!over && !x_.widen_slot && passes_value_bound(s)) stop("a variable passed the bound on distinct values");
       if (x_.widen_slot) {
@@ -377,6 +383,7 @@ class Search {
   std::optional<PartialOrder> por_;
   std::set<std::vector<std::uint16_t>> idle_seen_;
   std::vector<Successor> succs_;
+  std::vector<Step> steps_;  // a state's steps, for StateOrigins
   std::vector<std::size_t> bounded_;  // the bounded slots, and the distinct values (encoded) of each
   std::vector<std::unordered_set<std::string>> distinct_;
   std::string value_bytes_;

@@ -46,6 +46,7 @@
 #include "seg_vector.h"
 #include "pgcd/checker/check_result.h"
 #include "state.h"
+#include "state_origins.h"
 #include "state_store.h"
 #include "transitions.h"
 
@@ -114,6 +115,7 @@ struct Exploration {
   std::optional<std::size_t> widen_slot;
   std::uint64_t peak_memory_bytes = 0;
   double seconds = 0.0;
+  StateOrigins origins;  // what each expanded state was expanded by (state_origins.h)
 
   std::size_t memory_bytes() const;
 };
