@@ -2,10 +2,11 @@
 // `NAME=FILE` like `pgcd-mc --deadlock`. Runs the explorer (checker/src/explorer.h) directly and prints
 // its StateOrigins counters (checker/src/state_origins.h) as one JSON object per configuration.
 //
-//   explorer_states [--no-por] [--proviso] [--abstract-data] NAME=FILE...
+//   explorer_states [--no-por] [--no-merge] [--proviso] [--abstract-data] NAME=FILE...
 //
 // --proviso turns on the explorer's BFS cycle proviso (not used by pgcd-mc, see por.h) to count how
-// often it expands a state fully. Exit status: 0, or 2 on a usage or input error.
+// often it expands a state fully (it runs without merged chains); --no-merge: POR without merging the
+// chains of local steps (local_chains.h), as pgcd-mc did before. Exit status: 0, or 2 on a usage or input error.
 #include <cstdio>
 #include <deque>
 #include <fstream>
@@ -23,14 +24,14 @@ namespace {
 using namespace pgcd;
 
 int usage() {
-  std::cerr << "usage: explorer_states [--no-por] [--proviso] [--abstract-data] NAME=FILE...\n";
+  std::cerr << "usage: explorer_states [--no-por] [--no-merge] [--proviso] [--abstract-data] NAME=FILE...\n";
   return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool por = true, proviso = false;
+  bool por = true, proviso = false, merge = true;
   checker::DataSemantics data = checker::DataSemantics::Tracked;
   std::deque<frontend::Program> programs;
   checker::SystemSpec system;
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--no-por") por = false;
     else if (a == "--proviso") proviso = true;
+    else if (a == "--no-merge") merge = false;
     else if (a == "--abstract-data") data = checker::DataSemantics::Abstract;
     else {
       const auto eq = a.find('=');
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
   checker::ExploreLimits limits;
   limits.partial_order_reduction = por;
   limits.cycle_proviso = por && proviso;
+  limits.merge_local_chains = por && merge;
   limits.max_states = 50'000'000;
   const checker::Exploration x = checker::explore(m, limits);
   const checker::StateOrigins& o = x.origins;
@@ -75,7 +78,8 @@ int main(int argc, char** argv) {
       "\"seconds\": %.3f, \"expanded\": %llu, \"round\": %llu, \"terminal\": %llu, \"local\": %llu, "
       "\"branch_if\": %llu, \"branch_if_nondet\": %llu, \"branch_loop\": %llu, \"branch_loop_nondet\": %llu, "
       "\"exit_end\": %llu, \"rendezvous\": %llu, \"full_mixed\": %llu, \"full_mixed_steps\": %llu, "
-      "\"stable\": %llu, \"local_while_others\": %llu, \"proviso_full\": %llu}\n",
+      "\"stable\": %llu, \"local_while_others\": %llu, \"proviso_full\": %llu, \"merged\": %s, "
+      "\"merged_edges\": %llu, \"merged_steps\": %llu}\n",
       por ? "true" : "false", limits.cycle_proviso ? "true" : "false", x.complete ? "true" : "false",
       static_cast<std::size_t>(x.store.size()), static_cast<unsigned long long>(x.transitions), x.seconds,
       static_cast<unsigned long long>(o.expanded), static_cast<unsigned long long>(o.round),
@@ -85,6 +89,7 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(o.exit_end), static_cast<unsigned long long>(o.rendezvous),
       static_cast<unsigned long long>(o.full_mixed), static_cast<unsigned long long>(o.full_mixed_steps),
       static_cast<unsigned long long>(o.stable), static_cast<unsigned long long>(o.local_while_others),
-      static_cast<unsigned long long>(o.proviso_full));
+      static_cast<unsigned long long>(o.proviso_full), x.merged ? "true" : "false",
+      static_cast<unsigned long long>(o.merged_edges), static_cast<unsigned long long>(o.merged_steps));
   return 0;
 }

@@ -12,6 +12,7 @@ add_library(pgcd_checker
   src/transitions.cpp
   src/combinations.cpp
   src/por.cpp
+  src/local_chains.cpp
   src/state_origins.cpp
   src/explorer.cpp
   src/properties.cpp

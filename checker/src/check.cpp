@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "combinations.h"
 #include "explorer.h"
@@ -57,6 +58,7 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   limits.progress = options.progress;
   limits.progress_interval_seconds = options.progress_interval_seconds;
   limits.partial_order_reduction = options.partial_order_reduction;
+  limits.merge_local_chains = options.partial_order_reduction;
   limits.jobs = options.jobs;
   limits.hash_compact = options.hash_compact;
   limits.max_distinct_values = options.data == DataSemantics::Tracked ? options.max_distinct_values : 0;
@@ -132,9 +134,23 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
 
   if (x.first_deadlock) {
     r.verdict = Verdict::Deadlock;
-    r.trace = path_to(m, x, *x.first_deadlock);
+    // With merged chains of local steps the BFS counts merged transitions, not steps: the trace comes
+    // from the reduced search without merging, stopped at its first deadlock (the shortest trace of the
+    // reduced graph, as without merging). If that search hits a limit, the merged search's trace stays.
+    std::optional<Exploration> unmerged;
+    if (x.merged) {
+      ExploreLimits again = limits;
+      again.merge_local_chains = false;
+      again.stop_at_first_deadlock = true;
+      again.progress = false;
+      if (again.time_limit_seconds > 0) again.time_limit_seconds = std::max(1.0, options.time_limit_seconds - spent);
+      unmerged.emplace(explore(m, again));
+      if (!unmerged->first_deadlock) unmerged.reset();
+    }
+    const Exploration& tx = unmerged ? *unmerged : x;
+    r.trace = path_to(m, tx, *tx.first_deadlock);
     State s;
-    decode_state(m, x.first_deadlock_bytes, s);
+    decode_state(m, tx.first_deadlock_bytes, s);
     r.final_state = describe_state(m, s);
   } else if (lasso) {
     r.verdict = Verdict::Zeno;

@@ -13,6 +13,7 @@
 #include <tbb/task_arena.h>
 
 #include "combinations.h"
+#include "local_chains.h"
 #include "por.h"
 
 namespace pgcd::checker {
@@ -33,9 +34,13 @@ double since(Clock::time_point t0) {
 }
 
 struct Candidate {
-  Step step;
+  Step step;  // a merged transition: its first step
   std::string bytes;
   std::uint64_t hash = 0;
+  // A merged transition (local_chains.h): its branch steps, each with the location it was taken at.
+  bool merged = false;
+  std::size_t merged_length = 0;
+  std::vector<std::pair<Step, std::uint16_t>> branches;
 };
 
 // One state's expansion, computed from its stored bytes alone, so that a chunk of states can be
@@ -57,6 +62,9 @@ struct Expansion {
     if (count == succ.size()) succ.emplace_back();
     Candidate& c = succ[count++];
     c.step = step;
+    c.merged = false;
+    c.merged_length = 0;
+    c.branches.clear();
     c.bytes.clear();
     encode_state(m, t, c.bytes);
     c.hash = StateStore::hash(c.bytes);
@@ -70,8 +78,8 @@ struct Expansion {
   }
 };
 
-void expand(const Model& m, const PartialOrder* por, std::string_view stored, Expansion& e,
-            std::vector<Successor>& scratch) {
+void expand(const Model& m, const PartialOrder* por, bool merge, std::string_view stored, Expansion& e,
+            std::vector<Successor>& scratch, std::vector<ChainSuccessor>& chains) {
   decode_state(m, stored, e.s);
   e.count = 0;
   e.reduced = false;
@@ -79,6 +87,22 @@ void expand(const Model& m, const PartialOrder* por, std::string_view stored, Ex
   e.round = false;
   e.children = 0;
   scratch.clear();
+  if (por && merge) {
+    chains.clear();
+    if (merged_successors(m, *por, e.s, chains)) {
+      e.reduced = true;
+      e.round_error.clear();
+      for (const auto& ch : chains) {
+        e.push(m, ch.steps.front(), ch.state);
+        Candidate& c = e.succ[e.count - 1];
+        c.merged = true;
+        c.merged_length = ch.steps.size();
+        for (std::size_t k = 0; k < ch.steps.size(); ++k)
+          if (ch.steps[k].kind == StepKind::Branch) c.branches.emplace_back(ch.steps[k], ch.froms[k]);
+      }
+      return;
+    }
+  }
   if (por) e.reduced = por->ample_steps(e.s, scratch);
   else zero_time_steps(m, e.s, scratch);
   for (const auto& sc : scratch) e.push(m, sc.step, sc.state);
@@ -111,6 +135,9 @@ class Search {
         t0_(Clock::now()),
         last_progress_(t0_) {
     x_.reduced = limits.partial_order_reduction;
+    // The cycle proviso compares single reduced steps with the store: it runs without merging.
+    merge_ = limits.partial_order_reduction && limits.merge_local_chains && !limits.cycle_proviso;
+    x_.merged = merge_;
     if (limits.partial_order_reduction) por_.emplace(m);
     x_.branch_outcomes.resize(m.procs.size());
     for (std::size_t p = 0; p < m.procs.size(); ++p) x_.branch_outcomes[p].assign(m.procs[p].locs.size(), 0);
@@ -198,12 +225,13 @@ class Search {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                             std::vector<Successor> scratch;
+                            std::vector<ChainSuccessor> chains;
                             for (std::size_t i = r.begin(); i != r.end(); ++i)
-                              expand(m_, po, stored(begin, i), chunk_[i], scratch);
+                              expand(m_, po, merge_, stored(begin, i), chunk_[i], scratch, chains);
                           });
       });
     } else {
-      for (std::size_t i = 0; i < count; ++i) expand(m_, po, stored(begin, i), chunk_[i], succs_);
+      for (std::size_t i = 0; i < count; ++i) expand(m_, po, merge_, stored(begin, i), chunk_[i], succs_, chains_);
     }
     if (limits_.cycle_proviso) {  // chunk_max_ == 1
       Expansion& e = chunk_[0];
@@ -334,7 +362,12 @@ class Search {
       if (!e.round && e.count > 0) {
         for (std::size_t k = 0; k < e.count; ++k) {
           const Step& step = e.succ[k].step;
-          if (step.kind == StepKind::Branch) x_.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
+          if (e.succ[k].merged) {
+            for (const auto& [b, from] : e.succ[k].branches)
+              x_.branch_outcomes[b.proc][from] |= b.choice == 0 ? 1 : 2;
+            ++x_.origins.merged_edges;
+            x_.origins.merged_steps += e.succ[k].merged_length;
+          } else if (step.kind == StepKind::Branch) x_.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
           if (step.kind == StepKind::Send && !s.waited[step.partner])
             x_.receives_before_round.emplace(step.partner, s.loc[step.partner], step.choice);
           add(e.succ[k]);
@@ -352,6 +385,12 @@ class Search {
         if (!x_.first_deadlock) {
           x_.first_deadlock = id;
           x_.first_deadlock_bytes = std::string(stored(begin, done));
+          if (limits_.stop_at_first_deadlock) {
+            x_.parents.push(e.children);
+            stop("stopped at the first deadlock");
+            stopped = true;
+            return done + 1;
+          }
         }
       }
       steps_.clear();
@@ -384,6 +423,8 @@ class Search {
   std::set<std::vector<std::uint16_t>> idle_seen_;
   std::vector<Successor> succs_;
   std::vector<Step> steps_;  // a state's steps, for StateOrigins
+  std::vector<ChainSuccessor> chains_;
+  bool merge_ = false;  // merge chains of local steps (local_chains.h)
   std::vector<std::size_t> bounded_;  // the bounded slots, and the distinct values (encoded) of each
   std::vector<std::unordered_set<std::string>> distinct_;
   std::string value_bytes_;

@@ -61,6 +61,10 @@ struct ExploreLimits {
   bool progress = false;
   double progress_interval_seconds = 1.0;
   bool partial_order_reduction = false;  // expand ample sets of zero-time steps (por.h)
+  bool merge_local_chains = false;       // with POR: store states only at the ends of merged chains of
+                                         // local steps (local_chains.h)
+  bool stop_at_first_deadlock = false;   // end the search once a deadlock is found (for its trace only:
+                                         // the rest of the result is then incomplete)
   bool cycle_proviso = false;            // with POR: expand fully when a reduced expansion reaches a
                                          // stored state (not needed for soundness, see por.h)
   unsigned jobs = 1;  // threads that expand chunks of the frontier; the result does not depend on it
@@ -88,6 +92,7 @@ struct Exploration {
   StateStore store;
   ParentIndex parents;              // BFS parent of every stored state but the initial one
   bool reduced = false;             // partial-order reduction was used (traces replay ample sets)
+  bool merged = false;              // the edges are merged chains of local steps (local_chains.h)
   FrontierQueue frontier;           // hash-compact only: bytes of the states not yet expanded
   SegVector<std::pair<StateId, StateId>> zero_edges;  // record_zero_edges: (from, to)
   std::string first_deadlock_bytes;                   // the state first_deadlock names

@@ -76,26 +76,30 @@ bool PartialOrder::may_send_to(std::size_t r, std::uint16_t at, std::size_t q, c
   return false;
 }
 
-bool PartialOrder::ample_steps(const State& s, std::vector<Successor>& out) const {
+std::size_t PartialOrder::local_process(const State& s) const {
   const std::size_t n = m_.procs.size();
-
-  // 1. A process at a local step: one successor (local, exit, end) preferred to a two-way branch.
   std::size_t branch = n;
   for (std::size_t p = 0; p < n; ++p) {
     if (s.loc[p] == kTerminated) continue;
-    const MLoc& l = m_.procs[p].locs[s.loc[p]];
-    switch (l.kind) {
+    switch (m_.procs[p].locs[s.loc[p]].kind) {
       case LocKind::Local:
       case LocKind::Exit:
-      case LocKind::End: zero_time_steps_of(m_, s, p, out); return true;
+      case LocKind::End: return p;
       case LocKind::Branch:
         if (branch == n) branch = p;
         break;
       default: break;
     }
   }
-  if (branch != n) {
-    zero_time_steps_of(m_, s, branch, out);
+  return branch;
+}
+
+bool PartialOrder::ample_steps(const State& s, std::vector<Successor>& out) const {
+  const std::size_t n = m_.procs.size();
+
+  // 1. A process at a local step: one successor (local, exit, end) preferred to a two-way branch.
+  if (const std::size_t p = local_process(s); p != n) {
+    zero_time_steps_of(m_, s, p, out);
     return true;
   }
 

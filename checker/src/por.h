@@ -60,6 +60,10 @@ class PartialOrder {
   // got every enabled zero-time step (the full expansion; possibly none).
   bool ample_steps(const State& s, std::vector<Successor>& out) const;
 
+  // The process whose steps form the ample set of the Local kind at `s` (the first process at a local
+  // step, exit or end, else the first at a branch), or procs.size() when no process stands at one.
+  std::size_t local_process(const State& s) const;
+
   // Whether process r, standing at location `at`, may reach through zero-time CFA edges (its own
   // location included) a send to `q` whose message the receive location `recv` of q accepts from r.
   bool may_send_to(std::size_t r, std::uint16_t at, std::size_t q, const MLoc& recv) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "local_chains.h"
 #include "transitions.h"
 
 namespace pgcd::checker {
@@ -167,9 +168,24 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   State s;
   std::vector<Successor> succs;
   std::string bytes;
+  // With merged chains (local_chains.h) a state whose ample set is of the Local kind has the merged
+  // transitions as its edges (their inner states are not stored); every other state all its steps.
+  std::optional<PartialOrder> por;
+  if (x.merged) por.emplace(m);
+  std::vector<ChainSuccessor> chains;
+  const Step merged_hint{StepKind::Local, kNoProcess, kNoProcess, 0};
   auto expand = [&](StateId id) {
     Frame f{id, {}, 0};
     decode_state(m, x.store.bytes(id), s);
+    chains.clear();
+    if (por && merged_successors(m, *por, s, chains)) {
+      for (const auto& ch : chains) {
+        bytes.clear();
+        encode_state(m, ch.state, bytes);
+        if (auto t = x.store.find(bytes)) f.succ.push_back({*t, merged_hint});
+      }
+      return f;
+    }
     succs.clear();
     zero_time_steps(m, s, succs);
     for (const auto& sc : succs) {

@@ -41,6 +41,9 @@ struct StateOrigins {
   std::uint64_t round = 0, terminal = 0, local = 0, branch_if = 0, branch_if_nondet = 0, branch_loop = 0,
                 branch_loop_nondet = 0, exit_end = 0, rendezvous = 0, full_mixed = 0, full_mixed_steps = 0;
   std::uint64_t stable = 0, local_while_others = 0, proviso_full = 0;
+  // Merged transitions among the edges (local_chains.h), and the steps they hold (counted by the
+  // explorer, not by count()).
+  std::uint64_t merged_edges = 0, merged_steps = 0;
 
   // Counts state `s`, from which the search took `steps` (empty: none; one Round step: a time step).
   void count(const Model& m, const State& s, const Step* steps, std::size_t n_steps, bool proviso_expanded);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "combinations.h"
+#include "local_chains.h"
 #include "por.h"
 #include "transitions.h"
 
@@ -83,6 +84,44 @@ void step_to(const Model& m, const Exploration& x, const PartialOrder* por, cons
   internal_error("trace replay: no successor matches the stored state", __FILE__, __LINE__);
 }
 
+// With merged chains (local_chains.h): when the ample set of `from` is of the Local kind, the merged
+// transition from `from` to the stored state `to`, each of its steps appended to `out` with the state it
+// is taken from; `after` receives the state reached. False when `from`'s ample set is of another kind.
+bool merged_step_to(const Model& m, const Exploration& x, const PartialOrder& por, const State& from, StateId to,
+                    std::vector<std::pair<State, Step>>& out, State& after) {
+  std::vector<ChainSuccessor> chains;
+  if (!merged_successors(m, por, from, chains)) return false;
+  std::string bytes;
+  for (const auto& ch : chains) {
+    bytes.clear();
+    encode_state(m, ch.state, bytes);
+    if (!x.store.matches(to, bytes)) continue;
+    State cur = from;
+    std::vector<Successor> succs;
+    for (const Step& step : ch.steps) {
+      succs.clear();
+      zero_time_steps_of(m, cur, step.proc, succs);
+      const auto it = std::find_if(succs.begin(), succs.end(), [&](const Successor& sc) { return sc.step == step; });
+      if (it == succs.end()) internal_error("trace replay: a merged step is not enabled", __FILE__, __LINE__);
+      out.emplace_back(cur, step);
+      cur = std::move(it->state);
+    }
+    after = std::move(cur);
+    return true;
+  }
+  internal_error("trace replay: no merged transition matches the stored state", __FILE__, __LINE__);
+}
+
+// The steps from the stored state `from` to the stored state `to` (one, or a merged transition's).
+void steps_to(const Model& m, const Exploration& x, const PartialOrder* por, const State& from, StateId to,
+              const Step* hint, std::vector<std::pair<State, Step>>& out, State& after) {
+  out.clear();
+  if (x.merged && por && merged_step_to(m, x, *por, from, to, out, after)) return;
+  Step step;
+  step_to(m, x, por, from, to, hint, step, after);
+  out.emplace_back(from, step);
+}
+
 }  // namespace
 
 std::vector<TraceStep> path_to(const Model& m, const Exploration& x, StateId target, State* end,
@@ -94,13 +133,15 @@ std::vector<TraceStep> path_to(const Model& m, const Exploration& x, StateId tar
   if (x.reduced) por.emplace(m);
   std::vector<TraceStep> out;
   State s = initial_state(m), next;
-  Step step;
+  std::vector<std::pair<State, Step>> steps;
   ExactTime now = ExactTime::zero();
   for (StateId id : ids) {
-    step_to(m, x, por ? &*por : nullptr, s, id, nullptr, step, next);
-    out.push_back(describe_step(m, s, step));
-    out.back().time = to_text(now);
-    if (step.kind == StepKind::Round) now = add(now, plan_round(m, s).length).value_or(now);
+    steps_to(m, x, por ? &*por : nullptr, s, id, nullptr, steps, next);
+    for (const auto& [before, step] : steps) {
+      out.push_back(describe_step(m, before, step));
+      out.back().time = to_text(now);
+      if (step.kind == StepKind::Round) now = add(now, plan_round(m, before).length).value_or(now);
+    }
     s = std::move(next);
   }
   if (end) *end = std::move(s);
@@ -112,14 +153,24 @@ std::vector<TraceStep> lasso_cycle(const Model& m, const Exploration& x, const L
                                    const ExactTime& time) {
   std::vector<TraceStep> out;
   State s = entry, next;
-  Step step;
+  std::optional<PartialOrder> por;
+  if (x.merged) por.emplace(m);
+  std::vector<std::pair<State, Step>> steps;
   for (std::size_t i = 0; i < lasso.cycle.size(); ++i) {
     const StateId to = i + 1 < lasso.cycle.size() ? lasso.cycle[i + 1].first : lasso.entry;
     const Step hint = lasso.cycle[i].second;
-    // Zeno cycles use every zero-time step (find_zeno), not only the ample sets.
-    step_to(m, x, nullptr, s, to, hint.proc == kNoProcess ? nullptr : &hint, step, next);
-    out.push_back(describe_step(m, s, step));
-    out.back().time = to_text(time);
+    // Zeno cycles use every zero-time step (find_zeno), not only the ample sets; with merged chains,
+    // the merged transitions from states whose ample set is of the Local kind.
+    steps.clear();
+    if (!(por && merged_step_to(m, x, *por, s, to, steps, next))) {
+      Step step;
+      step_to(m, x, nullptr, s, to, hint.proc == kNoProcess ? nullptr : &hint, step, next);
+      steps.emplace_back(s, step);
+    }
+    for (const auto& [before, step] : steps) {
+      out.push_back(describe_step(m, before, step));
+      out.back().time = to_text(time);
+    }
     s = std::move(next);
   }
   return out;

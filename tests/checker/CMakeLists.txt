@@ -8,6 +8,7 @@ add_executable(checker_tests
   hand_made_test.cpp
   cli_test.cpp
   por_test.cpp
+  local_chains_test.cpp
   scale_test.cpp
   original_syntax_test.cpp
   durations_test.cpp
