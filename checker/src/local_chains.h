@@ -21,7 +21,8 @@
 // stored state is a sequence of merged transitions followed by a prefix of one, because the states
 // inside a merged transition (s1..s_{k-1}) have exactly one kind of ample set, and every one of their
 // reduced successors is followed. So the stored states are exactly the states of the reduced graph
-// that end a merged transition (plus the initial state), and:
+// that are not inside a merged transition: the initial state, the ends of merged transitions, and the
+// successors of rounds and rendezvous (where the next merged transition starts), and:
 // - rounds, deadlocks and all-terminated states have no zero-time step, so they end merged transitions
 //   (a): each is stored iff the reduced graph reaches it, which por.h shows is iff the full graph does.
 //   The combination set, the round and deadlock counts and the idle-forever situations are unchanged.
