@@ -4,7 +4,9 @@
 usage: bench/explorer_states/run.py EXPLORER_STATES [FAMILY:N ...]
   EXPLORER_STATES  the explorer_states binary (bench/explorer_states.cpp; build target explorer_states)
 Prints a Markdown table (one row per family, size and configuration) on stdout; every number is the
-binary's output.  Without FAMILY:N arguments, a default list of the families of generate_family.py.
+binary's output.  Configurations: POR (with merged chains of local steps, what pgcd-mc does), POR without
+merging, POR + BFS proviso (without merging), no POR; CONFIGS="POR,no POR" (labels, comma-separated)
+selects some.  Without FAMILY:N arguments, a default list of the families of generate_family.py.
 """
 import json
 import os
@@ -19,6 +21,11 @@ DEFAULT = ["relay:10", "turntable:10", "fetch:8", "docking:8", "docking-repaired
            "pipeline-deadlock:8"]
 
 
+CONFIGS = (("POR", []), ("POR without merging", ["--no-merge"]), ("POR + BFS proviso", ["--proviso"]),
+           ("no POR", ["--no-por"]))
+SELECT = [x for x in os.environ.get("CONFIGS", "").split(",") if x]
+
+
 def pct(a, b):
     return "%.0f%%" % (100.0 * a / b) if b else "–"
 
@@ -30,15 +37,17 @@ def main(argv):
     tool, cases = argv[1], argv[2:] or DEFAULT
     print("| family | N | config | states | round | rendezvous | local | if (tracked / untracked) | "
           "loop head (tracked / untracked) | exit/end | terminal | full (mixed) | stable | "
-          "local with others at local steps | proviso full | s |")
-    print("|" + "---|" * 16)
+          "local with others at local steps | proviso full | merged transitions (their steps) | s |")
+    print("|" + "---|" * 17)
     with tempfile.TemporaryDirectory() as tmp:
         for case in cases:
             fam, n = case.rsplit(":", 1)
             d = os.path.join(tmp, "%s-%s" % (fam, n))
             subprocess.run([sys.executable, GEN, fam, n, d], check=True)
             args = open(os.path.join(d, "args.txt")).read().split()
-            for label, flags in (("POR", []), ("POR + BFS proviso", ["--proviso"]), ("no POR", ["--no-por"])):
+            for label, flags in CONFIGS:
+                if SELECT and label not in SELECT:
+                    continue
                 r = subprocess.run([tool] + flags + args, capture_output=True, text=True, timeout=600)
                 if r.returncode != 0:
                     print("| %s | %s | %s | failed: %s |" % (fam, n, label, r.stderr.strip()[:80]))
@@ -46,13 +55,14 @@ def main(argv):
                 o = json.loads(r.stdout)
                 st = o["expanded"]
                 print("| %s | %s | %s | %s%s | %d | %d | %d (%s) | %d / %d | %d / %d | %d | %d | %d (%d steps) | "
-                      "%d (%s) | %d (%s) | %d | %.2f |" % (
+                      "%d (%s) | %d (%s) | %d | %d (%d) | %.2f |" % (
                           fam, n, label, "{:,}".format(o["states"]), "" if o["complete"] else " (limit)",
                           o["round"], o["rendezvous"], o["local"], pct(o["local"], st),
                           o["branch_if"], o["branch_if_nondet"], o["branch_loop"], o["branch_loop_nondet"],
                           o["exit_end"], o["terminal"], o["full_mixed"], o["full_mixed_steps"],
                           o["stable"], pct(o["stable"], st), o["local_while_others"],
-                          pct(o["local_while_others"], st), o["proviso_full"], o["seconds"]))
+                          pct(o["local_while_others"], st), o["proviso_full"], o.get("merged_edges", 0),
+                          o.get("merged_steps", 0), o["seconds"]))
             sys.stdout.flush()
     return 0
 
