@@ -124,6 +124,75 @@ void term_variables(const solver::Context& ctx, TermId t, std::vector<int>& out)
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
+const std::vector<int>& FormulaVariables::operator()(solver::FormulaId f) {
+  if (const auto it = memo_.find(f); it != memo_.end()) return it->second;
+  const solver::FormulaNode& n = ctx_.formula(f);
+  std::vector<int> vars;
+  if (n.kind == FKind::Atom) term_variables(ctx_, n.term, vars);
+  // A conjunction of many conjuncts (conj() flattens the hypothesis into every VC's query): all of
+  // their variables, then sorted once.
+  for (const solver::FormulaId c : n.children) {
+    const std::vector<int>& more = (*this)(c);  // may rehash memo_: copied before the next call
+    vars.insert(vars.end(), more.begin(), more.end());
+  }
+  if (!n.children.empty()) {
+    std::sort(vars.begin(), vars.end());
+    vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+  }
+  return memo_.emplace(f, std::move(vars)).first->second;
+}
+
+const ConeOfInfluence::Split& ConeOfInfluence::split(solver::FormulaId f) {
+  if (const auto it = memo_.find(f); it != memo_.end()) return it->second;
+  Split sp;
+  for (std::vector<solver::FormulaId> todo{f}; !todo.empty();) {
+    const solver::FormulaId g = todo.back();
+    todo.pop_back();
+    const solver::FormulaNode& n = ctx_.formula(g);
+    if (n.kind == FKind::And) todo.insert(todo.end(), n.children.begin(), n.children.end());
+    else if (n.kind != FKind::True) sp.conjuncts.push_back(g);
+  }
+  // Union-find over the conjuncts: two are in one component when a chain of shared variables links them.
+  std::vector<int> parent(sp.conjuncts.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  const auto root = [&](int i) {
+    while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    return i;
+  };
+  std::unordered_map<int, int> first_with;  // variable -> a conjunct that reads it
+  for (std::size_t i = 0; i < sp.conjuncts.size(); ++i) {
+    for (const int v : variables_(sp.conjuncts[i])) {
+      const auto [it, fresh] = first_with.emplace(v, static_cast<int>(i));
+      if (!fresh) parent[static_cast<std::size_t>(root(static_cast<int>(i)))] = root(it->second);
+    }
+  }
+  sp.component.resize(sp.conjuncts.size());
+  for (std::size_t i = 0; i < sp.conjuncts.size(); ++i) sp.component[i] = root(static_cast<int>(i));
+  for (const auto& [v, i] : first_with) sp.component_of.emplace(v, sp.component[static_cast<std::size_t>(i)]);
+  return memo_.emplace(f, std::move(sp)).first->second;
+}
+
+std::vector<solver::FormulaId> ConeOfInfluence::conjuncts(solver::FormulaId f, const std::vector<int>& seed) {
+  const Split& sp = split(f);
+  std::unordered_set<int> wanted;
+  for (const int v : seed) {
+    if (const auto it = sp.component_of.find(v); it != sp.component_of.end()) wanted.insert(it->second);
+  }
+  std::vector<solver::FormulaId> out;
+  for (std::size_t i = 0; i < sp.conjuncts.size(); ++i) {
+    // A conjunct without variables (false: the formula is then unsatisfiable) always stays.
+    if (wanted.count(sp.component[i]) > 0 || variables_(sp.conjuncts[i]).empty()) out.push_back(sp.conjuncts[i]);
+  }
+  return out;
+}
+
+solver::FormulaId ConeOfInfluence::formula(solver::Context& ctx, solver::FormulaId f, const std::vector<int>& seed) {
+  std::vector<solver::FormulaId> out = conjuncts(f, seed);
+  if (out.empty()) return ctx.truth();
+  if (out.size() == split(f).conjuncts.size()) return f;  // every conjunct is linked
+  return ctx.conj(std::move(out));
+}
+
 std::vector<solver::Interval> domain_of_variables(const solver::Context& ctx, const std::vector<int>& vars) {
   std::vector<solver::Interval> box = ctx.domain();
   std::vector<char> keep(box.size(), 0);

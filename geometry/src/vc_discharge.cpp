@@ -45,40 +45,6 @@ struct Query {
   FormulaId box_hypothesis = -1;
 };
 
-// The top-level conjuncts of `f` linked to `seed` (variables) through shared variables, as one formula.
-FormulaId linked_conjuncts(solver::Context& ctx, FormulaId f, const std::vector<int>& seed) {
-  std::vector<FormulaId> conjuncts, todo{f};
-  while (!todo.empty()) {
-    const FormulaId g = todo.back();
-    todo.pop_back();
-    const solver::FormulaNode& n = ctx.formula(g);
-    if (n.kind == solver::FKind::And) todo.insert(todo.end(), n.children.begin(), n.children.end());
-    else conjuncts.push_back(g);
-  }
-  std::vector<std::vector<int>> vars(conjuncts.size());
-  for (std::size_t i = 0; i < conjuncts.size(); ++i) formula_variables(ctx, conjuncts[i], vars[i]);
-  std::vector<char> in(ctx.variables().size(), 0), kept(conjuncts.size(), 0);
-  for (const int v : seed) in[static_cast<std::size_t>(v)] = 1;
-  for (bool grew = true; grew;) {
-    grew = false;
-    for (std::size_t i = 0; i < conjuncts.size(); ++i) {
-      if (kept[i]) continue;
-      // A conjunct without variables (true, or false: the VC is then vacuous) always stays.
-      bool linked = vars[i].empty();
-      for (const int v : vars[i]) linked = linked || in[static_cast<std::size_t>(v)];
-      if (!linked) continue;
-      kept[i] = 1;
-      grew = true;
-      for (const int v : vars[i]) in[static_cast<std::size_t>(v)] = 1;
-    }
-  }
-  std::vector<FormulaId> out;
-  for (std::size_t i = 0; i < conjuncts.size(); ++i)
-    if (kept[i]) out.push_back(conjuncts[i]);
-  if (out.size() == conjuncts.size()) return f;
-  return ctx.conj(std::move(out));
-}
-
 SymPoint shifted(solver::Context& ctx, const SymPoint& p, int axis, double by) {
   SymPoint q = p;
   q.c[static_cast<std::size_t>(axis)] = ctx.add(p.c[static_cast<std::size_t>(axis)], ctx.constant(by));
@@ -134,7 +100,7 @@ std::optional<FormulaId> deep_inside(VcSet& set, const SymPoint& p, const SymSha
   return ctx.disj(any);
 }
 
-Query prepare(VcSet& set, const Vc& vc, double eps) {
+Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, const Vc& vc, double eps) {
   solver::Context& ctx = *set.ctx;
   Query q;
   if (!vc.error.empty()) return q;  // not built: unknown (discharge)
@@ -146,7 +112,7 @@ Query prepare(VcSet& set, const Vc& vc, double eps) {
       for (const solver::TermId t : vc.point.c) q.point_vars.push_back(ctx.term(t).n);
       merge(q.shape_vars, shape_variables(ctx, *vc.a));
       merge(q.shape_vars, shape_variables(ctx, *vc.b));
-      q.box_hypothesis = linked_conjuncts(ctx, vc.hypothesis, q.shape_vars);
+      q.box_hypothesis = cone.formula(ctx, vc.hypothesis, q.shape_vars);
       if (vc.in_a < 0 || vc.in_b < 0) break;
       if (vc_shape(vc.kind) == VcShape::Contained) {
         q.formula = ctx.conj({vc.hypothesis, vc.in_a, ctx.negate(vc.in_b)});
@@ -180,15 +146,9 @@ Query prepare(VcSet& set, const Vc& vc, double eps) {
       break;
     }
   }
-  if (q.formula >= 0) formula_variables(ctx, q.formula, q.variables);
-  if (q.proof >= 0 && q.proof != q.formula) {
-    std::vector<int> more;
-    formula_variables(ctx, q.proof, more);
-    merge(q.variables, more);
-  }
-  std::vector<int> hyp;
-  formula_variables(ctx, vc.hypothesis, hyp);
-  merge(q.variables, hyp);
+  if (q.formula >= 0) q.variables = variables(q.formula);
+  if (q.proof >= 0 && q.proof != q.formula) merge(q.variables, variables(q.proof));
+  merge(q.variables, variables(vc.hypothesis));
   merge(q.variables, q.shape_vars);
   return q;
 }
@@ -869,7 +829,9 @@ void demote_unknown_argument_witness(const VcSet& set, const Vc& vc, const Query
 std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   std::vector<Query> queries;
   queries.reserve(set.vcs.size());
-  for (const Vc& vc : set.vcs) queries.push_back(prepare(set, vc, options.eps));
+  FormulaVariables variables(*set.ctx);
+  ConeOfInfluence cone(*set.ctx, variables);
+  for (const Vc& vc : set.vcs) queries.push_back(prepare(set, variables, cone, vc, options.eps));
   std::vector<VcResult> results(set.vcs.size());
   std::mutex progress;
   std::size_t done = 0;

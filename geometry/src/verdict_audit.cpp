@@ -1,5 +1,6 @@
 #include "verdict_audit.h"
 
+#include <algorithm>
 #include <map>
 #include <optional>
 
@@ -26,22 +27,26 @@ void shape_terms(const SymShape& s, std::vector<TermId>& out) {
   for (const SymShape& part : s.parts) shape_terms(part, out);
 }
 
-// The condition under which every term a VC reads is defined.
-FormulaId vc_definedness(solver::Context& ctx, const Vc& vc) {
+// The conditions under which every term a VC reads is defined (all of them).
+std::vector<FormulaId> vc_definedness(solver::Context& ctx, const Vc& vc) {
   std::vector<FormulaId> fs{ctx.defined(vc.hypothesis)};
   if (vc_shape(vc.kind) == VcShape::Implication) fs.push_back(ctx.defined(vc.goal));
   std::vector<TermId> terms;
   if (vc.a) shape_terms(*vc.a, terms);
   if (vc.b) shape_terms(*vc.b, terms);
   for (const TermId t : terms) fs.push_back(ctx.defined_term(t));
-  return ctx.conj(std::move(fs));
+  return fs;
 }
 
-// The context's domain with the variables `f` does not read fixed (they cannot matter).
-solver::Box domain_for(const solver::Context& ctx, FormulaId f) {
-  std::vector<int> vars;
-  formula_variables(ctx, f, vars);
-  return domain_of_variables(ctx, vars);
+// The top-level conjuncts of f, appended (none for true).
+void top_conjuncts(const solver::Context& ctx, FormulaId f, std::vector<FormulaId>& out) {
+  const solver::FormulaNode& n = ctx.formula(f);
+  if (n.kind == solver::FKind::True) return;
+  if (n.kind != solver::FKind::And) {
+    out.push_back(f);
+    return;
+  }
+  for (const FormulaId c : n.children) top_conjuncts(ctx, c, out);
 }
 
 }  // namespace
@@ -67,7 +72,15 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
     }
     return it->second;
   };
-  auto vacuity_query = [&](FormulaId h) { return query(ctx.loosen(h, options.eps), true); };
+  // One per hypothesis (loosen builds a new formula each time, which query() would not recognise).
+  std::map<FormulaId, std::size_t> vacuity_of;
+  auto vacuity_query = [&](FormulaId h) {
+    const auto it = vacuity_of.find(h);
+    if (it != vacuity_of.end()) return it->second;
+    const std::size_t q = query(ctx.loosen(h, options.eps), true);
+    vacuity_of.emplace(h, q);
+    return q;
+  };
   // Satisfiability of hypotheses already settled by the satisfiability VCs.
   std::map<FormulaId, bool> known_sat;
   for (std::size_t i = 0; i < set.vcs.size(); ++i) {
@@ -77,7 +90,21 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
     if (results[i].verdict == VcVerdict::Refuted) known_sat[vc.hypothesis] = false;
   }
 
-  std::vector<std::optional<std::size_t>> definedness(set.vcs.size()), vacuity(set.vcs.size());
+  // Definedness, in parts: the VC's terms are defined wherever the hypothesis may hold exactly when each
+  // fact of their definedness condition (a top-level conjunct: "x >= 0" under a sqrt, a non-zero
+  // denominator, ...) is; and a fact can fail only together with the hypothesis conjuncts linked to its
+  // variables (the others read other variables), so "lax(linked) and not fact" unsatisfiable shows it.
+  // The VCs of a combination share their hypothesis and their processes' terms, so most parts are the
+  // same query (at 16 carts, 19,040 VCs had one query each). A VC some part of which is not shown gets the
+  // whole query as before (the parts can only fail to show what it shows where the linked conjuncts are
+  // satisfiable and the hypothesis is not, i.e. for a vacuous VC).
+  FormulaVariables variables(ctx);
+  ConeOfInfluence cone(ctx, variables);
+  std::map<std::pair<FormulaId, FormulaId>, std::size_t> part_of;                  // (hypothesis, fact)
+  std::map<std::pair<FormulaId, std::vector<FormulaId>>, std::size_t> part_query;  // (fact, linked conjuncts)
+  std::vector<std::vector<std::size_t>> definedness_parts(set.vcs.size());
+  std::vector<bool> needs_definedness(set.vcs.size(), false);
+  std::vector<std::optional<std::size_t>> vacuity(set.vcs.size());
   for (std::size_t i = 0; i < set.vcs.size(); ++i) {
     const Vc& vc = set.vcs[i];
     const VcResult& r = results[i];
@@ -87,8 +114,23 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
     const bool by_witness = vc_shape(vc.kind) == VcShape::Satisfiable ? r.verdict == VcVerdict::Proved
                                                                        : r.verdict == VcVerdict::Refuted;
     if (r.verdict != VcVerdict::Unknown && !by_witness) {
-      const FormulaId d = vc_definedness(ctx, vc);
-      if (ctx.formula(d).kind != solver::FKind::True) definedness[i] = query(ctx.conj(ctx.lax(vc.hypothesis), ctx.negate(d)), false);
+      std::vector<FormulaId> facts;
+      for (const FormulaId d : vc_definedness(ctx, vc)) top_conjuncts(ctx, d, facts);
+      std::sort(facts.begin(), facts.end());
+      facts.erase(std::unique(facts.begin(), facts.end()), facts.end());
+      needs_definedness[i] = !facts.empty();
+      for (const FormulaId fact : facts) {
+        const auto [at, fresh] = part_of.emplace(std::pair{vc.hypothesis, fact}, 0);
+        if (fresh) {
+          std::vector<FormulaId> linked = cone.conjuncts(vc.hypothesis, variables(fact));
+          std::vector<FormulaId> key = linked;
+          std::sort(key.begin(), key.end());
+          const auto [q, new_query] = part_query.emplace(std::pair{fact, std::move(key)}, 0);
+          if (new_query) q->second = query(ctx.conj(ctx.lax(ctx.conj(std::move(linked))), ctx.negate(fact)), false);
+          at->second = q->second;
+        }
+        definedness_parts[i].push_back(at->second);
+      }
     }
     if (r.verdict == VcVerdict::Proved && vc_shape(vc.kind) != VcShape::Satisfiable && !known_sat.count(vc.hypothesis)) {
       vacuity[i] = vacuity_query(vc.hypothesis);
@@ -102,21 +144,39 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
   std::optional<std::size_t> initial_vacuity;
   if (set.initial_hypothesis >= 0 && !known_sat.count(set.initial_hypothesis)) initial_vacuity = vacuity_query(set.initial_hypothesis);
 
-  std::vector<solver::Result> answers(queries.size());
-  const auto run = [&] {
-    tbb::parallel_for(std::size_t{0}, queries.size(), [&](std::size_t q) {
-      solver::Options so;
-      so.max_boxes = small[q] ? std::min<std::size_t>(options.solver_boxes, 2000) : options.solver_boxes;
-      so.eps = options.eps;
-      answers[q] = solver::solve(ctx, queries[q], domain_for(ctx, queries[q]), so);
-    });
+  std::vector<solver::Result> answers;
+  const auto solve_from = [&](std::size_t from) {
+    std::vector<solver::Box> domains;  // built here, one thread: the memo is not thread-safe
+    for (std::size_t q = from; q < queries.size(); ++q) domains.push_back(domain_of_variables(ctx, variables(queries[q])));
+    answers.resize(queries.size());
+    const auto run = [&] {
+      tbb::parallel_for(from, queries.size(), [&](std::size_t q) {
+        solver::Options so;
+        so.max_boxes = small[q] ? std::min<std::size_t>(options.solver_boxes, 2000) : options.solver_boxes;
+        so.eps = options.eps;
+        answers[q] = solver::solve(ctx, queries[q], domains[q - from], so);
+      });
+    };
+    if (options.jobs > 0) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);
+      run();
+    } else {
+      run();
+    }
   };
-  if (options.jobs > 0) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);
-    run();
-  } else {
-    run();
+  solve_from(0);
+  // The VCs a part of which was not shown: the whole query (see above).
+  std::vector<std::optional<std::size_t>> definedness(set.vcs.size());
+  const std::size_t second = queries.size();
+  for (std::size_t i = 0; i < set.vcs.size(); ++i) {
+    if (!needs_definedness[i]) continue;
+    const bool shown = std::all_of(definedness_parts[i].begin(), definedness_parts[i].end(),
+                                   [&](std::size_t q) { return answers[q].verdict == solver::Verdict::Unsat; });
+    if (shown) continue;
+    const Vc& vc = set.vcs[i];
+    definedness[i] = query(ctx.conj(ctx.lax(vc.hypothesis), ctx.negate(ctx.conj(vc_definedness(ctx, vc)))), false);
   }
+  if (queries.size() > second) solve_from(second);
   auto unsat = [&](const std::optional<std::size_t>& q, FormulaId h) -> std::optional<bool> {
     if (!q) {
       const auto it = known_sat.find(h);

@@ -253,6 +253,36 @@ annotate A { A0: sqrt(x) <= 1; }
   EXPECT_NE(verdict_of(*hyp->report, "c1/precondition/A"), VcVerdict::Proved);
 }
 
+// Definedness is shown per fact under the hypothesis conjuncts linked to it (verdict_audit.cpp): A's
+// annotation x >= 1 makes sqrt(x - 1) defined, whatever B does. Where only an unlinked conjunct (B's
+// contradictory annotation) excludes the undefined states, the VC is vacuous, and the whole query still
+// shows it defined: proved (vacuously) as before the parts, not unknown.
+TEST(Soundness, DefinednessFollowsTheLinkedHypothesesAndFallsBackToTheWhole) {
+  const std::string two = block_with_pre("sqrt(x - 1) <= 10") + R"(
+process A : Block on world program { A0: m_Go(2); A1: m_Stay; }
+process B : Block on world program { B0: m_Stay; }
+initial B { x = 5; }
+)";
+  const auto linked = run_model("defined-linked", two + "initial A { x = 1; }\nannotate A { A0: x >= 1; }\n");
+  ASSERT_TRUE(linked->report);
+  EXPECT_EQ(verdict_of(*linked->report, "c1/precondition/A"), VcVerdict::Proved) << listing(*linked->report);
+
+  const auto unlinked = run_model("defined-vacuous", two + "initial A { x = 1; }\nannotate A { A0: x >= 0; }\n"
+                                                            "annotate B { B0: x == 5 && x == 6; }\n");
+  ASSERT_TRUE(unlinked->report);
+  const CollisionReport& r = *unlinked->report;
+  EXPECT_EQ(verdict_of(r, "c1/precondition/A"), VcVerdict::Proved) << listing(r);
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].id == "c1/precondition/A") {
+      EXPECT_TRUE(r.results[i].vacuous) << listing(r);
+    }
+  }
+
+  const auto undefined = run_model("defined-not", two + "initial A { x = 1; }\nannotate A { A0: x >= 0; }\n");
+  ASSERT_TRUE(undefined->report);
+  EXPECT_EQ(verdict_of(*undefined->report, "c1/precondition/A"), VcVerdict::Unknown) << listing(*undefined->report);
+}
+
 // 15. "Post implies next annotation" follows the paths the communication check found: the branch that
 // the tracked `mode` rules out gives no VC (it was a false refutation of A2's annotation).
 TEST(Soundness, PathsThatTrackedDataRulesOutGiveNoVc) {

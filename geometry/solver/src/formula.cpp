@@ -324,7 +324,7 @@ namespace {
 // The partial operations' conditions over a DAG of terms, memoised: frames share their subterms heavily.
 class DefinednessBuilder {
  public:
-  explicit DefinednessBuilder(Context& ctx) : ctx_(ctx) {}
+  DefinednessBuilder(Context& ctx, std::unordered_map<TermId, FormulaId>& memo) : ctx_(ctx), memo_(memo) {}
   FormulaId term(TermId x) {
     if (const auto it = memo_.find(x); it != memo_.end()) return it->second;
     const TermNode n = ctx_.term(x);
@@ -365,15 +365,15 @@ class DefinednessBuilder {
 
  private:
   Context& ctx_;
-  std::unordered_map<TermId, FormulaId> memo_;
+  std::unordered_map<TermId, FormulaId>& memo_;
 };
 }  // namespace
 
-FormulaId Context::defined_term(TermId t) { return DefinednessBuilder(*this).term(t); }
-FormulaId Context::defined(FormulaId f) { return DefinednessBuilder(*this).formula(f); }
+FormulaId Context::defined_term(TermId t) { return DefinednessBuilder(*this, definedness_).term(t); }
+FormulaId Context::defined(FormulaId f) { return DefinednessBuilder(*this, definedness_).formula(f); }
 
 FormulaId Context::lax(FormulaId f) {
-  DefinednessBuilder defs(*this);
+  DefinednessBuilder defs(*this, definedness_);
   return map_atoms(*this, f, [&](FormulaId atom, const FormulaNode& n) {
     const FormulaId d = defs.term(n.term);
     return formula(d).kind == FKind::True ? atom : disj(atom, negate(d));  // defined and true, or undefined

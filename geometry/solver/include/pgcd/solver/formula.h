@@ -142,6 +142,9 @@ class Context {
   std::vector<Variable> vars_;
   std::vector<FormulaNode> formulas_;
   FormulaId true_ = -1, false_ = -1;  // one node each: every truth() and falsity() is the same formula
+  // defined_term(t) of every term asked so far: the same formula every time (formulas are never removed),
+  // so that the VCs that read a term share its definedness condition instead of rebuilding it.
+  std::unordered_map<TermId, FormulaId> definedness_;
 };
 
 // Evaluate a single operator on interval operands (shared by evaluate() and the contractor).
