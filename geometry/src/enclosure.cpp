@@ -263,6 +263,12 @@ class Outer {
   // Without sorting, the points keep their duplicates (same hull, same bounds; no extreme_points either).
   void set_sorted(bool sorted) { sorted_ = sorted; }
 
+  // The shape's convex pieces in its own frame (every kind but hull and union), as vertex boxes.
+  bool local(const SymShape& s, std::vector<LocalPiece>& out) {
+    return s.kind != ShapeKind::Hull && s.kind != ShapeKind::Union && local_pieces(s, out) && val_.ok();
+  }
+  Values& values() { return val_; }
+
   bool world(const SymShape& s, std::vector<ConvexPiece>& out) {
     if (s.kind == ShapeKind::Union) {
       for (const SymShape& part : s.parts) {
@@ -760,6 +766,54 @@ std::optional<bool> enclosure_inside(const solver::Context& ctx, const SymShape&
     if (!inner.inside(pieces[i].points, outer_shape)) return false;
   }
   return true;
+}
+
+std::optional<double> ball_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,
+                                               const solver::Box& box, const EnclosureOptions& options) {
+  if (ball.kind != ShapeKind::Sphere || ball.scalars.empty() || !inner.frame.chain) return std::nullopt;
+  std::string ignored;
+  Outer outer(ctx, box, options, &ignored);
+  Values& val = outer.values();
+  // The ball's centre (its frame's origin), carried into inner's frame through the inverse of each
+  // factor of inner's frame, first factor first: local = fn^-1 ... f1^-1 world.
+  IV q{val(ball.frame.t[0]), val(ball.frame.t[1]), val(ball.frame.t[2])};
+  for (const FrameFactor& f : *inner.frame.chain) {
+    if (f.axis < 0) {
+      for (std::size_t i = 0; i < 3; ++i) q[i] = q[i] - val(f.t[i]);
+      continue;
+    }
+    if (f.axis > 2) return std::nullopt;
+    // R(a)^T on the rotated plane (p, q') as in SymbolicModel's rotation(): (c x + s y, -s x + c y).
+    const Interval a = val(f.angle);
+    const Interval c = solver::cos(a), sn = solver::sin(a);
+    const std::size_t p = f.axis == 0 ? 1 : f.axis == 1 ? 2 : 0;
+    const std::size_t r = (p + 1) % 3;
+    const Interval x = q[p], y = q[r];
+    q[p] = c * x + sn * y;
+    q[r] = c * y - sn * x;
+  }
+  const Interval radius = val(ball.scalars[0]);
+  std::vector<LocalPiece> pieces;
+  if (!outer.local(inner, pieces) || !val.ok()) return std::nullopt;
+  if (!(radius.lo >= 0)) return std::numeric_limits<double>::infinity();
+  const double r2 = solver::mul_down(radius.lo, radius.lo);
+  // The ball is convex: a piece is inside when all of its vertex boxes are (every vertex of the piece at
+  // every state lies in one of them).
+  double excess = -std::numeric_limits<double>::infinity();
+  for (const LocalPiece& piece : pieces) {
+    for (const IV& v : piece) {
+      const Interval d = solver::sqr(v[0] - q[0]) + solver::sqr(v[1] - q[1]) + solver::sqr(v[2] - q[2]);
+      if (!(d.hi <= r2)) excess = std::max(excess, std::isnan(d.hi) ? std::numeric_limits<double>::infinity() : d.hi - r2);
+    }
+  }
+  return excess;
+}
+
+std::optional<bool> inside_ball_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,
+                                             const solver::Box& box, const EnclosureOptions& options) {
+  const auto excess = ball_excess_in_own_frame(ctx, inner, ball, box, options);
+  if (!excess) return std::nullopt;
+  return *excess == -std::numeric_limits<double>::infinity();
 }
 
 std::optional<std::vector<ConvexPiece>> outer_points(const solver::Context& ctx, const SymShape& shape,

@@ -128,6 +128,11 @@ struct SymbolicModel::Impl {
       }
       f.t[i] = add(add(add(mul(a.r[3 * i], b.t[0]), mul(a.r[3 * i + 1], b.t[1])), mul(a.r[3 * i + 2], b.t[2])), a.t[i]);
     }
+    if (a.chain && b.chain) {
+      auto chain = std::make_shared<std::vector<FrameFactor>>(*a.chain);
+      chain->insert(chain->end(), b.chain->begin(), b.chain->end());
+      f.chain = std::move(chain);
+    }
     return f;
   }
   // Right-handed rotation about axis 0, 1 or 2 (Eigen::AngleAxisd of a unit axis).
@@ -141,6 +146,10 @@ struct SymbolicModel::Impl {
     f.r[3 * p + q] = neg(si);
     f.r[3 * q + p] = si;
     f.r[3 * q + q] = co;
+    FrameFactor factor;
+    factor.axis = axis;
+    factor.angle = angle;
+    f.chain = std::make_shared<const std::vector<FrameFactor>>(std::vector<FrameFactor>{factor});
     return f;
   }
   std::array<TermId, 3> apply_linear(const SymFrame& f, const std::array<TermId, 3>& v) {
@@ -499,9 +508,13 @@ struct SymbolicModel::Impl {
     if (const auto t = frontend::transform_kind(f)) {
       SymFrame local = identity();
       switch (*t) {
-        case TransformKind::Translate:
+        case TransformKind::Translate: {
           local.t = e.args.size() == 1 ? vector(0).c : std::array<TermId, 3>{scalar(0), scalar(1), scalar(2)};
+          FrameFactor factor;
+          factor.t = local.t;
+          local.chain = std::make_shared<const std::vector<FrameFactor>>(std::vector<FrameFactor>{factor});
           break;
+        }
         case TransformKind::RotX: local = rotation(0, scalar(0)); break;
         case TransformKind::RotY: local = rotation(1, scalar(0)); break;
         case TransformKind::RotZ: local = rotation(2, scalar(0)); break;
@@ -767,6 +780,7 @@ SymFrame world_frame(solver::Context& ctx) {
   SymFrame f;
   for (std::size_t i = 0; i < 9; ++i) f.r[i] = ctx.constant(i % 4 == 0 ? 1.0 : 0.0);
   for (auto& t : f.t) t = ctx.constant(0.0);
+  f.chain = std::make_shared<const std::vector<FrameFactor>>();
   return f;
 }
 

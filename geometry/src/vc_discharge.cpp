@@ -341,7 +341,15 @@ class Decider {
     flatten(b, b_parts);
     for (const SymShape* ap : a_parts) {
       bool inside = false;
-      if (ap->kind != frontend::ShapeKind::Hull) {
+      // A ball of b first, in ap's own frame (enclosure.h): the rotations of ap's frame do not blow up.
+      for (const SymShape* bp : b_parts) {
+        if (bp->kind != frontend::ShapeKind::Sphere) continue;
+        if (inside_ball_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure).value_or(false)) {
+          inside = true;
+          break;
+        }
+      }
+      if (!inside && ap->kind != frontend::ShapeKind::Hull) {
         for (const SymShape* bp : b_parts) {
           if (bp->kind == frontend::ShapeKind::Hull || !same_frame(ap->frame, bp->frame)) continue;
           SymShape al = *ap, bl = *bp;
@@ -410,6 +418,9 @@ class Decider {
   double undecidedness(const Vc& vc, const Box& box, const std::optional<Point3>& direction,
                        const std::vector<ConvexPiece>* same_a, const std::vector<ConvexPiece>* same_b) const {
     std::string ignored;
+    if (vc_shape(vc.kind) == VcShape::Contained) {
+      if (const auto excess = ball_excess(*vc.a, *vc.b, box)) return *excess;
+    }
     if (vc_shape(vc.kind) == VcShape::Contained || !direction) {
       const auto bb = outer_bounds(ctx_, *vc.a, box, options_.enclosure, &ignored);
       if (!bb) return std::numeric_limits<double>::infinity();
@@ -432,6 +443,26 @@ class Decider {
     double best = overlap_along(a, b, *direction);
     for (const Point3& n : separating_candidates(a, b)) best = std::min(best, overlap_along(a, b, n));
     return best;
+  }
+
+  // Containment in balls compared in the inner parts' own frames (contained_on): the largest excess over
+  // a's parts, each measured against its best ball of b; nullopt when some part of a has no such ball
+  // (the world extent measures it then). A part that is inside counts -inf.
+  std::optional<double> ball_excess(const SymShape& a, const SymShape& b, const Box& box) const {
+    std::vector<const SymShape*> a_parts, b_parts;
+    flatten(a, a_parts);
+    flatten(b, b_parts);
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const SymShape* ap : a_parts) {
+      std::optional<double> best;
+      for (const SymShape* bp : b_parts) {
+        if (bp->kind != frontend::ShapeKind::Sphere) continue;
+        if (const auto e = ball_excess_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure)) best = best ? std::min(*best, *e) : *e;
+      }
+      if (!best) return std::nullopt;
+      worst = std::max(worst, *best);
+    }
+    return worst;
   }
 
   // The coordinate axes and the direction between the centres of the two enclosures' bounding boxes.

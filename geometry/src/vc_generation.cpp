@@ -347,6 +347,15 @@ class Generator {
   SymShape substituted(SymShape shape, const std::map<int, TermId>& map) {
     for (TermId& t : shape.frame.r) t = substitute_term(*ctx_, t, map);
     for (TermId& t : shape.frame.t) t = substitute_term(*ctx_, t, map);
+    if (shape.frame.chain) {  // the same substitution in the factors r and t were composed of
+      auto chain = std::make_shared<std::vector<FrameFactor>>(*shape.frame.chain);
+      for (FrameFactor& f : *chain) {
+        if (f.angle >= 0) f.angle = substitute_term(*ctx_, f.angle, map);
+        for (TermId& t : f.t)
+          if (t >= 0) t = substitute_term(*ctx_, t, map);
+      }
+      shape.frame.chain = std::move(chain);
+    }
     for (TermId& t : shape.scalars) t = substitute_term(*ctx_, t, map);
     for (SymPoint& p : shape.points) {
       for (TermId& t : p.c) t = substitute_term(*ctx_, t, map);

@@ -283,6 +283,39 @@ initial B { x = 5; }
   EXPECT_EQ(verdict_of(*undefined->report, "c1/precondition/A"), VcVerdict::Unknown) << listing(*undefined->report);
 }
 
+// Containment in a ball is compared in the inner part's own frame (enclosure.h, inside_ball_in_own_frame):
+// a turntable and a shoulder joint move an arm whose farthest rim point lies sqrt(0.7^2 + 0.05^2) =
+// 0.70178 from the ball's centre (the arm straight up). A ball of 0.75 holds it at every pose; balls of
+// 0.7015 (just short of the rim) and 0.65 do not, and must never be proved.
+TEST(Soundness, AnArmInABallIsComparedInItsOwnFrame) {
+  const auto model = [](const std::string& radius) {
+    return R"(
+type Swing {
+  state c between -pi and pi;
+  state b between -2 and 2;
+  frame base = root * rotz(c);
+  frame upper = base * translate(0, 0, 0.3) * roty(b);
+  footprint own = union(cylinder(base, 0.1, 0.3), cylinder(upper, 0.05, 0.4));
+  footprint abstract = sphere(root, )" + radius + R"();
+  motion Stay() { modifies; }
+}
+process A : Swing on world program { A0: m_Stay; }
+initial A { c = 0; b = 0; }
+)";
+  };
+  const auto holds = run_model("ball-holds", model("0.75"));
+  ASSERT_TRUE(holds->report);
+  EXPECT_EQ(verdict_of(*holds->report, "abstraction/A"), VcVerdict::Proved) << listing(*holds->report);
+  for (const char* radius : {"0.7015", "0.65"}) {
+    const auto short_of = run_model(std::string("ball-short-") + radius, model(radius));
+    ASSERT_TRUE(short_of->report);
+    EXPECT_NE(verdict_of(*short_of->report, "abstraction/A"), VcVerdict::Proved) << radius << "\n" << listing(*short_of->report);
+  }
+  const auto refuted = run_model("ball-refuted", model("0.65"));
+  ASSERT_TRUE(refuted->report);
+  EXPECT_EQ(verdict_of(*refuted->report, "abstraction/A"), VcVerdict::Refuted) << listing(*refuted->report);
+}
+
 // 15. "Post implies next annotation" follows the paths the communication check found: the branch that
 // the tracked `mode` rules out gives no VC (it was a false refutation of A2's annotation).
 TEST(Soundness, PathsThatTrackedDataRulesOutGiveNoVc) {

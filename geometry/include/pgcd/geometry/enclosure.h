@@ -50,6 +50,21 @@ bool certainly_inside(const solver::Context& ctx, const std::vector<Point3>& poi
 std::optional<bool> enclosure_inside(const solver::Context& ctx, const SymShape& inner, const SymShape& outer,
                                      const solver::Box& box, const EnclosureOptions& options, std::string* error);
 
+// Whether `inner` (neither a hull nor a union) lies inside the closed ball `ball` (a sphere shape) at every
+// state of `box`, compared in inner's own frame: the ball's centre is carried there through the inverse
+// of each factor of inner's frame (SymFrame::chain), and inner's local pieces are compared with it. The
+// motion of inner's frame then costs nothing but the enclosure of the centre, where the world enclosure
+// of a rotated piece grows with the rotation's range: a turntable under the ball's centre leaves the
+// centre where it is. A rigid motion keeps balls balls, so this is containment in the world. false:
+// not shown; nullopt: not applicable (no chain, not a ball, a term undefined on the box).
+std::optional<bool> inside_ball_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,
+                                             const solver::Box& box, const EnclosureOptions& options);
+
+// How far inside_ball_in_own_frame misses: the largest d^2 - r^2 over inner's vertex boxes that are not
+// certainly inside (d: their distance to the centre, r: the radius), -inf when inside; to choose splits.
+std::optional<double> ball_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,
+                                               const solver::Box& box, const EnclosureOptions& options);
+
 // outer_enclosure(...) with each piece's points unsorted and with their duplicates (the same hulls and
 // the same bounds along every direction, for measures that only read those).
 std::optional<std::vector<ConvexPiece>> outer_points(const solver::Context& ctx, const SymShape& shape,

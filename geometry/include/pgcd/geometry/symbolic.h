@@ -14,6 +14,7 @@
 
 #include <array>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -32,11 +33,23 @@ struct SymScalar { solver::TermId t = -1; };
 struct SymBool { solver::FormulaId f = -1; };
 struct SymPoint { std::array<solver::TermId, 3> c{}; };   // world coordinates
 struct SymVector { std::array<solver::TermId, 3> c{}; };  // world components
+// One factor of a frame as the model composes it: a translation by `t` (axis < 0) or a rotation by
+// `angle` about the coordinate axis `axis` (0, 1, 2).
+struct FrameFactor {
+  int axis = -1;
+  solver::TermId angle = -1;
+  std::array<solver::TermId, 3> t{-1, -1, -1};
+};
+
 // A rigid transform from a frame's coordinates to world coordinates: world = r * local + t,
 // r row-major (r[3 * i + j] is row i, column j).
 struct SymFrame {
   std::array<solver::TermId, 9> r{};
   std::array<solver::TermId, 3> t{};
+  // When known, how r and t were composed: world = f1 * f2 * ... * fn (empty: the world frame itself).
+  // Null when unknown (a frame built otherwise). Whoever rewrites r and t rewrites these factors the same
+  // way, or drops them: the enclosures read them as the same transform.
+  std::shared_ptr<const std::vector<FrameFactor>> chain;
 };
 
 // A shape at a symbolic state. For every kind but hull and union: `frame` is the world pose of its first
