@@ -104,6 +104,8 @@ Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, co
   solver::Context& ctx = *set.ctx;
   Query q;
   if (!vc.error.empty()) return q;  // not built: unknown (discharge)
+  const bool footprint = vc_shape(vc.kind) == VcShape::Disjoint || vc_shape(vc.kind) == VcShape::Contained;
+  std::vector<FormulaId> parts;  // footprint VCs: what formula and proof conjoin besides the hypothesis
   switch (vc_shape(vc.kind)) {
     case VcShape::Implication: q.formula = ctx.vc(vc.hypothesis, vc.goal, eps); break;
     case VcShape::Satisfiable: q.formula = ctx.loosen(vc.hypothesis, eps); break;  // within eps (SEMANTICS §5)
@@ -114,6 +116,7 @@ Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, co
       merge(q.shape_vars, shape_variables(ctx, *vc.b));
       q.box_hypothesis = cone.formula(ctx, vc.hypothesis, q.shape_vars);
       if (vc.in_a < 0 || vc.in_b < 0) break;
+      parts = {vc.in_a, vc.in_b};
       if (vc_shape(vc.kind) == VcShape::Contained) {
         q.formula = ctx.conj({vc.hypothesis, vc.in_a, ctx.negate(vc.in_b)});
       } else if (!vc.touching) {
@@ -134,20 +137,34 @@ Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, co
             if (a && b) {
               fs.push_back(*a);
               fs.push_back(*b);
+              parts.push_back(*a);
+              parts.push_back(*b);
             }
           }
         }
         q.proof = ctx.conj(fs);
         const auto deep_a = deep_inside(set, vc.point, *vc.a, eps);
         const auto deep_b = deep_inside(set, vc.point, *vc.b, eps);
-        if (deep_a && deep_b) q.formula = ctx.conj({vc.hypothesis, vc.in_a, vc.in_b, *deep_a, *deep_b});
+        if (deep_a && deep_b) {
+          q.formula = ctx.conj({vc.hypothesis, vc.in_a, vc.in_b, *deep_a, *deep_b});
+          parts.push_back(*deep_a);
+          parts.push_back(*deep_b);
+        }
       }
       if (q.proof < 0) q.proof = q.formula;
       break;
     }
   }
-  if (q.formula >= 0) q.variables = variables(q.formula);
-  if (q.proof >= 0 && q.proof != q.formula) merge(q.variables, variables(q.proof));
+  if (footprint) {
+    // The footprint formulas are conjunctions of the hypothesis and `parts` only (conj() adds no child
+    // of its own, negate() keeps an atom's term): their variables from the parts, each known to the memo,
+    // not from the flattened conjunction of every process's invariants that each VC builds anew. A
+    // variable missed here would be fixed at one value by domain_of_variables: keep `parts` complete.
+    for (const FormulaId part : parts) merge(q.variables, variables(part));
+  } else {
+    if (q.formula >= 0) q.variables = variables(q.formula);
+    if (q.proof >= 0 && q.proof != q.formula) merge(q.variables, variables(q.proof));
+  }
   merge(q.variables, variables(vc.hypothesis));
   merge(q.variables, q.shape_vars);
   return q;
