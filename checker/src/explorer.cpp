@@ -53,7 +53,7 @@ struct Expansion {
   // for the next state expanded into this slot.
   std::vector<Candidate> succ;
   std::size_t count = 0;
-  bool round = false;  // succ[0] is the round successor
+  bool round = false;  // succ[0, count) are the round's successors (several: merged chains after it)
   std::string key;     // for a round: its combination key
   std::string round_error;  // a round is due but a duration could not be computed
   std::uint32_t children = 0;  // new states among the successors
@@ -87,26 +87,43 @@ void expand(const Model& m, const PartialOrder* por, bool merge, std::string_vie
   e.round = false;
   e.children = 0;
   scratch.clear();
+  e.round_error.clear();
   if (por && merge) {
+    // Merged transitions (local_chains.h): the chains from a Local state, else each ample step, or the
+    // round, followed by the chains from where it leads.
     chains.clear();
     if (merged_successors(m, *por, e.s, chains)) {
       e.reduced = true;
-      e.round_error.clear();
-      for (const auto& ch : chains) {
-        e.push(m, ch.steps.front(), ch.state);
-        Candidate& c = e.succ[e.count - 1];
-        c.merged = true;
-        c.merged_length = ch.steps.size();
-        for (std::size_t k = 0; k < ch.steps.size(); ++k)
-          if (ch.steps[k].kind == StepKind::Branch) c.branches.emplace_back(ch.steps[k], ch.froms[k]);
+    } else {
+      e.reduced = por->ample_steps(e.s, scratch);
+      for (auto& sc : scratch)
+        extend_chain(m, *por, sc.step, e.s.loc[sc.step.proc], std::move(sc.state), chains);
+      if (scratch.empty() && round_ready(m, e.s)) {
+        const RoundPlan plan = plan_round(m, e.s);
+        if (!plan.error.empty()) {
+          e.round_error = plan.error;
+          return;
+        }
+        e.round = true;
+        extend_chain(m, *por, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, 0, round_successor(m, e.s, plan),
+                     chains);
+        e.key.clear();
+        combination_key(m, e.s, plan, e.key);
       }
-      return;
     }
+    for (const auto& ch : chains) {
+      e.push(m, ch.steps.front(), ch.state);
+      Candidate& c = e.succ[e.count - 1];
+      c.merged = true;
+      c.merged_length = ch.steps.size();
+      for (std::size_t k = 0; k < ch.steps.size(); ++k)
+        if (ch.steps[k].kind == StepKind::Branch) c.branches.emplace_back(ch.steps[k], ch.froms[k]);
+    }
+    return;
   }
   if (por) e.reduced = por->ample_steps(e.s, scratch);
   else zero_time_steps(m, e.s, scratch);
   for (const auto& sc : scratch) e.push(m, sc.step, sc.state);
-  e.round_error.clear();
   if (e.count == 0 && round_ready(m, e.s)) {
     const RoundPlan plan = plan_round(m, e.s);
     if (!plan.error.empty()) {
@@ -359,15 +376,17 @@ class Search {
         stored_successor(begin, done, to, fresh, c);
       };
 
+      // A merged transition's branch steps (local_chains.h), each at the location it was taken at.
+      auto merged_branches = [&](const Candidate& c) {
+        for (const auto& [b, from] : c.branches) x_.branch_outcomes[b.proc][from] |= b.choice == 0 ? 1 : 2;
+        ++x_.origins.merged_edges;
+        x_.origins.merged_steps += c.merged_length;
+      };
       if (!e.round && e.count > 0) {
         for (std::size_t k = 0; k < e.count; ++k) {
           const Step& step = e.succ[k].step;
-          if (e.succ[k].merged) {
-            for (const auto& [b, from] : e.succ[k].branches)
-              x_.branch_outcomes[b.proc][from] |= b.choice == 0 ? 1 : 2;
-            ++x_.origins.merged_edges;
-            x_.origins.merged_steps += e.succ[k].merged_length;
-          } else if (step.kind == StepKind::Branch) x_.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
+          if (e.succ[k].merged) merged_branches(e.succ[k]);
+          else if (step.kind == StepKind::Branch) x_.branch_outcomes[step.proc][s.loc[step.proc]] |= step.choice == 0 ? 1 : 2;
           if (step.kind == StepKind::Send && !s.waited[step.partner])
             x_.receives_before_round.emplace(step.partner, s.loc[step.partner], step.choice);
           add(e.succ[k]);
@@ -379,7 +398,11 @@ class Search {
           x_.combo_order.push_back(e.key);
         }
         note_idle(id, s);
-        add(e.succ.front());
+        // With merging, one round may lead into several chains (the branches after it).
+        for (std::size_t k = 0; k < e.count; ++k) {
+          if (e.succ[k].merged) merged_branches(e.succ[k]);
+          add(e.succ[k]);
+        }
       } else if (!all_terminated(s)) {
         ++x_.deadlock_count;
         if (!x_.first_deadlock) {

@@ -53,4 +53,26 @@ bool merged_successors(const Model& m, const PartialOrder& por, const State& s, 
   return true;
 }
 
+void extend_chain(const Model& m, const PartialOrder& por, const Step& first, std::uint16_t first_from, State t,
+                  std::vector<ChainSuccessor>& out) {
+  Walker w{m, por, out, {first}, {first_from}, {}};
+  w.reach(std::move(t));
+}
+
+void merged_edges(const Model& m, const PartialOrder& por, const State& s, EdgeSet set,
+                  std::vector<ChainSuccessor>& out) {
+  if (merged_successors(m, por, s, out)) return;
+  std::vector<Successor> succs;
+  if (set == EdgeSet::Ample) por.ample_steps(s, succs);
+  else zero_time_steps(m, s, succs);
+  for (auto& sc : succs)
+    extend_chain(m, por, sc.step, sc.step.proc < m.procs.size() ? s.loc[sc.step.proc] : std::uint16_t{0},
+                 std::move(sc.state), out);
+  if (set == EdgeSet::Ample && succs.empty() && round_ready(m, s)) {
+    const RoundPlan plan = plan_round(m, s);
+    if (!plan.error.empty()) return;
+    extend_chain(m, por, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, 0, round_successor(m, s, plan), out);
+  }
+}
+
 }  // namespace pgcd::checker

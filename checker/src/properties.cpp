@@ -168,8 +168,9 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   State s;
   std::vector<Successor> succs;
   std::string bytes;
-  // With merged chains (local_chains.h) a state whose ample set is of the Local kind has the merged
-  // transitions as its edges (their inner states are not stored); every other state all its steps.
+  // With merged chains (local_chains.h) the edges are the merged transitions (their inner states are
+  // not stored): from a Local state its chains, from any other every zero-time step followed by the
+  // chains from where it leads (merged_edges, EdgeSet::AllZeroTime).
   std::optional<PartialOrder> por;
   if (x.merged) por.emplace(m);
   std::vector<ChainSuccessor> chains;
@@ -177,8 +178,9 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   auto expand = [&](StateId id) {
     Frame f{id, {}, 0};
     decode_state(m, x.store.bytes(id), s);
-    chains.clear();
-    if (por && merged_successors(m, *por, s, chains)) {
+    if (por) {
+      chains.clear();
+      merged_edges(m, *por, s, EdgeSet::AllZeroTime, chains);
       for (const auto& ch : chains) {
         bytes.clear();
         encode_state(m, ch.state, bytes);

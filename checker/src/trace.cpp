@@ -84,13 +84,13 @@ void step_to(const Model& m, const Exploration& x, const PartialOrder* por, cons
   internal_error("trace replay: no successor matches the stored state", __FILE__, __LINE__);
 }
 
-// With merged chains (local_chains.h): when the ample set of `from` is of the Local kind, the merged
-// transition from `from` to the stored state `to`, each of its steps appended to `out` with the state it
-// is taken from; `after` receives the state reached. False when `from`'s ample set is of another kind.
-bool merged_step_to(const Model& m, const Exploration& x, const PartialOrder& por, const State& from, StateId to,
-                    std::vector<std::pair<State, Step>>& out, State& after) {
+// With merged chains (local_chains.h): the merged transition of merged_edges(`set`) from the stored
+// state `from` to the stored state `to`, each of its steps appended to `out` with the state it is taken
+// from; `after` receives the state reached.
+void merged_step_to(const Model& m, const Exploration& x, const PartialOrder& por, const State& from, StateId to,
+                    EdgeSet set, std::vector<std::pair<State, Step>>& out, State& after) {
   std::vector<ChainSuccessor> chains;
-  if (!merged_successors(m, por, from, chains)) return false;
+  merged_edges(m, por, from, set, chains);
   std::string bytes;
   for (const auto& ch : chains) {
     bytes.clear();
@@ -99,15 +99,19 @@ bool merged_step_to(const Model& m, const Exploration& x, const PartialOrder& po
     State cur = from;
     std::vector<Successor> succs;
     for (const Step& step : ch.steps) {
+      out.emplace_back(cur, step);
+      if (step.kind == StepKind::Round) {
+        cur = round_successor(m, cur);
+        continue;
+      }
       succs.clear();
       zero_time_steps_of(m, cur, step.proc, succs);
       const auto it = std::find_if(succs.begin(), succs.end(), [&](const Successor& sc) { return sc.step == step; });
       if (it == succs.end()) internal_error("trace replay: a merged step is not enabled", __FILE__, __LINE__);
-      out.emplace_back(cur, step);
       cur = std::move(it->state);
     }
     after = std::move(cur);
-    return true;
+    return;
   }
   internal_error("trace replay: no merged transition matches the stored state", __FILE__, __LINE__);
 }
@@ -116,7 +120,10 @@ bool merged_step_to(const Model& m, const Exploration& x, const PartialOrder& po
 void steps_to(const Model& m, const Exploration& x, const PartialOrder* por, const State& from, StateId to,
               const Step* hint, std::vector<std::pair<State, Step>>& out, State& after) {
   out.clear();
-  if (x.merged && por && merged_step_to(m, x, *por, from, to, out, after)) return;
+  if (x.merged && por) {
+    merged_step_to(m, x, *por, from, to, EdgeSet::Ample, out, after);
+    return;
+  }
   Step step;
   step_to(m, x, por, from, to, hint, step, after);
   out.emplace_back(from, step);
@@ -160,9 +167,11 @@ std::vector<TraceStep> lasso_cycle(const Model& m, const Exploration& x, const L
     const StateId to = i + 1 < lasso.cycle.size() ? lasso.cycle[i + 1].first : lasso.entry;
     const Step hint = lasso.cycle[i].second;
     // Zeno cycles use every zero-time step (find_zeno), not only the ample sets; with merged chains,
-    // the merged transitions from states whose ample set is of the Local kind.
+    // the merged transitions that begin with them (merged_edges, EdgeSet::AllZeroTime).
     steps.clear();
-    if (!(por && merged_step_to(m, x, *por, s, to, steps, next))) {
+    if (por) {
+      merged_step_to(m, x, *por, s, to, EdgeSet::AllZeroTime, steps, next);
+    } else {
       Step step;
       step_to(m, x, nullptr, s, to, hint.proc == kNoProcess ? nullptr : &hint, step, next);
       steps.emplace_back(s, step);

@@ -1,6 +1,6 @@
 // Merged chains of local steps (checker/src/local_chains.h): on carts that branch on untracked data
 // between motions and report to an any-sender base, the merged search stores only the ends of
-// chains (and the successors of rounds and rendezvous), fewer states than POR alone, with the
+// chains (rounds and rendezvous followed by their chains too), fewer states than POR alone, with the
 // same combinations, rounds and deadlocks; and the deadlock trace pgcd-mc reports is as short as the
 // reduced search's without merging.
 #include <gtest/gtest.h>
@@ -82,14 +82,17 @@ TEST(LocalChains, StoreOnlyChainEndsWithTheSameCombinations) {
     EXPECT_EQ(merged.deadlock_count, plain.deadlock_count) << busy;
     EXPECT_EQ(merged.first_deadlock.has_value(), busy);
     EXPECT_EQ(merged.branch_outcomes, plain.branch_outcomes) << busy;
-    // A merged transition starts at a stored state of the Local kind and ends at the first state of
-    // another kind (no zero-time loop here): such a state is stored only as the initial state or as the
-    // successor of a round or a rendezvous, never inside a chain.
+    // A merged transition ends at the first state of another kind than Local (no zero-time loop here),
+    // and rounds and rendezvous are followed by the chains they start: the only stored state of the
+    // Local kind is the initial one, and every other stored state is stable (no process at a local
+    // step). Before rounds and rendezvous were merged too, their successors were stored: 3,134 states
+    // here against 1,460.
     const StateOrigins& o = merged.origins;
     const std::uint64_t local_kind =
         o.local + o.branch_if + o.branch_if_nondet + o.branch_loop + o.branch_loop_nondet + o.exit_end;
-    EXPECT_LE(local_kind, 1 + o.round + (merged.transitions - o.merged_edges - o.round)) << busy;
-    EXPECT_GT(o.merged_edges, 0u);
+    EXPECT_EQ(local_kind, 1u) << busy;
+    EXPECT_EQ(merged.store.size(), o.stable + 1) << busy;
+    EXPECT_EQ(o.merged_edges, merged.transitions) << busy;
     EXPECT_LT(merged.store.size() * 2, plain.store.size()) << merged.store.size() << " vs " << plain.store.size();
   }
 }
@@ -113,6 +116,39 @@ TEST(LocalChains, DeadlockTraceIsAsShortAsWithoutMerging) {
   ASSERT_EQ(r.verdict, Verdict::Deadlock);
   EXPECT_EQ(r.trace.size(), expected.size());
   EXPECT_EQ(r.stats.states, merged.store.size());
+}
+
+// A Zeno cycle that passes through a rendezvous followed by local steps of both sides: the state
+// after the send is inside a merged transition (not stored), so the Zeno search must follow the send's
+// chains too; the lasso shows every step and its cycle returns to where it started.
+TEST(LocalChains, ZenoCycleThroughARendezvousAndItsChains) {
+  Loaded l;
+  load({{"A", "n = 0;\nwhile (true) {\n  send(B, m, 0);\n  if (far) { n = 1; } else { skip; }\n}\n"},
+        {"B", "while (true) {\n  receive(Idle) {\n    case m(v) => skip;\n  }\n  k = 1;\n}\n"}},
+       l);
+  frontend::Diagnostics diags;
+  std::vector<Warning> warnings;
+  const Model m = build_model(l.system, DataSemantics::Tracked, diags, warnings);
+  ASSERT_FALSE(diags.has_errors());
+  // Stored: the initial state and the one where A sends and B waits; every other state is inside a
+  // merged transition.
+  EXPECT_EQ(run(m, true).store.size(), 2u);
+  for (const bool por : {true, false}) {
+    CheckOptions o;
+    o.partial_order_reduction = por;
+    frontend::Diagnostics d;
+    const CheckResult r = check_communication(l.system, o, d);
+    ASSERT_EQ(r.verdict, Verdict::Zeno) << por;
+    ASSERT_LT(r.lasso_start, r.trace.size());
+    std::size_t sends = 0, b_steps = 0;
+    for (std::size_t i = r.lasso_start; i < r.trace.size(); ++i) {
+      sends += r.trace[i].kind == StepKind::Send;
+      b_steps += r.trace[i].process == "B";
+    }
+    EXPECT_EQ(sends, 1u) << por;
+    EXPECT_EQ(b_steps, 3u) << por;  // skip, k = 1, the loop head
+    EXPECT_EQ(r.trace.size() - r.lasso_start, 7u) << por;
+  }
 }
 
 }  // namespace
