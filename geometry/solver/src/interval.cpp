@@ -19,6 +19,13 @@
 namespace pgcd::solver {
 namespace {
 
+using interval_detail::next_up;
+using interval_detail::next_down;
+using interval_detail::fallback_down;
+using interval_detail::fallback_up;
+using interval_detail::directed;
+using interval_detail::add_error_sign;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMax = std::numeric_limits<double>::max();
 // Below this magnitude the error-free transformations may lose exactness (underflow): widen both ways.
@@ -27,19 +34,6 @@ constexpr double kTiny = 0x1p-960;
 constexpr int kTrigUlps = 2;
 constexpr int kTanUlps = 4;
 
-// std::nextafter(x, +-inf) without the libm call (it dominated the profiles of the enclosures): the
-// same values for every input, NaN included, by stepping the IEEE 754 bit pattern.
-inline double next_up(double x) {
-  if (!(x < kInf)) return x;  // NaN, +inf
-  if (x == 0) return std::numeric_limits<double>::denorm_min();
-  std::uint64_t u = 0;
-  std::memcpy(&u, &x, sizeof u);
-  u = x > 0 ? u + 1 : u - 1;
-  std::memcpy(&x, &u, sizeof u);
-  return x;
-}
-inline double next_down(double x) { return -next_up(-x); }
-
 double widen_down(double x, int ulps) {
   for (int i = 0; i < ulps; ++i) x = next_down(x);
   return x;
@@ -47,26 +41,6 @@ double widen_down(double x, int ulps) {
 double widen_up(double x, int ulps) {
   for (int i = 0; i < ulps; ++i) x = next_up(x);
   return x;
-}
-
-// Result of a rounded operation whose error could not be determined: move both ways.
-[[gnu::always_inline]] inline double fallback_down(double r, bool operands_finite) {
-  if (std::isnan(r)) return -kInf;
-  if (std::isinf(r) && !operands_finite) return r;
-  return next_down(r);
-}
-[[gnu::always_inline]] inline double fallback_up(double r, bool operands_finite) {
-  if (std::isnan(r)) return kInf;
-  if (std::isinf(r) && !operands_finite) return r;
-  return next_up(r);
-}
-
-// Sign of (exact a + b) - fl(a + b): -1, 0, +1, or 2 when unknown.
-[[gnu::always_inline]] inline int add_error_sign(double a, double b, double s) {
-  if (!std::isfinite(s) || !std::isfinite(a) || !std::isfinite(b)) return 2;
-  const double bb = s - a;
-  const double err = (a - (s - bb)) + (b - bb);  // TwoSum (Knuth): exact in round-to-nearest
-  return err > 0 ? 1 : (err < 0 ? -1 : 0);
 }
 
 [[gnu::always_inline]] inline int mul_error_sign(double a, double b, double p) {
@@ -81,12 +55,6 @@ double widen_up(double x, int ulps) {
   const double r = std::fma(-q, b, a);  // a - q b, exact for q = RN(a / b) without underflow
   if (r == 0) return 0;
   return ((r > 0) == (b > 0)) ? 1 : -1;  // a / b - q = r / b
-}
-
-[[gnu::always_inline]] inline double directed(double r, int sign, bool down, bool operands_finite) {
-  if (sign == 2) return down ? fallback_down(r, operands_finite) : fallback_up(r, operands_finite);
-  if (down) return sign < 0 ? next_down(r) : r;
-  return sign > 0 ? next_up(r) : r;
 }
 
 double pow_up_nonneg(double x, int n) {
@@ -199,14 +167,6 @@ Interval hull(const Interval& a, const Interval& b) {
   return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
 }
 
-double add_down(double a, double b) {
-  const double s = a + b;
-  return directed(s, add_error_sign(a, b, s), true, std::isfinite(a) && std::isfinite(b));
-}
-double add_up(double a, double b) {
-  const double s = a + b;
-  return directed(s, add_error_sign(a, b, s), false, std::isfinite(a) && std::isfinite(b));
-}
 PGCD_FMA_CLONES double mul_down(double a, double b) {
   if (a == 0 || b == 0) return 0.0;  // 0 times any real (an infinite bound is a limit) is 0
   const double p = a * b;
@@ -227,25 +187,6 @@ PGCD_FMA_CLONES double div_up(double a, double b) {
   const double q = a / b;
   return directed(q, div_error_sign(a, b, q), false, std::isfinite(a) && std::isfinite(b));
 }
-
-Interval operator-(const Interval& a) {
-  if (a.is_empty()) return a;
-  return {-a.hi, -a.lo};
-}
-
-namespace {
-[[gnu::always_inline]] inline Interval add_intervals(const Interval& a, const Interval& b) {
-  if (a.is_empty() || b.is_empty()) return Interval::empty();
-  // x + 0 is x exactly (also for an infinite x): the value add_down / add_up give.
-  if (b.lo == 0 && b.hi == 0) return a;
-  if (a.lo == 0 && a.hi == 0) return b;
-  return {add_down(a.lo, b.lo), add_up(a.hi, b.hi)};
-}
-}  // namespace
-
-Interval operator+(const Interval& a, const Interval& b) { return add_intervals(a, b); }
-
-Interval operator-(const Interval& a, const Interval& b) { return add_intervals(a, -b); }
 
 // mul_down(a, b) and mul_up(a, b) at once (one product, one error term): the same two values.
 [[gnu::always_inline]] static inline void mul_both(double a, double b, double& down, double& up) {

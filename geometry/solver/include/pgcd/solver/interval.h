@@ -12,6 +12,9 @@
 // MPFR test in tests/solver checks >= 10^6 samples); sqrt is correctly rounded by IEEE 754.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -42,17 +45,77 @@ struct Interval {
 Interval intersect(const Interval& a, const Interval& b);
 Interval hull(const Interval& a, const Interval& b);
 
+// The rounding machinery of + and -, inline: they are most of the arithmetic of every enclosure, and a
+// call per bound cost as much as the arithmetic (geometry_benchmark's BM_IntervalRotateVertex).
+namespace interval_detail {
+
+// std::nextafter(x, +-inf) without the libm call: the same values for every input, NaN included, by
+// stepping the IEEE 754 bit pattern.
+inline double next_up(double x) {
+  if (!(x < std::numeric_limits<double>::infinity())) return x;  // NaN, +inf
+  if (x == 0) return std::numeric_limits<double>::denorm_min();
+  std::uint64_t u = 0;
+  std::memcpy(&u, &x, sizeof u);
+  u = x > 0 ? u + 1 : u - 1;
+  std::memcpy(&x, &u, sizeof u);
+  return x;
+}
+inline double next_down(double x) { return -next_up(-x); }
+
+// Result of a rounded operation whose error could not be determined: move both ways.
+[[gnu::always_inline]] inline double fallback_down(double r, bool operands_finite) {
+  if (std::isnan(r)) return -std::numeric_limits<double>::infinity();
+  if (std::isinf(r) && !operands_finite) return r;
+  return next_down(r);
+}
+[[gnu::always_inline]] inline double fallback_up(double r, bool operands_finite) {
+  if (std::isnan(r)) return std::numeric_limits<double>::infinity();
+  if (std::isinf(r) && !operands_finite) return r;
+  return next_up(r);
+}
+
+// Sign of (exact a + b) - fl(a + b): -1, 0, +1, or 2 when unknown.
+[[gnu::always_inline]] inline int add_error_sign(double a, double b, double s) {
+  if (!std::isfinite(s) || !std::isfinite(a) || !std::isfinite(b)) return 2;
+  const double bb = s - a;
+  const double err = (a - (s - bb)) + (b - bb);  // TwoSum (Knuth): exact in round-to-nearest
+  return err > 0 ? 1 : (err < 0 ? -1 : 0);
+}
+
+[[gnu::always_inline]] inline double directed(double r, int sign, bool down, bool operands_finite) {
+  if (sign == 2) return down ? fallback_down(r, operands_finite) : fallback_up(r, operands_finite);
+  if (down) return sign < 0 ? next_down(r) : r;
+  return sign > 0 ? next_up(r) : r;
+}
+
+}  // namespace interval_detail
+
 // Outward-rounded scalar operations: down_*(a, b) <= exact <= up_*(a, b).
-double add_down(double a, double b);
-double add_up(double a, double b);
+inline double add_down(double a, double b) {
+  const double s = a + b;
+  return interval_detail::directed(s, interval_detail::add_error_sign(a, b, s), true, std::isfinite(a) && std::isfinite(b));
+}
+inline double add_up(double a, double b) {
+  const double s = a + b;
+  return interval_detail::directed(s, interval_detail::add_error_sign(a, b, s), false, std::isfinite(a) && std::isfinite(b));
+}
 double mul_down(double a, double b);
 double mul_up(double a, double b);
 double div_down(double a, double b);
 double div_up(double a, double b);
 
-Interval operator-(const Interval& a);
-Interval operator+(const Interval& a, const Interval& b);
-Interval operator-(const Interval& a, const Interval& b);
+inline Interval operator-(const Interval& a) {
+  if (a.is_empty()) return a;
+  return {-a.hi, -a.lo};
+}
+inline Interval operator+(const Interval& a, const Interval& b) {
+  if (a.is_empty() || b.is_empty()) return Interval::empty();
+  // x + 0 is x exactly (also for an infinite x): the value add_down / add_up give.
+  if (b.lo == 0 && b.hi == 0) return a;
+  if (a.lo == 0 && a.hi == 0) return b;
+  return {add_down(a.lo, b.lo), add_up(a.hi, b.hi)};
+}
+inline Interval operator-(const Interval& a, const Interval& b) { return a + (-b); }
 Interval operator*(const Interval& a, const Interval& b);
 // Division by an interval containing 0 gives the entire line (or empty when b is [0, 0]: undefined).
 Interval operator/(const Interval& a, const Interval& b);
