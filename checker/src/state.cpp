@@ -10,8 +10,29 @@ namespace pgcd::checker {
 
 namespace {
 
-// Tags: the low 3 bits are the kind; for points bits 3-5 are the known-coordinate mask.
-enum : std::uint8_t { kTagUnknown = 0, kTagNumber = 1, kTagFalse = 2, kTagTrue = 3, kTagPoint = 4 };
+// Tags: the low 3 bits are the kind; for points bits 3-5 are the known-coordinate mask; for a small
+// integer the value itself is bits 3-7.
+enum : std::uint8_t {
+  kTagUnknown = 0,
+  kTagNumber = 1,
+  kTagFalse = 2,
+  kTagTrue = 3,
+  kTagPoint = 4,
+  kTagSmallInt = 5,  // a number that is an integer in [0, 31], in the tag's upper 5 bits
+  kTagInt16 = 6      // a number that is another integer in [-32768, 32767], in 2 bytes (little-endian)
+};
+
+// The integer a number is, when it is one in [-32768, 32767] whose double is exactly `d` (so -0.0,
+// which compares equal to 0 but is another double, is not one): the short encodings are lossless, and
+// each double has exactly one encoding, so the encoding stays canonical.
+bool as_int16(double d, std::int32_t& out) {
+  if (!(d >= -32768.0 && d <= 32767.0)) return false;  // NaN too
+  const auto i = static_cast<std::int32_t>(d);
+  const double back = static_cast<double>(i);
+  if (std::memcmp(&back, &d, sizeof d) != 0) return false;
+  out = i;
+  return true;
+}
 // Bit 6 of a point's tag: two bytes follow with its sender_frame (value.h); bit 7: after_round.
 constexpr std::uint8_t kTagSenderFrame = 1u << 6;
 constexpr std::uint8_t kTagAfterRound = 1u << 7;
@@ -90,10 +111,21 @@ class BitReader {
 void encode_value(const Value& v, std::string& out) {
   switch (v.kind) {
     case Value::Kind::Unknown: out.push_back(static_cast<char>(kTagUnknown)); break;
-    case Value::Kind::Number:
-      out.push_back(static_cast<char>(kTagNumber));
-      put_double(out, v.v[0]);
+    case Value::Kind::Number: {
+      std::int32_t i = 0;
+      if (!as_int16(v.v[0], i)) {
+        out.push_back(static_cast<char>(kTagNumber));
+        put_double(out, v.v[0]);
+      } else if (i >= 0 && i <= 31) {
+        out.push_back(static_cast<char>(kTagSmallInt | (i << 3)));
+      } else {
+        out.push_back(static_cast<char>(kTagInt16));
+        const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(i));
+        out.push_back(static_cast<char>(u & 0xFF));
+        out.push_back(static_cast<char>(u >> 8));
+      }
       break;
+    }
     case Value::Kind::Bool: out.push_back(static_cast<char>(v.boolean ? kTagTrue : kTagFalse)); break;
     case Value::Kind::Point:
       out.push_back(static_cast<char>(kTagPoint | (v.known << 3) | (v.in_sender_frame() ? kTagSenderFrame : 0) |
@@ -118,6 +150,18 @@ std::size_t decode_value(std::string_view b, std::size_t pos, Value& out) {
       out.v[0] = get_double(b, pos);
       pos += 8;
       break;
+    case kTagSmallInt:
+      out.kind = Value::Kind::Number;
+      out.v[0] = static_cast<double>(tag >> 3);
+      break;
+    case kTagInt16: {
+      out.kind = Value::Kind::Number;
+      const auto u = static_cast<std::uint16_t>(static_cast<std::uint8_t>(b[pos]) |
+                                                (static_cast<std::uint8_t>(b[pos + 1]) << 8));
+      out.v[0] = static_cast<double>(static_cast<std::int16_t>(u));
+      pos += 2;
+      break;
+    }
     case kTagFalse:
     case kTagTrue:
       out.kind = Value::Kind::Bool;

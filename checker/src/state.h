@@ -12,7 +12,9 @@
 //     at a motion statement; padded to a byte;
 //   then per process in progress, its remaining time (two 8-byte integers, num and den);
 //   then per running process, each live slot in slot order: a tag byte, then 8 bytes per known double
-//     (little-endian host order).
+//     (little-endian host order); a number that is exactly an integer in [0, 31] is the tag byte alone,
+//     one that is exactly another integer in [-32768, 32767] the tag and 2 bytes (lossless: the double
+//     is restored bit for bit; each double has one encoding, so equal states encode alike).
 #pragma once
 
 #include <cstdint>

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 
 #include "model.h"
@@ -73,6 +76,31 @@ TEST(StateEncoding, RoundTripsAndDropsDeadValues) {
   s.slots[0] = Value::number(2);
   encode_state(m, s, f2);
   EXPECT_EQ(f1, f2);
+}
+
+// Numbers that are small integers (loop counters, lap counts) take 1 or 3 bytes instead of 9, and
+// every double comes back bit for bit: -0.0 is not 0, and 0.5, 32767.5, 40000, NaN and infinities keep
+// their 8 bytes. Two different doubles never share an encoding (the store compares encodings).
+TEST(StateEncoding, NumbersRoundTripBitForBitInTheirShortestForm) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const struct {
+    double d;
+    std::size_t bytes;
+  } cases[] = {{0.0, 1},     {1.0, 1},     {31.0, 1},      {-0.0, 9},      {32.0, 3},    {-1.0, 3},
+               {-32768.0, 3}, {32767.0, 3}, {32768.0, 9},  {-32769.0, 9},  {0.5, 9},     {32767.5, 9},
+               {1e300, 9},   {nan, 9},     {inf, 9},       {-inf, 9},      {4.0e-320, 9}};
+  std::vector<std::string> encodings;
+  for (const auto& c : cases) {
+    std::string enc;
+    encode_value(Value::number(c.d), enc);
+    EXPECT_EQ(enc.size(), c.bytes) << c.d;
+    Value back;
+    EXPECT_EQ(decode_value(enc, 0, back), enc.size()) << c.d;
+    EXPECT_EQ(back.kind, Value::Kind::Number);
+    EXPECT_EQ(std::memcmp(&back.v[0], &c.d, sizeof c.d), 0) << c.d << " came back as " << back.v[0];
+    for (const auto& other : encodings) EXPECT_NE(enc, other) << c.d;
+    encodings.push_back(enc);
+  }
 }
 
 }  // namespace
