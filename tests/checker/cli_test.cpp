@@ -243,8 +243,9 @@ TEST(Cli, NoPorAndJobsGiveTheSameResult) {
 // --time-limit bounds the VCs too: those not started by then are unknown, and so is the verdict.
 // The limit also stops a VC under way: Fetch's abstraction VC of the arm takes thousands of state boxes,
 // more than fit in 0.3 s, and it ends unknown where the limit found it (before, it ran to its budget).
+// Twist and Turn as intended: its Arm/Carrier VC needs seconds (Fetch, used before, now ends in 0.1 s).
 TEST(Cli, TimeLimitStopsAVcUnderWay) {
-  const auto r = pgcd_mc("--collisions models/fetch/as-intended.pgcdm --time-limit 0.3 --json --quiet");
+  const auto r = pgcd_mc("--collisions models/twist-and-turn/as-intended.pgcdm --time-limit 0.3 --json --quiet");
   EXPECT_EQ(r.status, 3) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   std::size_t stopped = 0;
