@@ -24,7 +24,7 @@ FOLDED_A = 2.2689280275926285
 FOLDED_B = -2.2689280275926285
 
 
-def fleet(n, collide):
+def fleet(n, collide, robots):
     east = [k for k in range(1, n + 1) if k % 2 == 1]
     north = [k for k in range(1, n + 1) if k % 2 == 0]
     lane = {}
@@ -71,8 +71,8 @@ def fleet(n, collide):
 
     model = ["# The fleet family (bench/families/generate_fleet.py %d%s): %d carts, %d arms." %
              (n, " --collide" if collide else "", n, len(east)),
-             'import "%s/models/robots/cart.pgcdm";' % ROOT,
-             'import "%s/models/robots/repaired.pgcdm";' % ROOT, ""]
+             'import "%s/cart.pgcdm";' % robots,
+             'import "%s/repaired.pgcdm";' % robots, ""]
     for k in range(1, n + 1):
         model.append('process C%d : RepairedCart on world runs "cart%d.pgcd";' % (k, k))
         if k % 2 == 1:
@@ -119,7 +119,9 @@ def main():
         sys.exit("N must be at least 1")
     out = args[1]
     os.makedirs(out, exist_ok=True)
-    for name, text in fleet(n, "--collide" in sys.argv).items():
+    # The robot types by a path relative to the model, so that a generated model can be moved with the tree.
+    robots = os.path.relpath(os.path.join(ROOT, "models", "robots"), os.path.abspath(out))
+    for name, text in fleet(n, "--collide" in sys.argv, robots).items():
         with open(os.path.join(out, name), "w") as f:
             f.write(text)
 

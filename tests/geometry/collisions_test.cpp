@@ -242,6 +242,26 @@ TEST_P(AsPublished, TheFactSheetViolationsAreRefuted) {
 
 INSTANTIATE_TEST_SUITE_P(Experiments, AsPublished, ::testing::ValuesIn(kExperiments));
 
+// ---------------------------------------------------------------- the fleet family (bench/families)
+
+// models/fleet: carts that take turns at a crossing, every odd one carrying an arm. Proved in full; with
+// --collide the last cart drives at once and exactly one VC is refuted, the last cart against cart 1 while
+// cart 1 drives, with a witness the numeric evaluator confirms.
+TEST(Fleet, TheTurnTakingFleetIsProvedAndTheCollidingOneRefutedOnce) {
+  const auto proved = run_collisions((source_root() / "models/fleet/n4/fleet.pgcdm").string());
+  ASSERT_TRUE(proved->report);
+  EXPECT_EQ(proved->report->summary.proved, proved->report->summary.vcs) << not_proved(*proved->report);
+  EXPECT_EQ(proved->report->summary.vcs, 560u);
+
+  const auto collide = run_collisions((source_root() / "models/fleet/n4-collide/fleet.pgcdm").string());
+  ASSERT_TRUE(collide->report);
+  const CollisionReport& r = *collide->report;
+  EXPECT_EQ(r.summary.refuted, 1u) << not_proved(r);
+  EXPECT_EQ(r.summary.unknown, 0u) << not_proved(r);
+  EXPECT_EQ(refuted_matching(r, "c1/inv-collision/C1/C4"), 1) << not_proved(r);
+  EXPECT_EQ(recheck_footprint_witnesses(*collide->checked->info, r), 1);
+}
+
 // ---------------------------------------------------------------- mutants of the as-intended models
 
 // Copies an experiment to a temporary folder (models/robots too, for the imports), applies each edit to its

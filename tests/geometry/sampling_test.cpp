@@ -566,11 +566,27 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
   EXPECT_GE(rows[VcShape::Implication].full, 1u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sampling, SamplingModels,
-                         ::testing::Values("fetch/as-published", "fetch/as-intended", "handover/as-published",
-                                           "handover/as-intended", "twist-and-turn/as-published",
-                                           "twist-and-turn/as-intended", "underpass/as-published",
-                                           "underpass/as-intended", "fetch-payloads/model"),
+// The bundled models, and those PGCD_SAMPLING_MODELS names (comma-separated, relative to models/, without
+// .pgcdm: models/fleet/n4/fleet and the larger fleets bench/results/fleet.md lists, 2-10 minutes each, too
+// long for every test run).
+std::vector<std::string> sampled_models() {
+  std::vector<std::string> models{"fetch/as-published",         "fetch/as-intended",   "handover/as-published",
+                                  "handover/as-intended",       "twist-and-turn/as-published",
+                                  "twist-and-turn/as-intended", "underpass/as-published",
+                                  "underpass/as-intended",      "fetch-payloads/model",
+                                  "fleet/n2/fleet"};
+  if (const char* extra = std::getenv("PGCD_SAMPLING_MODELS")) {
+    std::string list = extra;
+    for (std::size_t at = 0; at <= list.size();) {
+      const std::size_t comma = std::min(list.find(',', at), list.size());
+      if (comma > at) models.push_back(list.substr(at, comma - at));
+      at = comma + 1;
+    }
+  }
+  return models;
+}
+
+INSTANTIATE_TEST_SUITE_P(Sampling, SamplingModels, ::testing::ValuesIn(sampled_models()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string name = info.param;
                            for (char& c : name) {
