@@ -78,8 +78,9 @@ struct Expansion {
   }
 };
 
+// `scratch`, `buffer` and `chains` are the caller's reusable buffers (one set per thread).
 void expand(const Model& m, const PartialOrder* por, bool merge, std::string_view stored, Expansion& e,
-            std::vector<Successor>& scratch, std::vector<ChainSuccessor>& chains) {
+            std::vector<Successor>& scratch, SuccessorBuffer& buffer, std::vector<ChainSuccessor>& chains) {
   decode_state(m, stored, e.s);
   e.count = 0;
   e.reduced = false;
@@ -121,9 +122,14 @@ void expand(const Model& m, const PartialOrder* por, bool merge, std::string_vie
     }
     return;
   }
-  if (por) e.reduced = por->ample_steps(e.s, scratch);
-  else zero_time_steps(m, e.s, scratch);
-  for (const auto& sc : scratch) e.push(m, sc.step, sc.state);
+  if (por) {
+    e.reduced = por->ample_steps(e.s, scratch);
+    for (const auto& sc : scratch) e.push(m, sc.step, sc.state);
+  } else {
+    buffer.clear();
+    zero_time_steps(m, e.s, buffer);
+    for (const auto& sc : buffer) e.push(m, sc.step, sc.state);
+  }
   if (e.count == 0 && round_ready(m, e.s)) {
     const RoundPlan plan = plan_round(m, e.s);
     if (!plan.error.empty()) {
@@ -242,13 +248,15 @@ class Search {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                             std::vector<Successor> scratch;
+                            SuccessorBuffer buffer;
                             std::vector<ChainSuccessor> chains;
                             for (std::size_t i = r.begin(); i != r.end(); ++i)
-                              expand(m_, po, merge_, stored(begin, i), chunk_[i], scratch, chains);
+                              expand(m_, po, merge_, stored(begin, i), chunk_[i], scratch, buffer, chains);
                           });
       });
     } else {
-      for (std::size_t i = 0; i < count; ++i) expand(m_, po, merge_, stored(begin, i), chunk_[i], succs_, chains_);
+      for (std::size_t i = 0; i < count; ++i)
+        expand(m_, po, merge_, stored(begin, i), chunk_[i], succs_, buffer_, chains_);
     }
     if (limits_.cycle_proviso) {  // chunk_max_ == 1
       Expansion& e = chunk_[0];
@@ -445,6 +453,7 @@ class Search {
   std::optional<PartialOrder> por_;
   std::set<std::vector<std::uint16_t>> idle_seen_;
   std::vector<Successor> succs_;
+  SuccessorBuffer buffer_;  // the successors of a --no-por expansion (sequential search)
   std::vector<Step> steps_;  // a state's steps, for StateOrigins
   std::vector<ChainSuccessor> chains_;
   bool merge_ = false;  // merge chains of local steps (local_chains.h)

@@ -166,7 +166,7 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
     std::size_t next = 0;
   };
   State s;
-  std::vector<Successor> succs;
+  SuccessorBuffer succs;  // reused: no allocation per state
   std::string bytes;
   // With merged chains (local_chains.h) the edges are the merged transitions (their inner states are
   // not stored): from a Local state its chains, from any other every zero-time step followed by the

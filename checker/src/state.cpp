@@ -238,7 +238,8 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   out.last.resize(n);
   out.waited.resize(n);
   out.remaining.assign(n, ExactTime::zero());
-  std::vector<std::uint8_t> in_progress(n, 0);
+  // Per process, whether its motion is in progress (timed models only: no allocation otherwise).
+  std::vector<std::uint8_t> in_progress(m.timed ? n : 0, 0);
   out.slots.assign(m.total_slots, Value::unknown());
   BitReader header(b);
   for (std::size_t p = 0; p < n; ++p) {
@@ -254,7 +255,7 @@ void decode_state(const Model& m, std::string_view b, State& out) {
     if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion) in_progress[p] = header.get(1) != 0;
   }
   std::size_t pos = header.byte_end();
-  for (std::size_t p = 0; p < n; ++p) {
+  for (std::size_t p = 0; p < in_progress.size(); ++p) {
     if (!in_progress[p]) continue;
     out.remaining[p].num = get_int(b, pos);
     out.remaining[p].den = get_int(b, pos + 8);

@@ -23,8 +23,21 @@ Value received(const Model& m, std::size_t sender, std::size_t receiver, Value v
   return v;
 }
 
-// The moves of zero_time_steps_of, before the `waited` bits are cleared.
-void zero_time_moves_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
+// Appends to a std::vector<Successor> (the interface of zero_time_steps_of).
+struct VectorOut {
+  std::vector<Successor>& v;
+  Successor& add(const Step& step, const State& s) {
+    v.push_back({step, s});
+    return v.back();
+  }
+  std::size_t size() const { return v.size(); }
+  Successor& operator[](std::size_t i) { return v[i]; }
+};
+
+// The moves of zero_time_steps_of, before the `waited` bits are cleared. `Out` is VectorOut or
+// SuccessorBuffer: add(step, s) appends a successor with a copy of s and returns it.
+template <class Out>
+void zero_time_moves_of(const Model& m, const State& s, std::size_t p, Out& out) {
   const std::uint16_t at = s.loc[p];
   if (at == kTerminated) return;
   const ProcessModel& pm = m.procs[p];
@@ -32,34 +45,28 @@ void zero_time_moves_of(const Model& m, const State& s, std::size_t p, std::vect
   const auto pid = static_cast<std::uint16_t>(p);
   switch (l.kind) {
     case LocKind::Local: {
-      Successor succ{{StepKind::Local, pid, kNoProcess, 0}, s};
+      Successor& succ = out.add({StepKind::Local, pid, kNoProcess, 0}, s);
       if (l.assign_slot >= 0)
         succ.state.slots[pm.slot_base + static_cast<std::size_t>(l.assign_slot)] =
             eval(l.assign_value, slots_of(m, s, p));
       succ.state.loc[p] = loc16(l.next);
-      out.push_back(std::move(succ));
       return;
     }
     case LocKind::Branch: {
       Truth t = Truth::Unknown;
       if (!l.nondet) t = truth_of(eval(l.cond, slots_of(m, s, p)));
       if (t != Truth::False) {
-        Successor succ{{StepKind::Branch, pid, kNoProcess, 0}, s};
-        succ.state.loc[p] = loc16(l.next);
-        out.push_back(std::move(succ));
+        out.add({StepKind::Branch, pid, kNoProcess, 0}, s).state.loc[p] = loc16(l.next);
       }
       if (t != Truth::True) {
-        Successor succ{{StepKind::Branch, pid, kNoProcess, 1}, s};
-        succ.state.loc[p] = loc16(l.next_false);
-        out.push_back(std::move(succ));
+        out.add({StepKind::Branch, pid, kNoProcess, 1}, s).state.loc[p] = loc16(l.next_false);
       }
       return;
     }
     case LocKind::Exit:
     case LocKind::End: {
-      Successor succ{{l.kind == LocKind::Exit ? StepKind::Exit : StepKind::End, pid, kNoProcess, 0}, s};
-      succ.state.loc[p] = kTerminated;
-      out.push_back(std::move(succ));
+      out.add({l.kind == LocKind::Exit ? StepKind::Exit : StepKind::End, pid, kNoProcess, 0}, s).state.loc[p] =
+          kTerminated;
       return;
     }
     case LocKind::Send: {
@@ -73,7 +80,8 @@ void zero_time_moves_of(const Model& m, const State& s, std::size_t p, std::vect
       for (std::size_t c = 0; c < r.cases.size(); ++c) {
         const MCase& mc = r.cases[c];
         if (mc.message != l.message) continue;
-        Successor succ{{StepKind::Send, pid, static_cast<std::uint16_t>(q), static_cast<std::uint16_t>(c)}, s};
+        Successor& succ =
+            out.add({StepKind::Send, pid, static_cast<std::uint16_t>(q), static_cast<std::uint16_t>(c)}, s);
         for (std::size_t j = 0; j < mc.param_slots.size(); ++j) {
           if (mc.param_slots[j] < 0) continue;
           succ.state.slots[qm.slot_base + static_cast<std::size_t>(mc.param_slots[j])] =
@@ -81,7 +89,6 @@ void zero_time_moves_of(const Model& m, const State& s, std::size_t p, std::vect
         }
         succ.state.loc[p] = loc16(l.next);
         succ.state.loc[q] = loc16(mc.target);
-        out.push_back(std::move(succ));
       }
       return;
     }
@@ -90,9 +97,8 @@ void zero_time_moves_of(const Model& m, const State& s, std::size_t p, std::vect
   }
 }
 
-}  // namespace
-
-void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
+template <class Out>
+void steps_of(const Model& m, const State& s, std::size_t p, Out& out) {
   const std::size_t first = out.size();
   zero_time_moves_of(m, s, p, out);
   // Every zero-time step moves its processes: none of them has waited at where it stands now.
@@ -102,8 +108,30 @@ void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vect
   }
 }
 
+}  // namespace
+
+Successor& SuccessorBuffer::add(const Step& step, const State& s) {
+  if (n_ == items_.size()) {
+    items_.push_back({step, s});
+  } else {
+    items_[n_].step = step;
+    items_[n_].state = s;  // copy-assignment: the state's vectors keep their storage
+  }
+  return items_[n_++];
+}
+
+void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vector<Successor>& out) {
+  VectorOut o{out};
+  steps_of(m, s, p, o);
+}
+
 void zero_time_steps(const Model& m, const State& s, std::vector<Successor>& out) {
-  for (std::size_t p = 0; p < m.procs.size(); ++p) zero_time_steps_of(m, s, p, out);
+  VectorOut o{out};
+  for (std::size_t p = 0; p < m.procs.size(); ++p) steps_of(m, s, p, o);
+}
+
+void zero_time_steps(const Model& m, const State& s, SuccessorBuffer& out) {
+  for (std::size_t p = 0; p < m.procs.size(); ++p) steps_of(m, s, p, out);
 }
 
 bool round_ready(const Model& m, const State& s) {

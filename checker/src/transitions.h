@@ -38,6 +38,28 @@ void zero_time_steps_of(const Model& m, const State& s, std::size_t p, std::vect
 // Appends every enabled zero-time step of `s`.
 void zero_time_steps(const Model& m, const State& s, std::vector<Successor>& out);
 
+// A list of successors that keeps its states' storage across clear(), so that refilling it allocates
+// nothing once it has grown (the search's hot path). Element i < size() is valid until the next clear.
+class SuccessorBuffer {
+ public:
+  void clear() { n_ = 0; }
+  std::size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  Successor& operator[](std::size_t i) { return items_[i]; }
+  const Successor& operator[](std::size_t i) const { return items_[i]; }
+  const Successor* begin() const { return items_.data(); }
+  const Successor* end() const { return items_.data() + n_; }
+  // Appends a successor: `step` and a copy of `s`.
+  Successor& add(const Step& step, const State& s);
+
+ private:
+  std::vector<Successor> items_;
+  std::size_t n_ = 0;
+};
+
+// The same as zero_time_steps, appending to `out` (the same successors in the same order).
+void zero_time_steps(const Model& m, const State& s, SuccessorBuffer& out);
+
 // True when every process that has not terminated stands at a motion point and at least one has not
 // terminated. The caller must only take the round when no zero-time step is enabled (maximal
 // progress).
