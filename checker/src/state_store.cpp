@@ -51,9 +51,12 @@ std::string_view StateStore::bytes(StateId id) const {
     const std::uint8_t l = lengths_[j];
     return l == 255 ? long_lengths_.at(j) : l;
   };
+  // A group's 16 lengths lie in one segment of lengths_ (segments hold a multiple of 16): one lookup.
+  static_assert(decltype(lengths_)::kSegment % 16 == 0);
   const StateId first = id & ~StateId{15};
+  const std::uint8_t* l = &lengths_[first];
   const char* p = groups_[id >> 4];
-  for (StateId j = first; j < id; ++j) p += len(j);
+  for (StateId j = 0; j < (id & 15); ++j) p += l[j] == 255 ? long_lengths_.at(first + j) : l[j];
   return {p, len(id)};
 }
 

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "model.h"
 #include "state_store.h"
@@ -32,6 +33,24 @@ TEST(StateStore, InsertFindAndGrow) {
   }
   EXPECT_FALSE(store.find("state-5000"));
   EXPECT_FALSE(store.find(""));
+}
+
+// States of 255 bytes and more keep their length in a side table; bytes() must step over them inside
+// a group of 16 (and across blocks) to find the states after them.
+TEST(StateStore, LongStatesAmongShortOnes) {
+  StateStore store;
+  std::vector<std::string> states;
+  for (int i = 0; i < 3000; ++i) {
+    const std::size_t len = i % 7 == 3 ? 255 + static_cast<std::size_t>(i % 300) : static_cast<std::size_t>(i % 20);
+    std::string s(len, static_cast<char>('a' + i % 26));
+    s += std::to_string(i);
+    states.push_back(s);
+    ASSERT_TRUE(store.insert(s).second) << i;
+  }
+  for (int i = 0; i < 3000; ++i) {
+    ASSERT_EQ(store.bytes(static_cast<StateId>(i)), states[static_cast<std::size_t>(i)]) << i;
+    ASSERT_EQ(store.find(states[static_cast<std::size_t>(i)]), static_cast<StateId>(i)) << i;
+  }
 }
 
 TEST(StateEncoding, RoundTripsAndDropsDeadValues) {
