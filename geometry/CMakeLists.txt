@@ -23,6 +23,7 @@ add_library(pgcd_geometry
   src/symbolic.cpp
   src/enclosure.cpp
   src/substitution.cpp
+  src/broad_phase.cpp
   src/program_condition.cpp
   src/vc_generation.cpp
   src/vc_discharge.cpp

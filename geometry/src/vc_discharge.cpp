@@ -12,6 +12,7 @@
 
 #include "pgcd/geometry/separation.h"
 #include "pgcd/solver/solver.h"
+#include "broad_phase.h"
 #include "substitution.h"
 
 namespace pgcd::geometry {
@@ -43,6 +44,8 @@ struct Query {
   // shapes cannot see; assuming less, a proof on the boxes holds for the VC. Witnesses are searched under
   // the whole hypothesis (`formula`), so a refutation is always a state of the VC.
   FormulaId box_hypothesis = -1;
+  // Disjoint VCs: each footprint's broad-phase bounds under the hypothesis (broad_phase.h).
+  std::optional<BroadPhase::Request> broad_a, broad_b;
 };
 
 SymPoint shifted(solver::Context& ctx, const SymPoint& p, int axis, double by) {
@@ -115,6 +118,10 @@ Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, co
       merge(q.shape_vars, shape_variables(ctx, *vc.a));
       merge(q.shape_vars, shape_variables(ctx, *vc.b));
       q.box_hypothesis = cone.formula(ctx, vc.hypothesis, q.shape_vars);
+      if (vc_shape(vc.kind) == VcShape::Disjoint) {
+        q.broad_a = BroadPhase::request(ctx, cone, variables, vc.hypothesis, *vc.a);
+        q.broad_b = BroadPhase::request(ctx, cone, variables, vc.hypothesis, *vc.b);
+      }
       if (vc.in_a < 0 || vc.in_b < 0) break;
       parts = {vc.in_a, vc.in_b};
       if (vc_shape(vc.kind) == VcShape::Contained) {
@@ -688,8 +695,17 @@ class Decider {
 
   VcResult footprint(const Vc& vc, const Query& q) const {
     VcResult r;
-    Box root = domain_of_variables(ctx_, q.variables);
     const solver::Options so = solver_options();
+    if (q.broad_a && q.broad_b) {
+      const auto a = broad_.bounds(ctx_, *q.broad_a, *vc.a, options_.enclosure, so);
+      const auto b = a ? broad_.bounds(ctx_, *q.broad_b, *vc.b, options_.enclosure, so) : std::nullopt;
+      if (a && b && apart(*a, *b)) {
+        r.verdict = VcVerdict::Proved;
+        r.how = "broad phase: the footprints' bounding boxes over every state of their hypotheses are apart";
+        return r;
+      }
+    }
+    Box root = domain_of_variables(ctx_, q.variables);
     if (!solver::contract(ctx_, q.box_hypothesis, root, so)) {
       r.verdict = VcVerdict::Proved;
       r.how = "vacuous: no state satisfies the hypotheses (proved unsatisfiable)";
@@ -839,6 +855,7 @@ class Decider {
   const DischargeOptions& options_;
   SymFrame identity_;  // the world frame as constant terms
   std::optional<std::chrono::steady_clock::time_point> deadline_;  // the time limit (none: no limit)
+  BroadPhase broad_;  // shared by the VCs decided in parallel (it locks its cache)
 };
 
 // Whether a and b are the same shape term for term (terms are interned, so the same expression at the

@@ -316,6 +316,31 @@ initial A { c = 0; b = 0; }
   EXPECT_EQ(verdict_of(*refuted->report, "abstraction/A"), VcVerdict::Refuted) << listing(*refuted->report);
 }
 
+// The broad phase (broad_phase.h) proves a pair whose bounding boxes over all states are apart, and only
+// such a pair: blocks held at x = -5 and x = 5 are proved without a box search; when B may be anywhere
+// (its annotation says nothing) the boxes meet and the collision is found.
+TEST(Soundness, TheBroadPhaseProvesOnlyPairsThatAreApart) {
+  const std::string blocks = std::string(kBlock) + R"(
+process A : Block on world program { A0: m_Stay; }
+process B : Block on world program { B0: m_Stay; }
+initial A { x = -5; }
+initial B { x = 5; }
+annotate A { A0: x == -5; }
+)";
+  const auto far = run_model("broad-apart", blocks + "annotate B { B0: x == 5; }\n");
+  ASSERT_TRUE(far->report);
+  const CollisionReport& r = *far->report;
+  EXPECT_EQ(verdict_of(r, "c1/pre-collision/A/B"), VcVerdict::Proved) << listing(r);
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].id == "c1/pre-collision/A/B") {
+      EXPECT_EQ(r.results[i].how.rfind("broad phase", 0), 0u) << r.results[i].how;
+    }
+  }
+  const auto free = run_model("broad-meet", blocks + "annotate B { B0: x >= -10; }\n");
+  ASSERT_TRUE(free->report);
+  EXPECT_EQ(verdict_of(*free->report, "c1/pre-collision/A/B"), VcVerdict::Refuted) << listing(*free->report);
+}
+
 // 15. "Post implies next annotation" follows the paths the communication check found: the branch that
 // the tracked `mode` rules out gives no VC (it was a false refutation of A2's annotation).
 TEST(Soundness, PathsThatTrackedDataRulesOutGiveNoVc) {
