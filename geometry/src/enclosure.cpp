@@ -304,9 +304,17 @@ class Outer {
     for (const LocalPiece& lp : local) {
       ConvexPiece piece;
       std::vector<IV> ws;
+      // r v + t = (r0 v0 + r1 v1) + (r2 v2 + t): the vertices of a piece come in layers of one height v2
+      // (a polygon's ring at the bottom, then at the top), so the second part is computed once per layer.
+      Interval layer = Interval::empty();
+      IV lifted;
       for (const IV& v : lp) {
+        if (!(v[2] == layer)) {
+          layer = v[2];
+          for (std::size_t i = 0; i < 3; ++i) lifted[i] = r[3 * i + 2] * v[2] + t[i];
+        }
         IV w;
-        for (std::size_t i = 0; i < 3; ++i) w[i] = r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2] + t[i];
+        for (std::size_t i = 0; i < 3; ++i) w[i] = r[3 * i] * v[0] + r[3 * i + 1] * v[1] + lifted[i];
         corners(w, piece.points);
         if (boxes_ != nullptr) ws.push_back(w);
       }
