@@ -54,6 +54,10 @@ def main():
         key = r["config"] if r["tool"] == "pgcd-mc" else "spin-" + r["config"]
         data.setdefault(r["family"], OrderedDict()).setdefault(int(r["n"]), {})[key] = r
 
+    # The run's parameters, exported by run.sh (its defaults when the report is made by hand).
+    stop_s = os.environ.get("SPIN_STOP_S", "30")
+    timeout_s = os.environ.get("TIMEOUT_S", "120")
+    mem_mb = os.environ.get("MEM_MB", "8192")
     out = []
     out.append("# pgcd-mc against SPIN 6.5.2 on scalable families")
     out.append("")
@@ -69,12 +73,15 @@ def main():
     out.append("")
     out.append("Configurations: **pgcd POR** = `pgcd-mc --deadlock ... --json --quiet` (partial-order "
                "reduction on, default `-j`), **no-POR** = `--no-por`, `-j 1` / `-j 2` explicit thread counts; "
-               "**SPIN POR** = `spin -a model.pml; gcc -O2 -DSAFETY -DMEMLIM=8192 -o pan pan.c; ./pan -mD -wW -c0` on the model of "
+               "**SPIN POR** = `spin -a model.pml; gcc -O2 -DSAFETY -DMEMLIM=%s -o pan pan.c; ./pan -mD -wW -c0` on the model of "
                "`pgcd-mc --emit-promela`, **SPIN NOREDUCE** the same compiled with `-DNOREDUCE` (W and the depth D grow with the states of the previous N, D x10 while pan reports \"max search depth too small\"). `-c0`: pan "
                "explores the whole state space (counting errors) like pgcd-mc does, instead of stopping at "
                "the first. SPIN's time is end to end: `spin -a` + `gcc` (shown separately) + `pan`. "
-               "Memory is peak RSS from `/usr/bin/time`. A family grows until SPIN with POR needs >= 30 s, "
-               "hits a limit, or its ladder ends. `–` = not measured (limit hit at a smaller N) or not applicable.")
+               "Memory is peak RSS from `/usr/bin/time`. A family grows until SPIN with POR needs >= %s s, "
+               "hits a limit, or its ladder ends; every run has %s s (`timeout`) and pgcd-mc `--max-memory %s`. "
+               "`–` = not measured (limit hit at a smaller N) or not applicable. **time pgcd / pan** is "
+               "pgcd-mc's wall time end to end against pan's search alone (SPIN's compile steps excluded)."
+               % (mem_mb, stop_s, timeout_s, mem_mb))
     gccs = [num(r["gcc_s"]) for r in rows if num(r.get("gcc_s")) is not None]
     if gccs:
         out.append("")
@@ -92,8 +99,8 @@ def main():
         out.append("| N | verdict pgcd / SPIN | states pgcd POR | pgcd no-POR | SPIN POR | SPIN NOREDUCE | "
                    "transitions pgcd POR / SPIN POR | time pgcd POR (s) | pgcd no-POR | pgcd -j 2 | "
                    "SPIN POR end to end (spin -a + gcc + pan) | SPIN NOREDUCE | peak MiB pgcd / SPIN POR | "
-                   "bytes/state pgcd | time pgcd / SPIN | states pgcd / SPIN POR |")
-        out.append("|" + "---|" * 16)
+                   "bytes/state pgcd | time pgcd / SPIN | time pgcd / pan | states pgcd / SPIN POR |")
+        out.append("|" + "---|" * 17)
         for n, c in byn.items():
             p, pn, pj2 = c.get("por", {}), c.get("nopor", {}), c.get("j2", {})
             s, sn = c.get("spin-por", {}), c.get("spin-noreduce", {})
@@ -105,7 +112,7 @@ def main():
                 disagreements.append((fam, n, {k: c[k]["verdict"] for k in c}))
             spin_e2e = "%s (%s + %s + %s)" % (fmt_s(s.get("wall_s")), fmt_s(s.get("spin_a_s")),
                                              fmt_s(s.get("gcc_s")), fmt_s(s.get("search_s")))
-            out.append("| %d | %s / %s | %s | %s | %s | %s | %s / %s | %s | %s | %s | %s | %s | %s / %s | %s | %s | %s |" % (
+            out.append("| %d | %s / %s | %s | %s | %s | %s | %s / %s | %s | %s | %s | %s | %s | %s / %s | %s | %s | %s | %s |" % (
                 n, vp, vs, fmt_int(p.get("states")), fmt_int(pn.get("states")),
                 fmt_int(s.get("states")), fmt_int(sn.get("states")),
                 fmt_int(p.get("transitions")), fmt_int(s.get("transitions")),
@@ -113,7 +120,8 @@ def main():
                 spin_e2e, fmt_s(sn.get("wall_s")),
                 fmt_mb(p.get("peak_rss_kb")), fmt_mb(s.get("peak_rss_kb")),
                 ("%.1f" % num(p["bytes_per_state"])) if num(p.get("bytes_per_state")) is not None else "–",
-                ratio(p.get("wall_s"), s.get("wall_s")), ratio(p.get("states"), s.get("states"))))
+                ratio(p.get("wall_s"), s.get("wall_s")), ratio(p.get("wall_s"), s.get("search_s")),
+                ratio(p.get("states"), s.get("states"))))
             # targets
             if vp not in ("unknown", "–") and vs not in ("unknown", "–"):
                 targets["verdict"].append((fam, n, vp == vs, "%s vs %s" % (vp, vs)))
@@ -170,6 +178,20 @@ def main():
                 pan_only.append((fam, n, pw <= 0.1 * ts, "%.2f s vs pan %.2f s (%.3fx)" % (pw, ts, pw / ts)))
     summary("(stricter, not a target) pgcd-mc end to end <= 0.1x pan's search time alone, where pan needs >= 1 s",
             pan_only, "")
+    # The pan-only target: on the largest size of each family that SPIN with POR completed.
+    largest = []
+    for fam, byn in data.items():
+        done = [(n, c) for n, c in byn.items()
+                if c.get("spin-por", {}).get("verdict", "unknown") not in ("unknown", "skipped")
+                and num(c.get("por", {}).get("wall_s")) is not None and num(c["spin-por"].get("search_s"))]
+        if not done:
+            continue
+        n, c = done[-1]
+        pw, ts = num(c["por"]["wall_s"]), num(c["spin-por"]["search_s"])
+        largest.append((fam, n, pw <= 0.5 * ts, "%.2f s vs pan %.2f s (%.3fx)" % (pw, ts, pw / ts)))
+    summary("pgcd-mc end to end <= 0.5x pan's search alone (compile excluded) on the largest size of each family",
+            largest, "pan's time is its own wall time; below about 0.05 s both tools are at the resolution of "
+            "`/usr/bin/time` and at their start-up cost.")
     summary("States stored <= SPIN's with POR, on every family", targets["states"],
             "SPIN's Promela encoding adds intermediate states (scheduler and message bookkeeping) that "
             "pgcd-mc's product does not have; its POR does not reduce rendezvous or `timeout` "
@@ -189,18 +211,16 @@ def main():
             st, b, fam, n = max(big_np)
             out.append("  Without POR the state spaces are larger: on the largest (%s N=%s, %s states) pgcd-mc "
                        "stored %.1f bytes/state." % (fam, n, fmt_int(st), b))
-        out.append("  Why missed: with POR the state spaces stay small (hundreds of states), so fixed costs of a "
-                   "search (automata, hash-table buckets, frontier) dominate the per-state figure; but the "
-                   "no-POR runs show that even with millions of states the explorer's own count stays far above "
-                   "16 bytes/state, so the per-state representation (state vector, parent link, hash-set "
-                   "overhead) itself is above the target, not only the fixed costs.")
+        out.append("  With POR most state spaces here are small, so the fixed costs of a search (automata, the "
+                   "hash table's first buckets, the frontier) dominate the per-state figure; the no-POR line "
+                   "above is the per-state cost of a large store.")
     out.append("")
     out.append("## Plot")
     out.append("")
     out.append("![states and time against N](spin-comparison.png)")
     out.append("")
-    out.append("Left: states stored; right: wall time end to end (log scales), one line per family and "
-               "configuration.")
+    out.append("Per family: states stored, and wall time end to end (SPIN: spin -a + gcc + pan), log scale, "
+               "one line per configuration.")
     out.append("")
     open(base + ".md", "w").write("\n".join(out) + "\n")
 
@@ -223,28 +243,29 @@ def main():
                 f.write("\n\n")
                 series.append((idx, "%s, %s" % (fam, label), key))
                 idx += 1
-    dash = {"por": 1, "nopor": 2, "spin-por": 3, "spin-noreduce": 4}
+    colour = {"por": "#1f77b4", "nopor": "#d62728", "spin-por": "#2ca02c", "spin-noreduce": "#9467bd"}
     fams = list(data.keys())
-    colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
 
-    def plots(col):
+    def plots(fam, col):
         parts = []
         for idx, title, key in series:
-            fam = title.split(",")[0]
-            parts.append("'%s' index %d using 1:%d with linespoints lc rgb '%s' dt %d pt %d lw 1.5 title '%s'" % (
-                dat, idx, col, colors[fams.index(fam) % len(colors)], dash[key], dash[key] + 4, title))
+            if title.split(",")[0] != fam:
+                continue
+            parts.append("'%s' index %d using 1:%d with linespoints lc rgb '%s' pt 7 ps 0.6 lw 1.5 title '%s'" % (
+                dat, idx, col, colour[key], title.split(", ")[1]))
         return ", \\\n  ".join(parts)
 
     gp = base + ".gp"
+    cols = 4  # two families per row: states, time, states, time
+    rows_n = (len(fams) + 1) // 2
     with open(gp, "w") as f:
-        f.write("set terminal pngcairo size 1800,800 font ',10'\n")
+        f.write("set terminal pngcairo size 1800,%d font ',9'\n" % (300 * rows_n))
         f.write("set output '%s.png'\n" % base)
-        f.write("set multiplot layout 1,2\n")
-        f.write("set logscale xy\nset grid\nset xlabel 'N'\nset key outside right top font ',8'\n")
-        f.write("set ylabel 'states stored'\nset title 'states stored'\n")
-        f.write("plot " + plots(2) + "\n")
-        f.write("set ylabel 'wall time end to end (s)'\nset title 'wall time (SPIN: spin -a + gcc + pan)'\n")
-        f.write("plot " + plots(3) + "\n")
+        f.write("set multiplot layout %d,%d\n" % (rows_n, cols))
+        f.write("set logscale y\nset grid\nset xlabel 'N'\nset key top left font ',7'\n")
+        for fam in fams:
+            f.write("set title '%s: states stored'\nplot %s\n" % (fam, plots(fam, 2)))
+            f.write("set title '%s: wall time end to end (s)'\nplot %s\n" % (fam, plots(fam, 3)))
         f.write("unset multiplot\n")
     r = subprocess.run(["gnuplot", gp], capture_output=True, text=True)
     if r.returncode != 0:

@@ -17,6 +17,7 @@ GEN="$ROOT/bench/families/generate_family.py"
 TIMEOUT_S="${TIMEOUT_S:-120}"
 SPIN_STOP_S="${SPIN_STOP_S:-30}"
 MEM_MB="${MEM_MB:-8192}"
+export TIMEOUT_S SPIN_STOP_S MEM_MB  # report.py states them
 WORK="${WORK:-$(mktemp -d /tmp/spin-comparison.XXXXXX)}"
 FAMILIES="${FAMILIES:-relay turntable fetch docking docking-repaired patrol patrol-deadlock collect collect-deadlock pipeline pipeline-deadlock}"
 TIME=/usr/bin/time
@@ -106,9 +107,12 @@ st = re.search(r"(\d+(?:\.\d+)?(?:e\+\d+)?) states, stored", t)
 tr = re.search(r"(\d+(?:\.\d+)?(?:e\+\d+)?) transitions \(= stored\+matched\)", t)
 notes = []
 if "max search depth too small" in t: notes.append("max search depth too small")
-if "out of memory" in t or "memory limit" in t.lower(): notes.append("out of memory")
+# pan stops early at -DMEMLIM ("reached -DMEMLIM bound ... Search not completed") with errors: 0 and
+# no states: that is no verdict.
+if "out of memory" in t or "memory limit" in t.lower() or "-DMEMLIM bound" in t: notes.append("out of memory")
+if "Search not completed" in t: notes.append("search not completed")
 if rc == "124": notes.append("timeout")
-if m is None or notes and ("out of memory" in notes or "timeout" in notes):
+if m is None or notes and ("out of memory" in notes or "timeout" in notes or "search not completed" in notes):
     verdict = "unknown"
 elif int(m.group(1)) == 0:
     verdict = "ok"
@@ -148,7 +152,9 @@ for fam in $FAMILIES; do
     fi
     # pan's hash table: 2^w slots, about 8 x the states expected (growth from the last N), 2^18..2^28.
     w=$(python3 -c "import math; print(max(18, min(28, math.ceil(math.log2(max(1, $prev_states) * 64)))))")
-    m=$(python3 -c "print(max(100000, min(100000000, int($prev_states) * 64)))")
+    # The depth stack costs about 53 bytes a level up front (5.3 GB at -m1e8, past MEM_MB=4096): start
+    # at most at 1e7 and let the loop of spin_run grow it when pan says the depth is too small.
+    m=$(python3 -c "print(max(100000, min(10000000, int($prev_states) * 64)))")
     LAST_STATES=""
     spin_run "$fam" "$n" "$dir" por "$w" "$m"
     spin_wall="$LAST_WALL"; spin_verdict="$LAST_VERDICT"; [ -n "$LAST_STATES" ] && prev_states="$LAST_STATES"
