@@ -17,3 +17,12 @@ endif()
 add_executable(explorer_states explorer_states.cpp)
 target_include_directories(explorer_states PRIVATE ${PROJECT_SOURCE_DIR}/checker/src)
 target_link_libraries(explorer_states PRIVATE pgcd_checker pgcd_frontend)
+
+# The SPIN comparison's reading of pan's output (spin_comparison/pan_result.py, used by run.sh).
+if(BUILD_TESTING)
+  find_program(PGCD_PYTHON3 python3)
+  if(PGCD_PYTHON3)
+    add_test(NAME spin_comparison_pan_result
+             COMMAND ${PGCD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/spin_comparison/test_pan_result.py)
+  endif()
+endif()

@@ -98,34 +98,7 @@ spin_run() { # family n dir config(por|noreduce) w depth
   local ts rss
   if [ "$rc" = 124 ]; then ts="$TIMEOUT_S"; rss=""; else ts=$(wall_of "$sd/pan.time"); rss=$(rss_of "$sd/pan.time"); fi
   local fields
-  fields=$(python3 - "$sd/pan.out" "$rc" <<'EOF'
-import re, sys
-t = open(sys.argv[1], errors="replace").read()
-rc = sys.argv[2]
-m = re.search(r"errors:\s*(\d+)", t)
-st = re.search(r"(\d+(?:\.\d+)?(?:e\+\d+)?) states, stored", t)
-tr = re.search(r"(\d+(?:\.\d+)?(?:e\+\d+)?) transitions \(= stored\+matched\)", t)
-notes = []
-if "max search depth too small" in t: notes.append("max search depth too small")
-# pan stops early at -DMEMLIM ("reached -DMEMLIM bound ... Search not completed") with errors: 0 and
-# no states: that is no verdict.
-if "out of memory" in t or "memory limit" in t.lower() or "-DMEMLIM bound" in t: notes.append("out of memory")
-if "Search not completed" in t: notes.append("search not completed")
-if rc == "124": notes.append("timeout")
-if m is None or notes and ("out of memory" in notes or "timeout" in notes or "search not completed" in notes):
-    verdict = "unknown"
-elif int(m.group(1)) == 0:
-    verdict = "ok"
-elif "invalid end state" in t:
-    verdict = "deadlock"
-else:
-    verdict = "error"
-    notes.append(" ".join(l for l in t.splitlines() if l.startswith("pan:"))[:80].replace(",", ";"))
-fmt = lambda x: str(int(float(x.group(1)))) if x else ""
-errs = m.group(1) if m else ""
-print("%s,%s,%s,errors=%s %s" % (verdict, fmt(st), fmt(tr), errs, "; ".join(notes)))
-EOF
-)
+  fields=$(python3 "$ROOT/bench/spin_comparison/pan_result.py" "$sd/pan.out" "$rc")
   IFS=, read -r verdict states trans note <<< "$fields"
   local wall; wall=$(python3 -c "print(round($ta + $tg + $ts, 2))")
   row "$fam,$n,spin,$cfg,$verdict,$states,$trans,$wall,$ta,$tg,$ts,$rss,,$rc,-w$w -m$m $note"
