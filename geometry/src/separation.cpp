@@ -285,8 +285,34 @@ MinkowskiPoint minkowski_support(const std::vector<Point3>& a, const std::vector
 // Whether the Minkowski points farthest along the four directions of a regular tetrahedron (in a few
 // orientations), or some four of the Frank-Wolfe vertices (the last few distinct ones), surround the
 // origin.
+// The distance from the origin to the nearest face plane of the tetrahedron p (the origin inside it):
+// a ball of that radius about the origin lies in the tetrahedron. Floating point, made smaller by a
+// margin far beyond its rounding; 0 when a face is degenerate.
+double inner_radius(const std::array<MinkowskiPoint, 4>& p) {
+  auto at = [](const MinkowskiPoint& m) {
+    return Point3{(*m.a)[0] - (*m.b)[0], (*m.a)[1] - (*m.b)[1], (*m.a)[2] - (*m.b)[2]};
+  };
+  const std::array<Point3, 4> q{at(p[0]), at(p[1]), at(p[2]), at(p[3])};
+  double r = kInf, scale = 0;
+  for (const Point3& v : q) scale = std::max({scale, std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
+  for (int skip = 0; skip < 4; ++skip) {
+    std::array<Point3, 3> f;
+    for (int i = 0, k = 0; i < 4; ++i)
+      if (i != skip) f[static_cast<std::size_t>(k++)] = q[static_cast<std::size_t>(i)];
+    const Point3 u{f[1][0] - f[0][0], f[1][1] - f[0][1], f[1][2] - f[0][2]};
+    const Point3 v{f[2][0] - f[0][0], f[2][1] - f[0][1], f[2][2] - f[0][2]};
+    const Point3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(len > 0) || !std::isfinite(len)) return 0.0;
+    r = std::min(r, std::fabs(n[0] * f[0][0] + n[1] * f[0][1] + n[2] * f[0][2]) / len);
+  }
+  return std::max(0.0, r * (1 - 1e-6) - 1e-9 * (1 + scale));
+}
+
+// Whether the Frank-Wolfe vertices or four support points certainly surround the origin; `found` gets
+// such a tetrahedron.
 bool certainly_intersect(const std::vector<Point3>& a, const std::vector<Point3>& b,
-                         const std::vector<MinkowskiPoint>& visited) {
+                         const std::vector<MinkowskiPoint>& visited, std::array<MinkowskiPoint, 4>* found = nullptr) {
   const double c = std::sqrt(0.5);
   const std::array<std::array<Point3, 4>, 4> sets{{
       {{{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}},
@@ -297,7 +323,10 @@ bool certainly_intersect(const std::vector<Point3>& a, const std::vector<Point3>
   for (const auto& set : sets) {
     const MinkowskiPoint p0 = minkowski_support(a, b, set[0]), p1 = minkowski_support(a, b, set[1]);
     const MinkowskiPoint p2 = minkowski_support(a, b, set[2]), p3 = minkowski_support(a, b, set[3]);
-    if (origin_inside(p0, p1, p2, p3)) return true;
+    if (origin_inside(p0, p1, p2, p3)) {
+      if (found != nullptr) *found = {p0, p1, p2, p3};
+      return true;
+    }
   }
   std::vector<MinkowskiPoint> last;
   for (std::size_t i = visited.size(); i-- > 0 && last.size() < 8;) {
@@ -311,7 +340,10 @@ bool certainly_intersect(const std::vector<Point3>& a, const std::vector<Point3>
     for (std::size_t j = i + 1; j < n; ++j)
       for (std::size_t k = j + 1; k < n; ++k)
         for (std::size_t l = k + 1; l < n; ++l)
-          if (origin_inside(last[i], last[j], last[k], last[l])) return true;
+          if (origin_inside(last[i], last[j], last[k], last[l])) {
+            if (found != nullptr) *found = {last[i], last[j], last[k], last[l]};
+            return true;
+          }
   return false;
 }
 
@@ -379,7 +411,8 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
   // point: the exact distance is 0 without computing it.
   const std::vector<CPoint> pa = to_cgal(a);
   const std::vector<CPoint> pb = to_cgal(b);
-  const bool meet = any_plane && certainly_intersect(a, b, visited);
+  std::array<MinkowskiPoint, 4> around{};
+  const bool meet = any_plane && certainly_intersect(a, b, visited, &around);
   std::pair<CGAL::Gmpzf, CGAL::Gmpzf> exact{CGAL::Gmpzf(0), CGAL::Gmpzf(1)};
   if (!meet) exact = exact_squared_distance(a, b, pa, pb);
   const CGAL::Gmpzf& num = exact.first;
@@ -391,6 +424,14 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
     sq = std::max(0.0, sq);
     result.verdict = Separation::Disjoint;
     result.distance = std::max(0.0, down(down(std::sqrt(sq))));
+    return result;
+  }
+  // Overlapping by more than the slack across every plane: a ball of radius > slack about the origin lies
+  // in the Minkowski difference a - b (inside a tetrahedron of its points), so along every unit n both
+  // overlaps, h(n) and h(-n) of a - b, exceed the slack. The facet normals (two convex hulls) could not
+  // help; this only spares them (a wrong call here would leave a box undecided, never decide one).
+  if (slack > 0 && meet && inner_radius(around) > 2 * slack) {
+    result.verdict = Separation::Overlapping;
     return result;
   }
   if (slack > 0) {
