@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reproduces the paper's Table 2 with pgcd-mc --collisions (issue 7) and writes bench/results/table2.md.
 
-Usage: bench/table2/run.py [PGCD_MC] [--runs N] [--before OLD_TABLE2_MD]
+Usage: bench/table2/run.py [PGCD_MC] [--runs N] [--before OLD_TABLE2_MD] [--before-label TEXT]
 Each experiment and version is checked N times (default 5); the table shows the median wall time of the
 whole command (process start to exit, so parsing, the communication check and every VC are included).
 """
@@ -68,13 +68,17 @@ def main():
         i = args.index("--runs")
         runs = int(args[i + 1])
         del args[i:i + 2]
-    pgcd = args[0] if args else os.path.join(ROOT, "build", "checker", "cli", "pgcd-mc")
     before_path = os.path.join(ROOT, "bench", "results", "table2.md")
     if "--before" in args:
         i = args.index("--before")
         before_path = args[i + 1]
         del args[i:i + 2]
     before_label = os.path.relpath(before_path, ROOT)
+    if "--before-label" in args:
+        i = args.index("--before-label")
+        before_label = args[i + 1]
+        del args[i:i + 2]
+    pgcd = args[0] if args else os.path.join(ROOT, "build", "cli", "pgcd-mc")
     load = os.getloadavg()[0]
     rows = []
     slowest = []
