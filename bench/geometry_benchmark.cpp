@@ -111,26 +111,12 @@ Arm& arm() {
 
 double width_of(const benchmark::State& state) { return static_cast<double>(state.range(0)) / 1000.0; }
 
-void BM_OuterEnclosureOfTheArm(benchmark::State& state) {
-  const auto box = arm().box(width_of(state));
-  const pgcd::geometry::EnclosureOptions options;
-  std::size_t points = 0;
-  for (auto _ : state) {
-    std::string error;
-    auto pieces = pgcd::geometry::outer_enclosure(arm().ctx, arm().own, box, options, &error);
-    if (!pieces) state.SkipWithError("no enclosure");
-    for (const auto& p : *pieces) points = p.points.size();
-    benchmark::DoNotOptimize(pieces);
-  }
-  state.counters["points_last_piece"] = static_cast<double>(points);
-}
-BENCHMARK(BM_OuterEnclosureOfTheArm)->Arg(10)->Arg(100)->Arg(1000);
-
-// The same without reducing large pieces to their hulls' vertices (EnclosureOptions::reduce_above).
-void BM_OuterEnclosureOfTheArmUnreduced(benchmark::State& state) {
+// With `reduced`, large pieces are reduced to their hulls' vertices (EnclosureOptions::reduce_above, CGAL);
+// the VCs do not reduce (DischargeOptions).
+void outer_enclosure_of_the_arm(benchmark::State& state, bool reduced) {
   const auto box = arm().box(width_of(state));
   pgcd::geometry::EnclosureOptions options;
-  options.reduce_above = static_cast<std::size_t>(-1);
+  if (!reduced) options.reduce_above = static_cast<std::size_t>(-1);
   std::size_t points = 0;
   for (auto _ : state) {
     std::string error;
@@ -141,6 +127,9 @@ void BM_OuterEnclosureOfTheArmUnreduced(benchmark::State& state) {
   }
   state.counters["points_last_piece"] = static_cast<double>(points);
 }
+void BM_OuterEnclosureOfTheArm(benchmark::State& state) { outer_enclosure_of_the_arm(state, true); }
+void BM_OuterEnclosureOfTheArmUnreduced(benchmark::State& state) { outer_enclosure_of_the_arm(state, false); }
+BENCHMARK(BM_OuterEnclosureOfTheArm)->Arg(10)->Arg(100)->Arg(1000);
 BENCHMARK(BM_OuterEnclosureOfTheArmUnreduced)->Arg(10)->Arg(100)->Arg(1000);
 
 // The world test (each part's outer enclosure against the ball) and the own-frame test on the same box;
