@@ -134,34 +134,31 @@ BENCHMARK(BM_OuterEnclosureOfTheArmUnreduced)->Arg(10)->Arg(100)->Arg(1000);
 
 // The world test (each part's outer enclosure against the ball) and the own-frame test on the same box;
 // the counter says whether each could show the containment on a box of that width.
-void BM_ArmInsideBallInTheWorld(benchmark::State& state) {
+template <class InsideTest>
+void arm_inside_ball(benchmark::State& state, InsideTest inside_test) {
   const auto box = arm().box(width_of(state));
   const pgcd::geometry::EnclosureOptions options;
   bool inside = true;
   for (auto _ : state) {
     inside = true;
-    for (const SymShape& part : arm().own.parts) {
-      std::string error;
-      inside = inside && pgcd::geometry::enclosure_inside(arm().ctx, part, arm().ball, box, options, &error).value_or(false);
-    }
+    for (const SymShape& part : arm().own.parts) inside = inside && inside_test(part, box, options);
     benchmark::DoNotOptimize(inside);
   }
   state.counters["shown"] = inside ? 1 : 0;
 }
+
+void BM_ArmInsideBallInTheWorld(benchmark::State& state) {
+  arm_inside_ball(state, [](const SymShape& part, const std::vector<Interval>& box, const pgcd::geometry::EnclosureOptions& o) {
+    std::string error;
+    return pgcd::geometry::enclosure_inside(arm().ctx, part, arm().ball, box, o, &error).value_or(false);
+  });
+}
 BENCHMARK(BM_ArmInsideBallInTheWorld)->Arg(10)->Arg(100)->Arg(1000);
 
 void BM_ArmInsideBallInItsOwnFrames(benchmark::State& state) {
-  const auto box = arm().box(width_of(state));
-  const pgcd::geometry::EnclosureOptions options;
-  bool inside = true;
-  for (auto _ : state) {
-    inside = true;
-    for (const SymShape& part : arm().own.parts) {
-      inside = inside && pgcd::geometry::inside_ball_in_own_frame(arm().ctx, part, arm().ball, box, options).value_or(false);
-    }
-    benchmark::DoNotOptimize(inside);
-  }
-  state.counters["shown"] = inside ? 1 : 0;
+  arm_inside_ball(state, [](const SymShape& part, const std::vector<Interval>& box, const pgcd::geometry::EnclosureOptions& o) {
+    return pgcd::geometry::inside_ball_in_own_frame(arm().ctx, part, arm().ball, box, o).value_or(false);
+  });
 }
 BENCHMARK(BM_ArmInsideBallInItsOwnFrames)->Arg(10)->Arg(100)->Arg(1000);
 

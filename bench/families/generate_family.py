@@ -353,29 +353,23 @@ def patrol(n, deadlock):
 def collect(n, deadlock):
     progs = {}
     ws = list(range(1, n + 1))
+    def receive(label, motion, got):
+        # One receive of C: a result sets `got`, a failure does not; both are answered to their sender.
+        r = ["    %s: receive(%s) {" % (label, motion), "      case result(k) => {", "        got = %d;" % got]
+        r += answer_chain(ws, "k", "ack", "        ", "W")
+        r += ["      }", "      case fail(k) => {"]
+        r += answer_chain(ws, "k", "ack", "        ", "W")
+        return r + ["      }", "    }"]
+
     c = ["# collect, collector C: takes results and failures from any worker and answers the sender;",
          "# after every second result it stores while it waits (the waiting motion of its receive).",
          "got = 0;",
          "while (true) {",
-         "  if (got == 0) {",
-         "    CW: receive(Idle) {",
-         "      case result(k) => {",
-         "        got = 1;"]
-    c += answer_chain(ws, "k", "ack", "        ", "W")
-    c += ["      }",
-          "      case fail(k) => {"]
-    c += answer_chain(ws, "k", "ack", "        ", "W")
-    c += ["      }",
-          "    }",
-          "  } else {",
-          "    CS: receive(Store) {",
-          "      case result(k) => {",
-          "        got = 0;"]
-    c += answer_chain(ws, "k", "ack", "        ", "W")
-    c += ["      }",
-          "      case fail(k) => {"]
-    c += answer_chain(ws, "k", "ack", "        ", "W")
-    c += ["      }", "    }", "  }", "}"]
+         "  if (got == 0) {"]
+    c += receive("CW", "Idle", 1)
+    c += ["  } else {"]
+    c += receive("CS", "Store", 0)
+    c += ["  }", "}"]
     progs["C"] = c
     for i in ws:
         w = ["# collect, worker W%d: works while more (untracked), reports a result or a failure," % i,
