@@ -26,25 +26,27 @@ void append_key(const SymShape& s, std::string& out) {
 
 }  // namespace
 
-BroadPhase::Request BroadPhase::request(solver::Context& ctx, ConeOfInfluence& cone, FormulaVariables& variables,
-                                        solver::FormulaId hypothesis, const SymShape& shape) {
-  Request r;
-  r.key = std::to_string(hypothesis) + ":";
-  append_key(shape, r.key);
-  const std::vector<int> shape_vars = shape_variables(ctx, shape);
+const BroadPhase::Request* BroadPhase::request(solver::Context& ctx, ConeOfInfluence& cone, FormulaVariables& variables,
+                                               solver::FormulaId hypothesis, const SymShape& shape,
+                                               const std::vector<int>& shape_vars) {
+  std::string key = std::to_string(hypothesis) + ":";
+  append_key(shape, key);
+  const auto [it, fresh] = requests_.try_emplace(std::move(key));
+  Request& r = it->second;
+  if (!fresh) return &r;
   r.linked = cone.formula(ctx, hypothesis, shape_vars);
   r.variables = variables(r.linked);
   r.variables.insert(r.variables.end(), shape_vars.begin(), shape_vars.end());
   std::sort(r.variables.begin(), r.variables.end());
   r.variables.erase(std::unique(r.variables.begin(), r.variables.end()), r.variables.end());
-  return r;
+  return &r;
 }
 
 std::optional<Bounds3> BroadPhase::bounds(const solver::Context& ctx, const Request& request, const SymShape& shape,
                                           const EnclosureOptions& options, const solver::Options& contract_options) const {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (const auto it = cache_.find(request.key); it != cache_.end()) return it->second;
+    if (const auto it = cache_.find(&request); it != cache_.end()) return it->second;
   }
   // Computed outside the lock: two threads may compute the same bounds once each (the same value).
   std::optional<Bounds3> b;
@@ -54,7 +56,7 @@ std::optional<Bounds3> BroadPhase::bounds(const solver::Context& ctx, const Requ
     b = outer_bounds(ctx, shape, box, options, &ignored);
   }
   const std::lock_guard<std::mutex> lock(mutex_);
-  return cache_.emplace(request.key, b).first->second;
+  return cache_.emplace(&request, b).first->second;
 }
 
 bool apart(const Bounds3& a, const Bounds3& b) {

@@ -27,24 +27,27 @@ using Bounds3 = std::array<Point3, 2>;  // {lo, hi}
 
 class BroadPhase {
  public:
-  // What bounds() needs for one footprint under one hypothesis; built before the parallel part (it
-  // builds formulas). `key` names the pair (hypothesis, shape term for term): equal keys, equal bounds.
+  // What bounds() needs for one footprint under one hypothesis; one per pair (hypothesis, shape term for
+  // term), so the same request means the same bounds.
   struct Request {
-    std::string key;
     solver::FormulaId linked = -1;
     std::vector<int> variables;  // what the linked conjuncts and the shape read
   };
-  static Request request(solver::Context& ctx, ConeOfInfluence& cone, FormulaVariables& variables,
-                         solver::FormulaId hypothesis, const SymShape& shape);
+  // The request for `shape` (which reads `shape_vars`) under `hypothesis`, built once per (hypothesis, shape term for term) (the VCs of
+  // a combination pair each footprint with every other) and valid as long as this object. Call it before
+  // the parallel part, from one thread: it builds formulas.
+  const Request* request(solver::Context& ctx, ConeOfInfluence& cone, FormulaVariables& variables,
+                         solver::FormulaId hypothesis, const SymShape& shape, const std::vector<int>& shape_vars);
 
-  // The footprint's bounds under the request's hypothesis, computed once per key (safe from several
+  // The footprint's bounds under the request's hypothesis, computed once per request (safe from several
   // threads). nullopt: nothing to say (an enclosure failed, or no state: the VC's own search decides).
   std::optional<Bounds3> bounds(const solver::Context& ctx, const Request& request, const SymShape& shape,
                                 const EnclosureOptions& options, const solver::Options& contract_options) const;
 
  private:
+  std::unordered_map<std::string, Request> requests_;  // node-based: the pointers request() gives stay valid
   mutable std::mutex mutex_;
-  mutable std::unordered_map<std::string, std::optional<Bounds3>> cache_;
+  mutable std::unordered_map<const Request*, std::optional<Bounds3>> cache_;
 };
 
 // Whether two closed boxes are strictly apart along some axis.

@@ -45,7 +45,8 @@ struct Query {
   // the whole hypothesis (`formula`), so a refutation is always a state of the VC.
   FormulaId box_hypothesis = -1;
   // Disjoint VCs: each footprint's broad-phase bounds under the hypothesis (broad_phase.h).
-  std::optional<BroadPhase::Request> broad_a, broad_b;
+  const BroadPhase::Request* broad_a = nullptr;  // owned by the discharge's BroadPhase
+  const BroadPhase::Request* broad_b = nullptr;
 };
 
 SymPoint shifted(solver::Context& ctx, const SymPoint& p, int axis, double by) {
@@ -103,7 +104,8 @@ std::optional<FormulaId> deep_inside(VcSet& set, const SymPoint& p, const SymSha
   return ctx.disj(any);
 }
 
-Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, const Vc& vc, double eps) {
+Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, BroadPhase& broad, const Vc& vc,
+              double eps) {
   solver::Context& ctx = *set.ctx;
   Query q;
   if (!vc.error.empty()) return q;  // not built: unknown (discharge)
@@ -115,12 +117,13 @@ Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, co
     case VcShape::Disjoint:
     case VcShape::Contained: {
       for (const solver::TermId t : vc.point.c) q.point_vars.push_back(ctx.term(t).n);
-      merge(q.shape_vars, shape_variables(ctx, *vc.a));
-      merge(q.shape_vars, shape_variables(ctx, *vc.b));
+      const std::vector<int> a_vars = shape_variables(ctx, *vc.a), b_vars = shape_variables(ctx, *vc.b);
+      merge(q.shape_vars, a_vars);
+      merge(q.shape_vars, b_vars);
       q.box_hypothesis = cone.formula(ctx, vc.hypothesis, q.shape_vars);
       if (vc_shape(vc.kind) == VcShape::Disjoint) {
-        q.broad_a = BroadPhase::request(ctx, cone, variables, vc.hypothesis, *vc.a);
-        q.broad_b = BroadPhase::request(ctx, cone, variables, vc.hypothesis, *vc.b);
+        q.broad_a = broad.request(ctx, cone, variables, vc.hypothesis, *vc.a, a_vars);
+        q.broad_b = broad.request(ctx, cone, variables, vc.hypothesis, *vc.b, b_vars);
       }
       if (vc.in_a < 0 || vc.in_b < 0) break;
       parts = {vc.in_a, vc.in_b};
@@ -216,8 +219,8 @@ Bounds bounds_of(const std::vector<ConvexPiece>& pieces) {
 class Decider {
  public:
   Decider(const VcSet& set, const DischargeOptions& options, SymFrame identity,
-          std::optional<std::chrono::steady_clock::time_point> deadline)
-      : ctx_(*set.ctx), options_(options), identity_(identity), deadline_(deadline) {}
+          std::optional<std::chrono::steady_clock::time_point> deadline, const BroadPhase& broad)
+      : ctx_(*set.ctx), options_(options), identity_(identity), deadline_(deadline), broad_(broad) {}
 
   VcResult decide(const Vc& vc, const Query& q) const {
     const auto t0 = std::chrono::steady_clock::now();
@@ -855,7 +858,7 @@ class Decider {
   const DischargeOptions& options_;
   SymFrame identity_;  // the world frame as constant terms
   std::optional<std::chrono::steady_clock::time_point> deadline_;  // the time limit (none: no limit)
-  BroadPhase broad_;  // shared by the VCs decided in parallel (it locks its cache)
+  const BroadPhase& broad_;  // shared by the VCs decided in parallel (it locks its cache)
 };
 
 // Whether a and b are the same shape term for term (terms are interned, so the same expression at the
@@ -896,7 +899,8 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   queries.reserve(set.vcs.size());
   FormulaVariables variables(*set.ctx);
   ConeOfInfluence cone(*set.ctx, variables);
-  for (const Vc& vc : set.vcs) queries.push_back(prepare(set, variables, cone, vc, options.eps));
+  BroadPhase broad;
+  for (const Vc& vc : set.vcs) queries.push_back(prepare(set, variables, cone, broad, vc, options.eps));
   std::vector<VcResult> results(set.vcs.size());
   std::mutex progress;
   std::size_t done = 0;
@@ -904,7 +908,7 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (options.time_limit_seconds > 0)
     deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(options.time_limit_seconds));
-  const Decider decider(set, options, world_frame(*set.ctx), deadline);
+  const Decider decider(set, options, world_frame(*set.ctx), deadline, broad);
   // The VCs that are another's up to renaming (Vc::same_as) go second: a proof is copied.
   std::vector<std::size_t> first, second;
   for (std::size_t i = 0; i < set.vcs.size(); ++i) (set.vcs[i].same_as ? second : first).push_back(i);
