@@ -316,6 +316,38 @@ initial A { c = 0; b = 0; }
   EXPECT_EQ(verdict_of(*refuted->report, "abstraction/A"), VcVerdict::Refuted) << listing(*refuted->report);
 }
 
+// The own-frame ball test reads the frames' factors (SymFrame::chain), here a ball's frame that reads the
+// motion's start (start(c)) against the block's, which reads c: a ball placed where the orbiting block was
+// at the start must hold the block over its 0.2 rad of turn (chord 0.0998, block radius 0.1): 0.25 does,
+// 0.15 does not.
+TEST(Soundness, ABallAtTheMotionsStartHoldsTheBlockOnlyWhenItIsLargeEnough) {
+  const auto model = [](const std::string& radius) {
+    return R"(
+type Orbit {
+  state c between -1 and 1;
+  frame base = root * rotz(c) * translate(0.5, 0, 0);
+  footprint own = sphere(base, 0.1);
+  motion Turn() {
+    modifies c;
+    inv start(c) <= c && c <= start(c) + 0.2;
+    post c == start(c) + 0.2;
+    footprint inv = sphere(root * rotz(start(c)) * translate(0.5, 0, 0), )" + radius + R"();
+    footprint = sphere(root, 0.7);
+  }
+}
+process A : Orbit on world program { A0: m_Turn; }
+initial A { c = 0.3; }
+annotate A { A0: c >= 0.2 && c <= 0.4; }
+)";
+  };
+  const auto holds = run_model("start-ball-holds", model("0.25"));
+  ASSERT_TRUE(holds->report);
+  EXPECT_EQ(verdict_of(*holds->report, "c1/inv-containment/A"), VcVerdict::Proved) << listing(*holds->report);
+  const auto short_of = run_model("start-ball-short", model("0.15"));
+  ASSERT_TRUE(short_of->report);
+  EXPECT_NE(verdict_of(*short_of->report, "c1/inv-containment/A"), VcVerdict::Proved) << listing(*short_of->report);
+}
+
 // The broad phase (broad_phase.h) proves a pair whose bounding boxes over all states are apart, and only
 // such a pair: blocks held at x = -5 and x = 5 are proved without a box search; when B may be anywhere
 // (its annotation says nothing) the boxes meet and the collision is found.
