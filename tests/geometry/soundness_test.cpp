@@ -348,6 +348,29 @@ annotate A { A0: c >= 0.2 && c <= 0.4; }
   EXPECT_NE(verdict_of(*short_of->report, "c1/inv-containment/A"), VcVerdict::Proved) << listing(*short_of->report);
 }
 
+// A motion that modifies nothing: the frame rule re-expresses the block's frame at the round's start
+// (c -> c@start, by substitution), and the frame's factors must be substituted with its terms. Without that
+// the own-frame ball test read the old variable c, which no formula of the VC reads any more, so its box
+// fixed it at 0, where the block sits inside the ball: the inv and post containments were proved although
+// the block at c = 0.5 lies 0.247 away from the ball's centre.
+TEST(Soundness, AHeldBlockIsComparedWithTheBallWhereItReallyIs) {
+  const auto run = run_model("held-orbit", R"(
+type Orbit {
+  state c between -1 and 1;
+  frame base = root * rotz(c) * translate(0.5, 0, 0);
+  footprint own = sphere(base, 0.1);
+  motion Hold() { modifies; footprint = sphere(root * translate(0.5, 0, 0), 0.15); }
+}
+process A : Orbit on world program { A0: m_Hold; }
+initial A { c = 0.5; }
+annotate A { A0: c == 0.5; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  for (const char* id : {"c1/pre-containment/A", "c1/inv-containment/A", "c1/post-containment/A"})
+    EXPECT_EQ(verdict_of(r, id), VcVerdict::Refuted) << id << "\n" << listing(r);
+}
+
 // The broad phase (broad_phase.h) proves a pair whose bounding boxes over all states are apart, and only
 // such a pair: blocks held at x = -5 and x = 5 are proved without a box search; when B may be anywhere
 // (its annotation says nothing) the boxes meet and the collision is found.
