@@ -174,8 +174,10 @@ class Search {
     jobs_ = std::clamp<std::size_t>(limits.jobs, 1,
                                     static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency())));
     if (limits.cycle_proviso) jobs_ = 1;
-    // The chunk is bounded so that the buffered successors stay small next to the store.
-    chunk_max_ = jobs_ > 1 ? 4096 : 1;
+    // The chunk is bounded so that the buffered successors stay small next to the store. One thread
+    // still expands a few states ahead of the one it inserts from, so that the table lookups of their
+    // successors can be prefetched (judge_chunk); the proviso needs the store between expansions.
+    chunk_max_ = jobs_ > 1 ? 4096 : limits.cycle_proviso ? 1 : kSequentialChunk;
     chunk_.resize(chunk_max_);
     if (jobs_ > 1) arena_.emplace(static_cast<int>(jobs_));
   }
@@ -188,7 +190,10 @@ class Search {
     StateId next = 0;
     bool stopped = false;
     while (next < x_.store.size() && !stopped) {
-      if ((chunk_max_ > 1 || (next & 1023) == 0) && !within_limits(next)) break;
+      // Limits: before every parallel chunk, else every 1024 states.
+      if ((chunk_max_ > kSequentialChunk || next == 0 || (next >> 10) != (last_check_ >> 10)) && !within_limits(next))
+        break;
+      last_check_ = next;
       const StateId begin = next;
       const std::size_t count = std::min<std::size_t>(x_.store.size() - next, chunk_max_);
       expand_chunk(begin, count);
@@ -360,7 +365,16 @@ class Search {
   // Phase 3: the chunk's states judged in id order (and their successors inserted here when phase 2
   // did not). Returns how many were judged; sets `stopped` when a limit or an error ends the search.
   std::size_t judge_chunk(StateId begin, std::size_t count, bool batched, bool& stopped) {
+    // Sequential insertion: the table slots of the successors of the states kPrefetchAhead ahead are
+    // prefetched, so that their cache misses overlap with the work on this state.
+    auto prefetch = [&](std::size_t i) {
+      if (batched || i >= count) return;
+      const Expansion& e = chunk_[i];
+      for (std::size_t k = 0; k < e.count; ++k) x_.store.prefetch(e.succ[k].hash);
+    };
+    for (std::size_t i = 0; i < kPrefetchAhead; ++i) prefetch(i);
     for (std::size_t done = 0; done < count; ++done) {
+      prefetch(done + kPrefetchAhead);
       const StateId id = static_cast<StateId>(begin + done);
       Expansion& e = chunk_[done];
       const State& s = e.s;
@@ -460,8 +474,11 @@ class Search {
   std::vector<std::size_t> bounded_;  // the bounded slots, and the distinct values (encoded) of each
   std::vector<std::unordered_set<std::string>> distinct_;
   std::string value_bytes_;
+  static constexpr std::size_t kSequentialChunk = 16;
+  static constexpr std::size_t kPrefetchAhead = 2;
   std::size_t jobs_ = 1;
   std::size_t chunk_max_ = 1;
+  StateId last_check_ = 0;  // where the limits were last checked
   std::vector<Expansion> chunk_;
   std::optional<tbb::task_arena> arena_;
   std::vector<const Candidate*> cands_;  // a chunk's successors in sequential insertion order

@@ -23,7 +23,9 @@
 // parent links, counts, traces and combinations are exactly those of the sequential search for every
 // number of jobs; only the order in which the work is done differs. A chunk that would cross the state
 // limit, or a search with the cycle proviso (which reads the store between two expansions), runs the
-// sequential insertion instead.
+// sequential insertion instead. One job expands chunks of 16 states the same way (without the claim
+// phase), so that the table slots of the next states' successors can be prefetched while it inserts
+// those of the current one (the lookups are cache misses: a third of the time of a large search).
 //
 // Storage: the store keeps bit-packed state bytes (state.h) or, with hash compaction, only
 // a 64-bit hash per state plus the frontier's bytes; parent links cost about a byte per state

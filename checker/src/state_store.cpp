@@ -3,8 +3,12 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <stdexcept>
+
+#include <sys/mman.h>
 
 namespace pgcd::checker {
 
@@ -19,7 +23,28 @@ std::size_t home(std::uint64_t h, std::size_t capacity) {
   return static_cast<std::size_t>((static_cast<u128>(h) * capacity) >> 64);
 }
 std::size_t grown(std::size_t capacity) { return capacity + capacity / 4; }
+
+// A zeroed table of `capacity` slots and the bytes allocated for it: from 8 MiB on, in whole 2 MiB
+// pages, advised as huge pages (a hint: without transparent huge pages it is an ordinary allocation).
+std::atomic<std::uint32_t>* allocate_table(std::size_t capacity, std::size_t& bytes) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  bytes = capacity * sizeof(std::uint32_t);
+  void* mem = nullptr;
+  if (bytes >= 4 * kHuge) {
+    bytes = (bytes + kHuge - 1) / kHuge * kHuge;
+    mem = std::aligned_alloc(kHuge, bytes);
+    if (mem) madvise(mem, bytes, MADV_HUGEPAGE);
+  } else {
+    mem = std::malloc(bytes);
+  }
+  if (!mem) throw std::bad_alloc();
+  auto* t = static_cast<std::atomic<std::uint32_t>*>(mem);
+  for (std::size_t i = 0; i < capacity; ++i) new (&t[i]) std::atomic<std::uint32_t>(0);
+  return t;
+}
 }  // namespace
+
+void StateStore::FreeTable::operator()(std::atomic<std::uint32_t>* p) const { std::free(p); }
 
 StateStore::StateStore(Mode mode, std::uint64_t max_states) : mode_(mode) {
   // Ids + 1 up to max_states + 1 (and batch candidate numbers) must fit; the rest of 31 bits is tag.
@@ -58,10 +83,6 @@ std::string_view StateStore::bytes(StateId id) const {
   const char* p = groups_[id >> 4];
   for (StateId j = 0; j < (id & 15); ++j) p += l[j] == 255 ? long_lengths_.at(first + j) : l[j];
   return {p, len(id)};
-}
-
-std::uint64_t StateStore::stored_hash(StateId id) const {
-  return lossless() ? hash(bytes(id)) : hashes_[id];
 }
 
 bool StateStore::equal(StateId id, std::string_view b, std::uint64_t h) const {
@@ -117,6 +138,8 @@ std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h)
   return {id, true};
 }
 
+void StateStore::prefetch(std::uint64_t h) const { __builtin_prefetch(&table_[home(h, capacity_)]); }
+
 std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) const {
   const std::uint32_t tag = tag_of(h);
   for (std::size_t i = home(h, capacity_);; i = i + 1 == capacity_ ? 0 : i + 1) {
@@ -127,16 +150,40 @@ std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) con
 }
 
 void StateStore::grow_to(std::size_t capacity) {
-  auto t = std::make_unique<std::atomic<std::uint32_t>[]>(capacity);
-  for (std::size_t i = 0; i < capacity; ++i) t[i].store(0, std::memory_order_relaxed);
-  for (StateId id = 0; id < size_; ++id) {
-    const std::uint64_t h = stored_hash(id);
-    std::size_t i = home(h, capacity);
-    while (t[i].load(std::memory_order_relaxed) != 0) i = i + 1 == capacity ? 0 : i + 1;
-    t[i].store(tag_of(h) | (id + 1), std::memory_order_relaxed);
+  std::size_t bytes = 0;
+  std::unique_ptr<std::atomic<std::uint32_t>[], FreeTable> t(allocate_table(capacity, bytes));
+  // The new table is far larger than the caches: the hashes of a batch of states are computed first
+  // and their home slots prefetched, so the cache misses of the batch overlap (the rehash is most of
+  // the cost of growing). In lossless mode the states are read in id order, group by group.
+  constexpr std::size_t kBatch = 32;
+  std::uint64_t hs[kBatch];
+  std::size_t homes[kBatch];
+  const char* p = nullptr;
+  for (StateId first = 0; first < size_; first += kBatch) {
+    const std::size_t n = std::min<std::size_t>(kBatch, size_ - first);
+    for (std::size_t k = 0; k < n; ++k) {
+      const StateId id = first + static_cast<StateId>(k);
+      if (lossless()) {
+        if ((id & 15) == 0) p = groups_[id >> 4];
+        const std::uint8_t l = lengths_[id];
+        const std::size_t len = l == 255 ? long_lengths_.at(id) : l;
+        hs[k] = hash(std::string_view(p, len));
+        p += len;
+      } else {
+        hs[k] = hashes_[id];
+      }
+      homes[k] = home(hs[k], capacity);
+      __builtin_prefetch(&t[homes[k]], 1);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      std::size_t i = homes[k];
+      while (t[i].load(std::memory_order_relaxed) != 0) i = i + 1 == capacity ? 0 : i + 1;
+      t[i].store(tag_of(hs[k]) | (first + static_cast<StateId>(k) + 1), std::memory_order_relaxed);
+    }
   }
   table_ = std::move(t);
   capacity_ = capacity;
+  table_bytes_ = bytes;
 }
 
 bool StateStore::prepare_batch(std::size_t n) {
@@ -195,7 +242,7 @@ std::size_t StateStore::memory_bytes() const {
   std::size_t blocks = 0;
   for (auto s : block_sizes_) blocks += s;
   return blocks + groups_.memory_bytes() + lengths_.memory_bytes() + long_lengths_.size() * 32 +
-         hashes_.memory_bytes() + capacity_ * sizeof(std::uint32_t);
+         hashes_.memory_bytes() + table_bytes_;
 }
 
 double StateStore::omission_bound() const {

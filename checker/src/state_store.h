@@ -49,6 +49,10 @@ class StateStore {
   std::pair<StateId, bool> insert(std::string_view bytes) { return insert(bytes, hash(bytes)); }
   std::pair<StateId, bool> insert(std::string_view bytes, std::uint64_t h);
   std::optional<StateId> find(std::string_view bytes) const { return find(bytes, hash(bytes)); }
+  // A hint: the table slot where a lookup of hash `h` starts will be read soon (a cache prefetch; the
+  // search issues it a few states ahead so that the misses of several lookups overlap).
+  // (Out of line: inlined into a loop of such hints, GCC 12 dropped the prefetches as dead code.)
+  void prefetch(std::uint64_t h) const;
   std::optional<StateId> find(std::string_view bytes, std::uint64_t h) const;
 
   bool lossless() const { return mode_ == Mode::Lossless; }
@@ -90,7 +94,6 @@ class StateStore {
   std::uint32_t tag_field(std::uint32_t v) const { return v & ~kMarker & ~((1u << id_bits_) - 1); }
   bool equal(StateId id, std::string_view bytes, std::uint64_t h) const;
   StateId append(std::string_view bytes, std::uint64_t h);
-  std::uint64_t stored_hash(StateId id) const;
   void grow_to(std::size_t capacity);
 
   static constexpr std::uint32_t kMarker = 0x80000000u;
@@ -109,8 +112,14 @@ class StateStore {
   // HashCompact.
   SegVector<std::uint64_t> hashes_;
   // The table.
-  std::unique_ptr<std::atomic<std::uint32_t>[]> table_;
+  // Large tables are allocated in 2 MiB pages where the system allows (transparent huge pages on
+  // request): the lookups are random, and with 4 KiB pages nearly every one missed the TLB as well.
+  struct FreeTable {
+    void operator()(std::atomic<std::uint32_t>* p) const;
+  };
+  std::unique_ptr<std::atomic<std::uint32_t>[], FreeTable> table_;
   std::size_t capacity_ = 0;
+  std::size_t table_bytes_ = 0;  // allocated for the table (capacity rounded up to whole pages when large)
 };
 
 }  // namespace pgcd::checker
