@@ -37,16 +37,18 @@ bool as_int16(double d, std::int32_t& out) {
 constexpr std::uint8_t kTagSenderFrame = 1u << 6;
 constexpr std::uint8_t kTagAfterRound = 1u << 7;
 
-void put_double(std::string& out, double d) {
-  char buf[sizeof(double)];
-  std::memcpy(buf, &d, sizeof d);
-  out.append(buf, sizeof buf);
+// The writers below write through a pointer into a buffer the caller made large enough (at most
+// kMaxValueBytes per value): appending byte by byte to a std::string was most of the encoder's time.
+constexpr std::size_t kMaxValueBytes = 1 + 2 + 3 * sizeof(double);  // a point in a sender's frame
+
+char* put_double(char* out, double d) {
+  std::memcpy(out, &d, sizeof d);
+  return out + sizeof d;
 }
 
-void put_int(std::string& out, std::int64_t v) {
-  char buf[sizeof v];
-  std::memcpy(buf, &v, sizeof v);
-  out.append(buf, sizeof buf);
+char* put_int(char* out, std::int64_t v) {
+  std::memcpy(out, &v, sizeof v);
+  return out + sizeof v;
 }
 
 std::int64_t get_int(std::string_view b, std::size_t pos) {
@@ -67,21 +69,23 @@ unsigned loc_bits(const ProcessModel& pm) { return static_cast<unsigned>(std::bi
 
 class BitWriter {
  public:
-  explicit BitWriter(std::string& out) : out_(out) {}
+  explicit BitWriter(char* out) : out_(out) {}
   void put(std::uint16_t v, unsigned w) {
     const std::uint32_t mask = (1u << w) - 1;
     acc_ |= static_cast<std::uint64_t>(v == 0xFFFF ? mask : (v & mask)) << bits_;
     bits_ += w;
-    for (; bits_ >= 8; bits_ -= 8, acc_ >>= 8) out_.push_back(static_cast<char>(acc_ & 0xFF));
+    for (; bits_ >= 8; bits_ -= 8, acc_ >>= 8) *out_++ = static_cast<char>(acc_ & 0xFF);
   }
-  void flush() {
-    if (bits_ > 0) out_.push_back(static_cast<char>(acc_ & 0xFF));
+  // Writes the last partial byte; returns the end of the header.
+  char* flush() {
+    if (bits_ > 0) *out_++ = static_cast<char>(acc_ & 0xFF);
     acc_ = 0;
     bits_ = 0;
+    return out_;
   }
 
  private:
-  std::string& out_;
+  char* out_;
   std::uint64_t acc_ = 0;
   unsigned bits_ = 0;
 };
@@ -106,39 +110,91 @@ class BitReader {
   std::size_t pos_ = 0;
 };
 
-}  // namespace
-
-void encode_value(const Value& v, std::string& out) {
+// Writes the encoding of `v` (at most kMaxValueBytes) at `out`; returns its end.
+char* put_value(const Value& v, char* out) {
   switch (v.kind) {
-    case Value::Kind::Unknown: out.push_back(static_cast<char>(kTagUnknown)); break;
+    case Value::Kind::Unknown: *out++ = static_cast<char>(kTagUnknown); break;
     case Value::Kind::Number: {
       std::int32_t i = 0;
       if (!as_int16(v.v[0], i)) {
-        out.push_back(static_cast<char>(kTagNumber));
-        put_double(out, v.v[0]);
+        *out++ = static_cast<char>(kTagNumber);
+        out = put_double(out, v.v[0]);
       } else if (i >= 0 && i <= 31) {
-        out.push_back(static_cast<char>(kTagSmallInt | (i << 3)));
+        *out++ = static_cast<char>(kTagSmallInt | (i << 3));
       } else {
-        out.push_back(static_cast<char>(kTagInt16));
+        *out++ = static_cast<char>(kTagInt16);
         const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(i));
-        out.push_back(static_cast<char>(u & 0xFF));
-        out.push_back(static_cast<char>(u >> 8));
+        *out++ = static_cast<char>(u & 0xFF);
+        *out++ = static_cast<char>(u >> 8);
       }
       break;
     }
-    case Value::Kind::Bool: out.push_back(static_cast<char>(v.boolean ? kTagTrue : kTagFalse)); break;
+    case Value::Kind::Bool: *out++ = static_cast<char>(v.boolean ? kTagTrue : kTagFalse); break;
     case Value::Kind::Point:
-      out.push_back(static_cast<char>(kTagPoint | (v.known << 3) | (v.in_sender_frame() ? kTagSenderFrame : 0) |
-                                      (v.after_round ? kTagAfterRound : 0)));
+      *out++ = static_cast<char>(kTagPoint | (v.known << 3) | (v.in_sender_frame() ? kTagSenderFrame : 0) |
+                                 (v.after_round ? kTagAfterRound : 0));
       if (v.in_sender_frame()) {
-        out.push_back(static_cast<char>(v.sender_frame & 0xFF));
-        out.push_back(static_cast<char>(v.sender_frame >> 8));
+        *out++ = static_cast<char>(v.sender_frame & 0xFF);
+        *out++ = static_cast<char>(v.sender_frame >> 8);
       }
       for (int i = 0; i < 3; ++i)
-        if (v.known & (1u << i)) put_double(out, v.v[i]);
+        if (v.known & (1u << i)) out = put_double(out, v.v[i]);
       break;
   }
+  return out;
 }
+
+}  // namespace
+
+void encode_value(const Value& v, std::string& out) {
+  char buf[kMaxValueBytes];
+  out.append(buf, static_cast<std::size_t>(put_value(v, buf) - buf));
+}
+
+namespace {
+
+// Writes the encoding of `s` at `out`, which has room for max_encoded_bytes(m); returns its end.
+char* put_state(const Model& m, const State& s, char* out) {
+  BitWriter header(out);
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    const auto& pm = m.procs[p];
+    const unsigned w = loc_bits(pm);
+    const std::uint16_t loc = s.loc[p];
+    header.put(loc, w);
+    // Parked: the last motion is all that remains of the process.
+    if (loc == kTerminated || pm.data.last_live[loc]) header.put(s.last[p], w);
+    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) header.put(s.waited[p] ? 1 : 0, 1);
+    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion)
+      header.put(s.remaining[p].is_zero() ? 0 : 1, 1);
+  }
+  out = header.flush();
+  if (m.timed) {
+    for (std::size_t p = 0; p < m.procs.size(); ++p) {
+      const std::uint16_t loc = s.loc[p];
+      if (loc == kTerminated || m.procs[p].locs[loc].kind != LocKind::Motion || s.remaining[p].is_zero()) continue;
+      out = put_int(out, s.remaining[p].num);
+      out = put_int(out, s.remaining[p].den);
+    }
+  }
+  for (std::size_t p = 0; p < m.procs.size(); ++p) {
+    const auto& pm = m.procs[p];
+    const std::uint16_t loc = s.loc[p];
+    if (loc == kTerminated) continue;
+    const auto& live = pm.data.live[loc];
+    const Value* slots = s.slots.data() + pm.slot_base;
+    for (std::size_t i = 0; i < live.size(); ++i)
+      if (live[i]) out = put_value(slots[i], out);
+  }
+  return out;
+}
+
+// An upper bound on the length of any state's encoding: per process a location and a last motion
+// of up to 16 bits each and two flag bits (5 bytes), its remaining time, and every slot's largest value.
+std::size_t max_encoded_bytes(const Model& m) {
+  return m.procs.size() * (5 + (m.timed ? 2 * sizeof(std::int64_t) : 0)) + m.total_slots * kMaxValueBytes;
+}
+
+}  // namespace
 
 std::size_t decode_value(std::string_view b, std::size_t pos, Value& out) {
   const auto tag = static_cast<std::uint8_t>(b[pos++]);
@@ -201,34 +257,14 @@ State initial_state(const Model& m) {
 }
 
 void encode_state(const Model& m, const State& s, std::string& out) {
-  BitWriter header(out);
-  for (std::size_t p = 0; p < m.procs.size(); ++p) {
-    const auto& pm = m.procs[p];
-    const unsigned w = loc_bits(pm);
-    const std::uint16_t loc = s.loc[p];
-    header.put(loc, w);
-    // Parked: the last motion is all that remains of the process.
-    if (loc == kTerminated || pm.data.last_live[loc]) header.put(s.last[p], w);
-    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) header.put(s.waited[p] ? 1 : 0, 1);
-    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion)
-      header.put(s.remaining[p].is_zero() ? 0 : 1, 1);
-  }
-  header.flush();
-  if (m.timed) {
-    for (std::size_t p = 0; p < m.procs.size(); ++p) {
-      const std::uint16_t loc = s.loc[p];
-      if (loc == kTerminated || m.procs[p].locs[loc].kind != LocKind::Motion || s.remaining[p].is_zero()) continue;
-      put_int(out, s.remaining[p].num);
-      put_int(out, s.remaining[p].den);
-    }
-  }
-  for (std::size_t p = 0; p < m.procs.size(); ++p) {
-    const auto& pm = m.procs[p];
-    const std::uint16_t loc = s.loc[p];
-    if (loc == kTerminated) continue;
-    const auto& live = pm.data.live[loc];
-    for (std::size_t i = 0; i < live.size(); ++i)
-      if (live[i]) encode_value(s.slots[pm.slot_base + i], out);
+  const std::size_t bound = max_encoded_bytes(m);
+  constexpr std::size_t kStack = 1024;
+  if (bound <= kStack) {
+    char buf[kStack];
+    out.append(buf, static_cast<std::size_t>(put_state(m, s, buf) - buf));
+  } else {
+    std::string big(bound, '\0');
+    out.append(big.data(), static_cast<std::size_t>(put_state(m, s, big.data()) - big.data()));
   }
 }
 
@@ -240,7 +276,7 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   out.remaining.assign(n, ExactTime::zero());
   // Per process, whether its motion is in progress (timed models only: no allocation otherwise).
   std::vector<std::uint8_t> in_progress(m.timed ? n : 0, 0);
-  out.slots.assign(m.total_slots, Value::unknown());
+  out.slots.resize(m.total_slots);  // every slot is written below: decoded, or Unknown when dead
   BitReader header(b);
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
@@ -264,10 +300,17 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
     const std::uint16_t loc = out.loc[p];
-    if (loc == kTerminated) continue;
+    Value* slots = out.slots.data() + pm.slot_base;
+    const std::size_t end = pm.data.slot_names.size();
+    if (loc == kTerminated) {
+      for (std::size_t i = 0; i < end; ++i) slots[i] = Value::unknown();
+      continue;
+    }
     const auto& live = pm.data.live[loc];
-    for (std::size_t i = 0; i < live.size(); ++i)
-      if (live[i]) pos = decode_value(b, pos, out.slots[pm.slot_base + i]);
+    for (std::size_t i = 0; i < end; ++i) {
+      if (i < live.size() && live[i]) pos = decode_value(b, pos, slots[i]);
+      else slots[i] = Value::unknown();
+    }
   }
   PGCD_CHECK(pos == b.size(), "a corrupt state encoding (its length)");
 }
