@@ -120,6 +120,13 @@ struct SymbolicModel::Impl {
   SymFrame identity() { return world_frame(ctx); }
   // a * b: b's coordinates to a's, then to the world.
   SymFrame compose(const SymFrame& a, const SymFrame& b) {
+    if (a.chain && b.chain) {
+      auto chain = std::make_shared<std::vector<FrameFactor>>(*a.chain);
+      chain->insert(chain->end(), b.chain->begin(), b.chain->end());
+      SymFrame f = from_chain(*chain);
+      f.chain = std::move(chain);
+      return f;
+    }
     SymFrame f;
     for (std::size_t i = 0; i < 3; ++i) {
       for (std::size_t j = 0; j < 3; ++j) {
@@ -128,15 +135,50 @@ struct SymbolicModel::Impl {
       }
       f.t[i] = add(add(add(mul(a.r[3 * i], b.t[0]), mul(a.r[3 * i + 1], b.t[1])), mul(a.r[3 * i + 2], b.t[2])), a.t[i]);
     }
-    if (a.chain && b.chain) {
-      auto chain = std::make_shared<std::vector<FrameFactor>>(*a.chain);
-      chain->insert(chain->end(), b.chain->begin(), b.chain->end());
-      f.chain = std::move(chain);
+    return f;
+  }
+  // The frame f1 * f2 * ... * fn with successive rotations about one axis fused into one rotation by the
+  // sum of their angles (R_k(x) R_k(y) = R_k(x + y), exactly; translations in between do not enter the
+  // rotation part). The same transform as the plain product, but the world enclosures of a turntable on
+  // a turning cart see cos(theta + c), one interval, instead of cos theta cos c - sin theta sin c, whose
+  // interval evaluation counts each angle's range twice.
+  SymFrame from_chain(const std::vector<FrameFactor>& chain) {
+    SymFrame prefix = identity();  // the rotations before the current run
+    SymFrame current = prefix;     // prefix * R_axis(angle): the rotation part so far
+    std::array<TermId, 3> t = prefix.t;
+    int axis = -1;
+    TermId angle = -1;
+    for (const FrameFactor& factor : chain) {
+      if (factor.axis < 0) {
+        const std::array<TermId, 3> moved = apply_linear(current, factor.t);
+        for (std::size_t i = 0; i < 3; ++i) t[i] = add(t[i], moved[i]);
+        continue;
+      }
+      if (factor.axis == axis) {
+        angle = add(angle, factor.angle);
+      } else {
+        prefix = current;
+        axis = factor.axis;
+        angle = factor.angle;
+      }
+      current = rotation_product(prefix, rotation_matrix(axis, angle));
+    }
+    current.t = t;
+    return current;
+  }
+  // a's rotation part times b's (translations zero).
+  SymFrame rotation_product(const SymFrame& a, const SymFrame& b) {
+    SymFrame f = identity();
+    for (std::size_t i = 0; i < 3; ++i) {
+      for (std::size_t j = 0; j < 3; ++j) {
+        f.r[3 * i + j] =
+            add(add(mul(a.r[3 * i], b.r[j]), mul(a.r[3 * i + 1], b.r[3 + j])), mul(a.r[3 * i + 2], b.r[6 + j]));
+      }
     }
     return f;
   }
-  // Right-handed rotation about axis 0, 1 or 2 (Eigen::AngleAxisd of a unit axis).
-  SymFrame rotation(int axis, TermId angle) {
+  // Right-handed rotation about axis 0, 1 or 2 (Eigen::AngleAxisd of a unit axis), without its chain.
+  SymFrame rotation_matrix(int axis, TermId angle) {
     SymFrame f = identity();
     const TermId co = ctx.cos(angle);
     const TermId si = ctx.sin(angle);
@@ -146,6 +188,11 @@ struct SymbolicModel::Impl {
     f.r[3 * p + q] = neg(si);
     f.r[3 * q + p] = si;
     f.r[3 * q + q] = co;
+    return f;
+  }
+  // Right-handed rotation about axis 0, 1 or 2 (Eigen::AngleAxisd of a unit axis).
+  SymFrame rotation(int axis, TermId angle) {
+    SymFrame f = rotation_matrix(axis, angle);
     FrameFactor factor;
     factor.axis = axis;
     factor.angle = angle;

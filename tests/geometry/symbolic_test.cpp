@@ -584,6 +584,55 @@ TEST(Symbolic, CartBedIsConstantInZAndRotatesWithTheta) {
   EXPECT_EQ(ctx.variables().at(static_cast<std::size_t>(ctx.term(dummy).n)).domain, Interval::entire());
 }
 
+// The Arm's forearm frame in Twist and Turn: rotz(theta) (the Cart) * rotz(c) * roty(b) * roty(a), with
+// translations between. Its rotation part is rotz(theta + c) * roty(b + a), and the frame's terms say so
+// (symbolic.cpp, from_chain): over a box of the four angles their intervals are the exact ranges, up to
+// rounding. The plain product of the four matrices counts each angle's range several times (its r[0]
+// spans [-0.463, 0.568] on this box, against [-0.158, 0.376] fused, the product of the exact ranges of
+// cos(theta + c) and cos(b + a)), and every state box the footprint search splits pays for that.
+TEST(Symbolic, RotationsAboutOneAxisAreFusedIntoOne) {
+  const auto checked = load_and_check(model_path("twist-and-turn/as-intended.pgcdm"));
+  ASSERT_TRUE(checked->info) << all_diagnostics(checked->diags);
+  solver::Context ctx;
+  SymbolicModel sym(*checked->info, ctx);
+  Diagnostic error;
+  const auto lower = sym.frame("Arm", "lower", &error);
+  ASSERT_TRUE(lower) << error;
+  std::vector<Interval> box = ctx.domain();
+  auto set = [&](const std::string& process, const std::string& var, double lo, double hi) {
+    const solver::TermId t = sym.variable(process, var);
+    box.resize(ctx.variables().size());
+    box[static_cast<std::size_t>(ctx.term(t).n)] = Interval(lo, hi);
+  };
+  set("Cart", "theta", 0.6, 1.0);
+  set("Arm", "c", 0.4, 0.8);
+  set("Arm", "b", 0.5, 0.9);
+  set("Arm", "a", 0.3, 0.7);
+  std::vector<Interval> values;
+  ctx.evaluate(box, values);
+  // The exact range of each rotation entry, with psi = theta + c in [1.0, 1.8] and phi = b + a in [0.8, 1.6]
+  // (each entry is a product of a cos or sin of psi and one of phi, or one of them alone).
+  auto range = [](double (*f)(double), double lo, double hi) {
+    double mn = 1e9, mx = -1e9;
+    for (int k = 0; k <= 4000; ++k) {
+      const double v = f(lo + (hi - lo) * k / 4000.0);
+      mn = std::min(mn, v);
+      mx = std::max(mx, v);
+    }
+    return std::pair{mn, mx};
+  };
+  const auto [cpsi_lo, cpsi_hi] = range(std::cos, 1.0, 1.8);
+  const auto [cphi_lo, cphi_hi] = range(std::cos, 0.8, 1.6);
+  const Interval r0 = values[static_cast<std::size_t>(lower->r[0])];  // cos(psi) cos(phi)
+  const Interval exact = Interval(cpsi_lo, cpsi_hi) * Interval(cphi_lo, cphi_hi);
+  EXPECT_LE(r0.lo, std::cos(1.0) * std::cos(0.8));  // encloses (a sample of the true range)
+  EXPECT_GE(r0.hi, std::cos(1.0) * std::cos(0.8));
+  EXPECT_LE(r0.width(), exact.width() + 1e-3) << "r[0] = [" << r0.lo << ", " << r0.hi << "]";
+  // r[8] = cos(phi): the Cart and the turntable do not enter it at all.
+  const Interval r8 = values[static_cast<std::size_t>(lower->r[8])];
+  EXPECT_LE(r8.width(), (cphi_hi - cphi_lo) + 1e-9) << "r[8] = [" << r8.lo << ", " << r8.hi << "]";
+}
+
 TEST(Symbolic, InvariantIsTheStateRanges) {
   const auto checked = load_and_check(model_path("fetch/as-intended.pgcdm"));
   ASSERT_TRUE(checked->info) << all_diagnostics(checked->diags);
