@@ -543,7 +543,49 @@ class Inner {
     return in && val_.ok();
   }
 
+  // Every corner of every box (world coordinates) inside s at every state, box by box: a box inside as a
+  // whole needs none of its corners tested, and the first corner shown outside nothing more. The same
+  // answer as inside(all corners, s) or better, where s is a union of convex kinds whose membership is a
+  // test per point (all but ring, sector and prism, whose inner sets are chosen for all points at once):
+  // all corners in one convex part put their hull there.
+  bool inside_box_by_box(const std::vector<IV>& boxes, const SymShape& s) {
+    if (s.kind == ShapeKind::Union) {
+      return std::any_of(s.parts.begin(), s.parts.end(), [&](const SymShape& p) { return inside_box_by_box(boxes, p); });
+    }
+    switch (s.kind) {
+      case ShapeKind::Box:
+      case ShapeKind::BoxCorners:
+      case ShapeKind::Cylinder:
+      case ShapeKind::Sphere:
+      case ShapeKind::HalfSphere:
+      case ShapeKind::Capsule:
+      case ShapeKind::HexPrism: break;
+      default: return inside(boxes, s) || inside(corners_of(boxes), s);
+    }
+    std::vector<IV> one(1);
+    for (const IV& b : boxes) {
+      one[0] = b;
+      if (inside(one, s)) continue;
+      if (!inside(corners_of(one), s)) return false;
+    }
+    return true;
+  }
+
  private:
+  static std::vector<IV> corners_of(const std::vector<IV>& boxes) {
+    std::vector<IV> out;
+    out.reserve(8 * boxes.size());
+    for (const IV& w : boxes) {
+      const int nx = w[0].is_point() ? 1 : 2, ny = w[1].is_point() ? 1 : 2, nz = w[2].is_point() ? 1 : 2;
+      for (int i = 0; i < nx; ++i) {
+        for (int j = 0; j < ny; ++j) {
+          for (int k = 0; k < nz; ++k) out.push_back({P(i ? w[0].hi : w[0].lo), P(j ? w[1].hi : w[1].lo), P(k ? w[2].hi : w[2].lo)});
+        }
+      }
+    }
+    return out;
+  }
+
   static bool le(const Interval& a, const Interval& b) { return a.hi <= b.lo; }  // certainly a <= b
   static Interval sq2(const IV& v) { return solver::sqr(v[0]) + solver::sqr(v[1]); }
   // Certainly |.|^2 <= r^2 for a term r (with r >= 0).
@@ -769,8 +811,12 @@ std::optional<bool> enclosure_inside(const solver::Context& ctx, const SymShape&
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     if (pieces[i].points.empty()) continue;
     // The vertex boxes whole first (their corners are the piece's points: inside when the boxes are);
-    // where that is too coarse (a rotated frame), the corners one by one, as certainly_inside does.
-    if (i < boxes.size() && !boxes[i].empty() && inner.inside(boxes[i], outer_shape)) continue;
+    // where that is too coarse (a rotated frame), the corners of the boxes that are not, as
+    // certainly_inside does for all of them.
+    if (i < boxes.size() && !boxes[i].empty()) {
+      if (!inner.inside_box_by_box(boxes[i], outer_shape)) return false;
+      continue;
+    }
     if (!inner.inside(pieces[i].points, outer_shape)) return false;
   }
   return true;

@@ -399,6 +399,42 @@ TEST(CertainlyInside, RejectsPointsOutside) {
   EXPECT_FALSE(certainly_inside(f.ctx, {{centre.x(), centre.y(), centre.z()}}, hull, box, {}));
 }
 
+// enclosure_inside tests a piece box by box (each vertex box whole, else its corners), but all of a
+// piece's corners in one convex part of a union: a bar whose two ends lie in two balls and whose middle
+// lies in neither is not inside their union, though each corner is inside one of them.
+TEST(EnclosureInside, APieceMustLieInOnePartOfAUnion) {
+  solver::Context ctx;
+  const TermId u = ctx.var("u", {-0.1, 0.1});
+  auto ball = [&](double x) {
+    SymShape s;
+    s.kind = ShapeKind::Sphere;
+    s.frame = world_frame(ctx);
+    s.frame.t[0] = ctx.constant(x);
+    s.scalars = {ctx.constant(0.6)};
+    return s;
+  };
+  SymShape balls;
+  balls.kind = ShapeKind::Union;
+  balls.parts = {ball(-1), ball(1)};
+  auto bar = [&](double lo, double hi) {
+    SymShape s;
+    s.kind = ShapeKind::BoxCorners;
+    s.frame = world_frame(ctx);
+    s.frame.t[0] = u;  // moves along x by u
+    s.points = {{{ctx.constant(lo), ctx.constant(-0.05), ctx.constant(-0.05)}},
+                {{ctx.constant(hi), ctx.constant(0.05), ctx.constant(0.05)}}};
+    return s;
+  };
+  const solver::Box box = ctx.domain();
+  std::string error;
+  // The bar from x = -1.4 to 1.4, shifted by u: every corner within 0.505 of a centre, the middle 1 away.
+  EXPECT_EQ(enclosure_inside(ctx, bar(-1.4, 1.4), balls, box, {}, &error), std::optional<bool>(false)) << error;
+  // A bar from 0.7 to 1.35 lies in the right ball at every u (its farthest corner 0.456 from the centre).
+  EXPECT_EQ(enclosure_inside(ctx, bar(0.7, 1.35), balls, box, {}, &error), std::optional<bool>(true)) << error;
+  // Up to 1.55: at u = 0.1 its end corners lie 0.654 from the centre.
+  EXPECT_EQ(enclosure_inside(ctx, bar(0.7, 1.55), balls, box, {}, &error), std::optional<bool>(false)) << error;
+}
+
 TEST(ShapeVariables, WalksTheDag) {
   Fixture f;
   SymShape s = f.shape(ShapeKind::Sphere, {f.c(1)});
