@@ -46,16 +46,7 @@ char* put_double(char* out, double d) {
   return out + sizeof d;
 }
 
-char* put_int(char* out, std::int64_t v) {
-  std::memcpy(out, &v, sizeof v);
-  return out + sizeof v;
-}
 
-std::int64_t get_int(std::string_view b, std::size_t pos) {
-  std::int64_t v;
-  std::memcpy(&v, b.data() + pos, sizeof v);
-  return v;
-}
 
 double get_double(std::string_view b, std::size_t pos) {
   double d;
@@ -70,13 +61,22 @@ unsigned loc_bits(const ProcessModel& pm) { return static_cast<unsigned>(std::bi
 class BitWriter {
  public:
   explicit BitWriter(char* out) : out_(out) {}
+  // A location of w <= 16 bits; 0xFFFF (kTerminated, kNoMotion) is written as all ones.
   void put(std::uint16_t v, unsigned w) {
     const std::uint32_t mask = (1u << w) - 1;
-    acc_ |= static_cast<std::uint64_t>(v == 0xFFFF ? mask : (v & mask)) << bits_;
+    bits(v == 0xFFFF ? mask : (v & mask), w);
+  }
+  // The low w <= 32 bits of v.
+  void bits(std::uint64_t v, unsigned w) {
+    acc_ |= (v & ((std::uint64_t{1} << w) - 1)) << bits_;
     bits_ += w;
     for (; bits_ >= 8; bits_ -= 8, acc_ >>= 8) *out_++ = static_cast<char>(acc_ & 0xFF);
   }
-  // Writes the last partial byte; returns the end of the header.
+  void bits64(std::uint64_t v) {
+    bits(v & 0xFFFFFFFFu, 32);
+    bits(v >> 32, 32);
+  }
+  // Writes the last partial byte (zero padded); returns the end of the encoding.
   char* flush() {
     if (bits_ > 0) *out_++ = static_cast<char>(acc_ & 0xFF);
     acc_ = 0;
@@ -90,18 +90,39 @@ class BitWriter {
   unsigned bits_ = 0;
 };
 
+// Bytes in stream order as a little-endian word.
+std::uint64_t le64(std::uint64_t x) {
+  if constexpr (std::endian::native == std::endian::big) return __builtin_bswap64(x);
+  return x;
+}
+
 class BitReader {
  public:
   explicit BitReader(std::string_view b) : b_(b) {}
+  // A location of w <= 16 bits (all ones: 0xFFFF).
   std::uint16_t get(unsigned w) {
-    const std::size_t i = pos_ >> 3;
-    std::uint32_t x = 0;
-    for (std::size_t k = 0; k < 3 && i + k < b_.size(); ++k)
-      x |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(b_[i + k])) << (8 * k);
     const std::uint32_t mask = (1u << w) - 1;
-    const std::uint32_t v = (x >> (pos_ & 7)) & mask;
-    pos_ += w;
+    const auto v = static_cast<std::uint32_t>(bits(w));
     return v == mask ? std::uint16_t{0xFFFF} : static_cast<std::uint16_t>(v);
+  }
+  // The next w <= 32 bits (zeros past the end: the caller checks the length at the end).
+  std::uint64_t bits(unsigned w) {
+    const std::size_t i = pos_ >> 3;
+    std::uint64_t x = 0;
+    if (i + 8 <= b_.size()) {
+      std::memcpy(&x, b_.data() + i, 8);
+      x = le64(x);
+    } else {
+      for (std::size_t k = 0; i + k < b_.size(); ++k)
+        x |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(b_[i + k])) << (8 * k);
+    }
+    const std::uint64_t v = (x >> (pos_ & 7)) & ((std::uint64_t{1} << w) - 1);
+    pos_ += w;
+    return v;
+  }
+  std::uint64_t bits64() {
+    const std::uint64_t lo = bits(32);
+    return lo | (bits(32) << 32);
   }
   std::size_t byte_end() const { return (pos_ + 7) >> 3; }
 
@@ -153,27 +174,86 @@ void encode_value(const Value& v, std::string& out) {
 
 namespace {
 
+// In a state's bit stream a value is a prefix code (bits in stream order): 0 then 3 bits, a number
+// that is exactly an integer in [0, 7]; 1 00 Unknown; 1 10 false; 1 01 true; 1 11 then the bytes of
+// put_value (its tag and payload, 8 bits each) for anything else. Each value has one code (the long
+// form is never used for what has a short one), so the encoding stays canonical.
+enum : std::uint64_t { kCodeUnknown = 0b001, kCodeFalse = 0b011, kCodeTrue = 0b101, kCodeLong = 0b111 };
+
+void put_value_bits(const Value& v, BitWriter& w) {
+  std::int32_t i = 0;
+  switch (v.kind) {
+    case Value::Kind::Unknown: w.bits(kCodeUnknown, 3); return;
+    case Value::Kind::Bool: w.bits(v.boolean ? kCodeTrue : kCodeFalse, 3); return;
+    case Value::Kind::Number:
+      if (as_int16(v.v[0], i) && i >= 0 && i <= 7) {
+        w.bits(static_cast<std::uint64_t>(i) << 1, 4);
+        return;
+      }
+      break;
+    case Value::Kind::Point: break;
+  }
+  char buf[kMaxValueBytes];
+  const char* end = put_value(v, buf);
+  w.bits(kCodeLong, 3);
+  for (const char* c = buf; c != end; ++c) w.bits(static_cast<std::uint8_t>(*c), 8);
+}
+
+// The payload bytes after a long-form tag byte.
+std::size_t payload_bytes(std::uint8_t tag) {
+  switch (tag & 7) {
+    case kTagNumber: return sizeof(double);
+    case kTagSmallInt: return 0;
+    case kTagInt16: return 2;
+    case kTagPoint:
+      return ((tag & kTagSenderFrame) ? 2 : 0) +
+             sizeof(double) * static_cast<std::size_t>(std::popcount(static_cast<unsigned>((tag >> 3) & 7)));
+    default: internal_error("a corrupt state encoding (a value with a short code in long form)", __FILE__, __LINE__);
+  }
+}
+
+void get_value_bits(BitReader& r, Value& out) {
+  if ((r.bits(1) & 1) == 0) {
+    out = Value{};
+    out.kind = Value::Kind::Number;
+    out.v[0] = static_cast<double>(r.bits(3));
+    return;
+  }
+  switch (r.bits(2)) {
+    case 0: out = Value{}; return;
+    case 1: out = Value::from_bool(false); return;
+    case 2: out = Value::from_bool(true); return;
+    default: break;
+  }
+  char buf[kMaxValueBytes];
+  buf[0] = static_cast<char>(r.bits(8));
+  const std::size_t n = payload_bytes(static_cast<std::uint8_t>(buf[0]));
+  for (std::size_t k = 0; k < n; ++k) buf[1 + k] = static_cast<char>(r.bits(8));
+  decode_value(std::string_view(buf, 1 + n), 0, out);
+  PGCD_CHECK(out.kind != Value::Kind::Number || (buf[0] & 7) != kTagSmallInt || (static_cast<std::uint8_t>(buf[0]) >> 3) > 7,
+             "a corrupt state encoding (a small number in long form)");
+}
+
 // Writes the encoding of `s` at `out`, which has room for max_encoded_bytes(m); returns its end.
 char* put_state(const Model& m, const State& s, char* out) {
-  BitWriter header(out);
+  BitWriter w(out);
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const auto& pm = m.procs[p];
-    const unsigned w = loc_bits(pm);
+    const unsigned lw = loc_bits(pm);
     const std::uint16_t loc = s.loc[p];
-    header.put(loc, w);
+    w.put(loc, lw);
     // Parked: the last motion is all that remains of the process.
-    if (loc == kTerminated || pm.data.last_live[loc]) header.put(s.last[p], w);
-    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) header.put(s.waited[p] ? 1 : 0, 1);
+    if (loc == kTerminated || pm.data.last_live[loc]) w.put(s.last[p], lw);
+    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) w.bits(s.waited[p] ? 1 : 0, 1);
     if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion)
-      header.put(s.remaining[p].is_zero() ? 0 : 1, 1);
+      w.bits(s.remaining[p].is_zero() ? 0 : 1, 1);
   }
-  out = header.flush();
   if (m.timed) {
     for (std::size_t p = 0; p < m.procs.size(); ++p) {
       const std::uint16_t loc = s.loc[p];
       if (loc == kTerminated || m.procs[p].locs[loc].kind != LocKind::Motion || s.remaining[p].is_zero()) continue;
-      out = put_int(out, s.remaining[p].num);
-      out = put_int(out, s.remaining[p].den);
+      w.bits64(static_cast<std::uint64_t>(s.remaining[p].num));
+      w.bits64(static_cast<std::uint64_t>(s.remaining[p].den));
     }
   }
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
@@ -183,15 +263,15 @@ char* put_state(const Model& m, const State& s, char* out) {
     const auto& live = pm.data.live[loc];
     const Value* slots = s.slots.data() + pm.slot_base;
     for (std::size_t i = 0; i < live.size(); ++i)
-      if (live[i]) out = put_value(slots[i], out);
+      if (live[i]) put_value_bits(slots[i], w);
   }
-  return out;
+  return w.flush();
 }
 
 // An upper bound on the length of any state's encoding: per process a location and a last motion
 // of up to 16 bits each and two flag bits (5 bytes), its remaining time, and every slot's largest value.
 std::size_t max_encoded_bytes(const Model& m) {
-  return m.procs.size() * (5 + (m.timed ? 2 * sizeof(std::int64_t) : 0)) + m.total_slots * kMaxValueBytes;
+  return m.procs.size() * (5 + (m.timed ? 2 * sizeof(std::int64_t) : 0)) + m.total_slots * (kMaxValueBytes + 1);
 }
 
 }  // namespace
@@ -277,25 +357,22 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   // Per process, whether its motion is in progress (timed models only: no allocation otherwise).
   std::vector<std::uint8_t> in_progress(m.timed ? n : 0, 0);
   out.slots.resize(m.total_slots);  // every slot is written below: decoded, or Unknown when dead
-  BitReader header(b);
+  BitReader r(b);
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
     const unsigned w = loc_bits(pm);
-    const std::uint16_t loc = header.get(w);
+    const std::uint16_t loc = r.get(w);
     out.loc[p] = loc;
     out.last[p] = kNoMotion;
-    if (loc == kTerminated || pm.data.last_live[loc]) out.last[p] = header.get(w);
+    if (loc == kTerminated || pm.data.last_live[loc]) out.last[p] = r.get(w);
     out.waited[p] = 0;
-    // One bit: the reader returns all ones (0xFFFF) for 1.
-    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) out.waited[p] = header.get(1) != 0;
-    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion) in_progress[p] = header.get(1) != 0;
+    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) out.waited[p] = r.bits(1) != 0;
+    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion) in_progress[p] = r.bits(1) != 0;
   }
-  std::size_t pos = header.byte_end();
   for (std::size_t p = 0; p < in_progress.size(); ++p) {
     if (!in_progress[p]) continue;
-    out.remaining[p].num = get_int(b, pos);
-    out.remaining[p].den = get_int(b, pos + 8);
-    pos += 16;
+    out.remaining[p].num = static_cast<std::int64_t>(r.bits64());
+    out.remaining[p].den = static_cast<std::int64_t>(r.bits64());
   }
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
@@ -308,11 +385,11 @@ void decode_state(const Model& m, std::string_view b, State& out) {
     }
     const auto& live = pm.data.live[loc];
     for (std::size_t i = 0; i < end; ++i) {
-      if (i < live.size() && live[i]) pos = decode_value(b, pos, slots[i]);
+      if (i < live.size() && live[i]) get_value_bits(r, slots[i]);
       else slots[i] = Value::unknown();
     }
   }
-  PGCD_CHECK(pos == b.size(), "a corrupt state encoding (its length)");
+  PGCD_CHECK(r.byte_end() == b.size(), "a corrupt state encoding (its length)");
 }
 
 }  // namespace pgcd::checker

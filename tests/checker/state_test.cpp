@@ -122,5 +122,56 @@ TEST(StateEncoding, NumbersRoundTripBitForBitInTheirShortestForm) {
   }
 }
 
+// In a state the values are prefix codes in one bit stream with the locations (state.h): Unknown and
+// booleans take 3 bits, integers 0..7 four, anything else 3 bits and its byte encoding. Every kind comes
+// back exactly (a double bit for bit, a point with its known coordinates and its sender's frame), two
+// values never share an encoding, and the short codes make a state of four small counters 3 bytes long.
+TEST(StateEncoding, ValuesInTheBitStreamRoundTripAndStayDistinct) {
+  frontend::Diagnostics diags;
+  auto p = frontend::parse_program_text("a = 0; b = 0; c = 0; d = 0; while (true) { Step(a, b, c, d); }", "bits.pgcd",
+                                        diags);
+  ASSERT_TRUE(p);
+  std::vector<Warning> warnings;
+  const Model m = build_model({{"A", &*p}}, DataSemantics::Tracked, diags, warnings);
+  ASSERT_FALSE(diags.has_errors());
+  ASSERT_EQ(m.total_slots, 4u);
+  std::uint16_t step = 0;
+  const auto& locs = m.procs[0].cfa.locs;
+  for (std::size_t k = 0; k < locs.size(); ++k)
+    if (locs[k].kind == LocKind::Motion) step = static_cast<std::uint16_t>(k);
+  for (std::size_t i = 0; i < 4; ++i) ASSERT_TRUE(m.procs[0].data.live[step][i]) << i;
+
+  Value far = Value::point({1.5, std::nullopt, -0.0});
+  far.sender_frame = 2;
+  far.after_round = true;
+  const std::vector<Value> values = {Value::unknown(),       Value::from_bool(false), Value::from_bool(true),
+                                     Value::number(0),       Value::number(7),        Value::number(8),
+                                     Value::number(31),      Value::number(-1),       Value::number(-0.0),
+                                     Value::number(1e300),   Value::number(0.25),     Value::point({0, 1, 2}),
+                                     Value::point({std::nullopt, std::nullopt, std::nullopt}), far};
+  State s = initial_state(m);
+  s.loc[0] = step;
+  std::vector<std::string> seen;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    // The value under test in slot 1, between neighbours that shift it to every bit offset.
+    s.slots = {Value::number(static_cast<double>(k % 8)), values[k], Value::from_bool(k % 2 == 0),
+               values[(k + 5) % values.size()]};
+    std::string enc;
+    encode_state(m, s, enc);
+    State back;
+    decode_state(m, enc, back);
+    ASSERT_EQ(back, s) << k;
+    for (std::size_t i = 0; i < 4; ++i)
+      EXPECT_EQ(std::memcmp(&back.slots[i].v, &s.slots[i].v, sizeof s.slots[i].v), 0) << k << " " << i;
+    for (const auto& other : seen) EXPECT_NE(enc, other) << k;
+    seen.push_back(enc);
+  }
+  // Four small counters and a location of 3 bits: 3 + 16 bits.
+  s.slots = {Value::number(1), Value::number(2), Value::number(3), Value::number(4)};
+  std::string small;
+  encode_state(m, s, small);
+  EXPECT_EQ(small.size(), 3u);
+}
+
 }  // namespace
 }  // namespace pgcd::checker
