@@ -204,6 +204,7 @@ class Search {
     }
     // States never expanded (the frontier at a stop) are not judged: no deadlock is claimed for them.
     const std::size_t mem = x_.memory_bytes();
+    x_.store.shrink_to_fit();  // after the peak is taken: the peak held the whole last block
     if (mem > x_.peak_memory_bytes) x_.peak_memory_bytes = mem;
     x_.seconds = since(t0_);
     return std::move(x_);

@@ -238,6 +238,23 @@ std::pair<StateId, bool> StateStore::commit(std::uint32_t slot, std::uint32_t k,
   return {id_field(v) - 1, false};  // the winner, a smaller candidate, was committed before
 }
 
+void StateStore::shrink_to_fit() {
+  if (!lossless() || blocks_.empty() || block_used_ == block_sizes_.back()) return;
+  const char* old = blocks_.back().get();
+  const std::size_t size = std::max<std::size_t>(block_used_, 1);
+  auto fresh = std::make_unique_for_overwrite<char[]>(size);
+  if (block_used_) std::memcpy(fresh.get(), old, block_used_);
+  // The groups that start in the last block are the last ones (a group never straddles blocks).
+  const auto lo = reinterpret_cast<std::uintptr_t>(old), hi = lo + block_sizes_.back();
+  for (std::size_t g = groups_.size(); g-- > 0;) {
+    const auto at = reinterpret_cast<std::uintptr_t>(groups_[g]);
+    if (at < lo || at >= hi) break;
+    groups_[g] = fresh.get() + (at - lo);
+  }
+  blocks_.back() = std::move(fresh);
+  block_sizes_.back() = size;
+}
+
 std::size_t StateStore::memory_bytes() const {
   std::size_t blocks = 0;
   for (auto s : block_sizes_) blocks += s;

@@ -79,6 +79,10 @@ class StateStore {
   // state, now stored), else the id its equal, smaller candidate got.
   std::pair<StateId, bool> commit(std::uint32_t slot, std::uint32_t k, std::string_view bytes, std::uint64_t h);
 
+  // Gives back the unused end of the last block of state bytes (the search calls it when it stops: the
+  // blocks grow to 1 MiB, so up to 1 MiB is otherwise held for nothing). Appending after it stays legal.
+  void shrink_to_fit();
+
   // Bytes held by the store (blocks, group pointers, lengths, hashes, table).
   std::size_t memory_bytes() const;
 

@@ -53,6 +53,28 @@ TEST(StateStore, LongStatesAmongShortOnes) {
   }
 }
 
+// shrink_to_fit gives back the end of the last block: every state is still found and read back, and
+// the store keeps growing after it (a partial group moves on to the next block).
+TEST(StateStore, ShrinkToFitKeepsEveryStateAndAllowsMore) {
+  StateStore store;
+  auto state = [](int i) {
+    std::string r = std::to_string(i);
+    r.append(static_cast<std::size_t>(i % 13), 'x');
+    return r;
+  };
+  for (int i = 0; i < 2003; ++i) ASSERT_TRUE(store.insert(state(i)).second);
+  const std::size_t before = store.memory_bytes();
+  store.shrink_to_fit();
+  EXPECT_LT(store.memory_bytes(), before);
+  for (int i = 0; i < 2003; ++i) ASSERT_EQ(store.bytes(static_cast<StateId>(i)), state(i)) << i;
+  for (int i = 2003; i < 3000; ++i) ASSERT_TRUE(store.insert(state(i)).second);
+  store.shrink_to_fit();
+  for (int i = 0; i < 3000; ++i) {
+    ASSERT_EQ(store.bytes(static_cast<StateId>(i)), state(i)) << i;
+    ASSERT_EQ(store.find(state(i)), static_cast<StateId>(i)) << i;
+  }
+}
+
 TEST(StateEncoding, RoundTripsAndDropsDeadValues) {
   // i is read by the loop condition and the motion; after the loop it is dead.
   frontend::Diagnostics diags;
