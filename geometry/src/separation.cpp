@@ -347,6 +347,110 @@ bool certainly_intersect(const std::vector<Point3>& a, const std::vector<Point3>
   return false;
 }
 
+// GJK on the Minkowski difference a - b (a simplex of support points moved towards the origin), in
+// floating point. Its answers are only candidates: `tetrahedron` is set to four support points that
+// seemed to surround the origin (origin_inside() certifies them or not), `direction` to the last search
+// direction when a support point fell short of the origin along it (a separating direction to certify
+// with gap_along). The face normals are oriented against the opposite vertex, so a wrong orientation
+// from rounding costs iterations, never a verdict.
+struct GjkResult {
+  enum Kind { Undecided, Surrounds, Apart } kind = Undecided;
+  std::array<MinkowskiPoint, 4> tetrahedron{};
+  Point3 direction{};
+};
+
+GjkResult gjk(const std::vector<Point3>& a, const std::vector<Point3>& b, const Point3& start) {
+  using V = Point3;
+  auto sub = [](const V& x, const V& y) { return V{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
+  auto dot = [](const V& x, const V& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  auto cross = [](const V& x, const V& y) {
+    return V{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+  };
+  auto neg = [](const V& x) { return V{-x[0], -x[1], -x[2]}; };
+  auto at = [](const MinkowskiPoint& m) { return V{(*m.a)[0] - (*m.b)[0], (*m.a)[1] - (*m.b)[1], (*m.a)[2] - (*m.b)[2]}; };
+  auto zero = [&](const V& x) { return !(dot(x, x) > 0) || !std::isfinite(dot(x, x)); };
+  GjkResult r;
+  std::vector<MinkowskiPoint> simplex;  // the newest point last
+  V d = zero(start) ? V{1, 0, 0} : start;
+  simplex.push_back(minkowski_support(a, b, d));
+  d = neg(at(simplex[0]));
+  for (int it = 0; it < 48; ++it) {
+    if (zero(d)) return r;  // the origin on the simplex: the exact phase decides
+    const auto n = normalized(d);
+    if (!n) return r;
+    d = *n;
+    const MinkowskiPoint p = minkowski_support(a, b, d);
+    if (dot(at(p), d) < 0) {
+      r.kind = GjkResult::Apart;
+      r.direction = d;
+      return r;
+    }
+    for (const MinkowskiPoint& q : simplex) {
+      if (q.a == p.a && q.b == p.b) return r;  // no progress
+    }
+    simplex.push_back(p);
+    const V A = at(simplex.back()), AO = neg(A);
+    if (simplex.size() == 2) {
+      const V AB = sub(at(simplex[0]), A);
+      if (dot(AB, AO) > 0) {
+        d = cross(cross(AB, AO), AB);
+      } else {
+        simplex.erase(simplex.begin());
+        d = AO;
+      }
+      continue;
+    }
+    // The triangle (or the faces of the tetrahedron through A) nearest the origin: reduce to it.
+    auto triangle = [&](std::size_t i, std::size_t j) {  // the triangle simplex[i], simplex[j], A
+      const MinkowskiPoint pi = simplex[i], pj = simplex[j], pa = simplex.back();
+      const V B = at(pi), C = at(pj), AB = sub(B, A), AC = sub(C, A);
+      V ABC = cross(AB, AC);
+      if (dot(cross(ABC, AC), AO) > 0) {
+        if (dot(AC, AO) > 0) {
+          simplex = {pj, pa};
+          d = cross(cross(AC, AO), AC);
+          return;
+        }
+      } else if (dot(cross(AB, ABC), AO) <= 0) {
+        simplex = {pi, pj, pa};
+        d = dot(ABC, AO) > 0 ? ABC : neg(ABC);
+        return;
+      }
+      if (dot(AB, AO) > 0) {
+        simplex = {pi, pa};
+        d = cross(cross(AB, AO), AB);
+      } else {
+        simplex = {pa};
+        d = AO;
+      }
+    };
+    if (simplex.size() == 3) {
+      triangle(0, 1);
+      continue;
+    }
+    // A tetrahedron: the origin beyond one of the three faces through A (outward normals, oriented
+    // against the vertex opposite each face), or inside.
+    const std::array<std::array<std::size_t, 3>, 3> faces{{{0, 1, 2}, {1, 2, 0}, {2, 0, 1}}};
+    bool outside = false;
+    for (const auto& f : faces) {
+      const V B = at(simplex[f[0]]), C = at(simplex[f[1]]), D = at(simplex[f[2]]);
+      V normal = cross(sub(B, A), sub(C, A));
+      if (dot(normal, sub(D, A)) > 0) normal = neg(normal);
+      if (dot(normal, AO) > 0) {
+        simplex = {simplex[f[0]], simplex[f[1]], simplex[3]};
+        triangle(0, 1);
+        outside = true;
+        break;
+      }
+    }
+    if (outside) continue;
+    r.kind = GjkResult::Surrounds;
+    r.tetrahedron = {simplex[0], simplex[1], simplex[2], simplex[3]};
+    return r;
+  }
+  return r;
+}
+
 }  // namespace
 
 namespace {
@@ -412,7 +516,19 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
   const std::vector<CPoint> pa = to_cgal(a);
   const std::vector<CPoint> pb = to_cgal(b);
   std::array<MinkowskiPoint, 4> around{};
-  const bool meet = any_plane && certainly_intersect(a, b, visited, &around);
+  bool meet = any_plane && certainly_intersect(a, b, visited, &around);
+  if (!meet) {
+    // GJK's candidates, each certified: a tetrahedron of support points about the origin (the hulls
+    // meet), or a direction with a certified gap (they are apart). Either spares the exact distance.
+    const GjkResult g = gjk(a, b, {cb[0] - ca[0], cb[1] - ca[1], cb[2] - ca[2]});
+    if (g.kind == GjkResult::Surrounds && origin_inside(g.tetrahedron[0], g.tetrahedron[1], g.tetrahedron[2], g.tetrahedron[3])) {
+      meet = any_plane;
+      around = g.tetrahedron;
+    } else if (g.kind == GjkResult::Apart) {
+      const double gap = gap_along(a, b, g.direction);
+      if (gap > 0) return {Separation::Disjoint, gap};
+    }
+  }
   std::pair<CGAL::Gmpzf, CGAL::Gmpzf> exact{CGAL::Gmpzf(0), CGAL::Gmpzf(1)};
   if (!meet) exact = exact_squared_distance(a, b, pa, pb);
   const CGAL::Gmpzf& num = exact.first;

@@ -141,6 +141,33 @@ TEST(Separation, RandomAgreesWithSampledWitnesses) {
   EXPECT_GT(other, 20);
 }
 
+// separated() decides most pairs without the exact distance (certified axes, Frank-Wolfe, GJK's
+// tetrahedra about the origin and its separating directions, separation.cpp); separate() always asks
+// the exact distance where the cheap axes fail. With no slack the two must agree on every pair, also
+// on clouds placed so that they nearly touch or overlap a little, where a wrongly oriented or wrongly
+// certified GJK step would show.
+TEST(Separation, SeparatedAgreesWithTheExactDistance) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int apart = 0, meeting = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    std::vector<Point3> a, b;
+    const int na = 4 + trial % 13, nb = 4 + (trial / 13) % 11;
+    for (int i = 0; i < na; ++i) a.push_back({u(rng), u(rng), u(rng)});
+    const double scale = trial % 3 == 0 ? 2.5 : 1.0 + 0.1 * u(rng);  // a third far, the rest near contact
+    const Point3 dir{u(rng), u(rng), u(rng)};
+    const double len = std::hypot(dir[0], dir[1], dir[2]);
+    for (int i = 0; i < nb; ++i) {
+      b.push_back({u(rng) * 0.5 + dir[0] / len * scale, u(rng) * 0.5 + dir[1] / len * scale, u(rng) * 0.5 + dir[2] / len * scale});
+    }
+    const bool exact_apart = separate(a, b, 0).verdict == Separation::Disjoint;
+    EXPECT_EQ(separated(a, b, 0), exact_apart) << "trial " << trial;
+    (exact_apart ? apart : meeting) += 1;
+  }
+  EXPECT_GT(apart, 300);
+  EXPECT_GT(meeting, 300);
+}
+
 TEST(Separation, ExtremePointsKeepTheHull) {
   std::vector<Point3> c = cube(0, 0, 0, 1);
   c.push_back({0.5, 0.5, 0.5});
