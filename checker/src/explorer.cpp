@@ -304,7 +304,13 @@ class Search {
     std::size_t buf = cands_.capacity() * (sizeof(void*) + sizeof(std::uint32_t) + sizeof(StateStore::Claim));
     for (const auto& e : chunk_) buf += e.memory_bytes();
     x_.buffer_bytes = std::max(x_.buffer_bytes, buf);
-    if (x_.store.size() + cands_.size() > max_states_ || !x_.store.prepare_batch(cands_.size())) return false;
+    const StateStore::ParallelFor par = [&](std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+      arena_->execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
+                          [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+      });
+    };
+    if (x_.store.size() + cands_.size() > max_states_ || !x_.store.prepare_batch(cands_.size(), &par)) return false;
     claims_.resize(cands_.size());
     const std::function<std::string_view(std::uint32_t)> cand_bytes = [&](std::uint32_t k) {
       return std::string_view(cands_[k]->bytes);
@@ -313,12 +319,20 @@ class Search {
     arena_->execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cands_.size(), 256),
                         [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t k = r.begin(); k != r.end(); ++k)
+                          // The slots a few candidates ahead are prefetched (as in judge_chunk).
+                          for (std::size_t k = r.begin(); k != r.end() && k < r.begin() + kPrefetchCands; ++k)
+                            x_.store.prefetch(cands_[k]->hash);
+                          for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                            if (k + kPrefetchCands < r.end()) x_.store.prefetch(cands_[k + kPrefetchCands]->hash);
                             claims_[k] = x_.store.claim(cands_[k]->bytes, cands_[k]->hash,
                                                         static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
+                          }
                         });
     });
     for (std::size_t k = 0; k < cands_.size(); ++k) {
+      // The slot a commit reads, a few candidates ahead (the claims wrote it, perhaps on another core).
+      if (k + kPrefetchCands < cands_.size() && claims_[k + kPrefetchCands].kind == StateStore::Claim::Marked)
+        x_.store.prefetch_slot(claims_[k + kPrefetchCands].value);
       const Candidate& c = *cands_[k];
       if (claims_[k].kind == StateStore::Claim::Found) {
         stored_successor(begin, owner_[k], claims_[k].value, false, c);
@@ -477,6 +491,7 @@ class Search {
   std::string value_bytes_;
   static constexpr std::size_t kSequentialChunk = 16;
   static constexpr std::size_t kPrefetchAhead = 2;
+  static constexpr std::size_t kPrefetchCands = 8;
   std::size_t jobs_ = 1;
   std::size_t chunk_max_ = 1;
   StateId last_check_ = 0;  // where the limits were last checked

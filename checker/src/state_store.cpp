@@ -139,6 +139,7 @@ std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h)
 }
 
 void StateStore::prefetch(std::uint64_t h) const { __builtin_prefetch(&table_[home(h, capacity_)]); }
+void StateStore::prefetch_slot(std::uint32_t slot) const { __builtin_prefetch(&table_[slot]); }
 
 std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) const {
   const std::uint32_t tag = tag_of(h);
@@ -149,48 +150,68 @@ std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) con
   }
 }
 
-void StateStore::grow_to(std::size_t capacity) {
+void StateStore::grow_to(std::size_t capacity, const ParallelFor* par) {
   std::size_t bytes = 0;
   std::unique_ptr<std::atomic<std::uint32_t>[], FreeTable> t(allocate_table(capacity, bytes));
   // The new table is far larger than the caches: the hashes of a batch of states are computed first
-  // and their home slots prefetched, so the cache misses of the batch overlap (the rehash is most of
-  // the cost of growing). In lossless mode the states are read in id order, group by group.
+  // and their home slots prefetched, so that the cache misses of the batch overlap (the rehash is most
+  // of the cost of growing). In lossless mode the states are read in id order, group by group.
   constexpr std::size_t kBatch = 32;
-  std::uint64_t hs[kBatch];
-  std::size_t homes[kBatch];
-  const char* p = nullptr;
-  for (StateId first = 0; first < size_; first += kBatch) {
-    const std::size_t n = std::min<std::size_t>(kBatch, size_ - first);
-    for (std::size_t k = 0; k < n; ++k) {
-      const StateId id = first + static_cast<StateId>(k);
-      if (lossless()) {
-        if ((id & 15) == 0) p = groups_[id >> 4];
-        const std::uint8_t l = lengths_[id];
-        const std::size_t len = l == 255 ? long_lengths_.at(id) : l;
-        hs[k] = hash(std::string_view(p, len));
-        p += len;
-      } else {
-        hs[k] = hashes_[id];
+  auto rehash = [&](StateId from, StateId to, bool shared) {  // from: a multiple of kBatch
+    std::uint64_t hs[kBatch];
+    std::size_t homes[kBatch];
+    const char* p = nullptr;
+    for (StateId first = from; first < to; first += kBatch) {
+      const std::size_t n = std::min<std::size_t>(kBatch, to - first);
+      for (std::size_t k = 0; k < n; ++k) {
+        const StateId id = first + static_cast<StateId>(k);
+        if (lossless()) {
+          if ((id & 15) == 0) p = groups_[id >> 4];
+          const std::uint8_t l = lengths_[id];
+          const std::size_t len = l == 255 ? long_lengths_.at(id) : l;
+          hs[k] = hash(std::string_view(p, len));
+          p += len;
+        } else {
+          hs[k] = hashes_[id];
+        }
+        homes[k] = home(hs[k], capacity);
+        __builtin_prefetch(&t[homes[k]], 1);
       }
-      homes[k] = home(hs[k], capacity);
-      __builtin_prefetch(&t[homes[k]], 1);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t v = tag_of(hs[k]) | (first + static_cast<StateId>(k) + 1);
+        for (std::size_t i = homes[k];; i = i + 1 == capacity ? 0 : i + 1) {
+          std::uint32_t e = t[i].load(std::memory_order_relaxed);
+          if (e != 0) continue;
+          if (!shared) {
+            t[i].store(v, std::memory_order_relaxed);
+            break;
+          }
+          if (t[i].compare_exchange_strong(e, v, std::memory_order_relaxed)) break;
+        }
+      }
     }
-    for (std::size_t k = 0; k < n; ++k) {
-      std::size_t i = homes[k];
-      while (t[i].load(std::memory_order_relaxed) != 0) i = i + 1 == capacity ? 0 : i + 1;
-      t[i].store(tag_of(hs[k]) | (first + static_cast<StateId>(k) + 1), std::memory_order_relaxed);
-    }
+  };
+  constexpr std::size_t kParallelPiece = 1u << 16;  // ids per piece of a parallel rehash
+  if (par && size_ >= 4 * kParallelPiece) {
+    const std::size_t pieces = (size_ + kParallelPiece - 1) / kParallelPiece;
+    (*par)(pieces, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k)
+        rehash(static_cast<StateId>(k * kParallelPiece),
+               static_cast<StateId>(std::min(size_, (k + 1) * kParallelPiece)), true);
+    });
+  } else {
+    rehash(0, static_cast<StateId>(size_), false);
   }
   table_ = std::move(t);
   capacity_ = capacity;
   table_bytes_ = bytes;
 }
 
-bool StateStore::prepare_batch(std::size_t n) {
+bool StateStore::prepare_batch(std::size_t n, const ParallelFor* par) {
   if (size_ + n + 2 >= (std::size_t{1} << id_bits_)) return false;
   std::size_t c = capacity_;
   while (over_load(size_ + n, c)) c = grown(c);
-  if (c != capacity_) grow_to(c);
+  if (c != capacity_) grow_to(c, par);
   return true;
 }
 

@@ -53,6 +53,7 @@ class StateStore {
   // search issues it a few states ahead so that the misses of several lookups overlap).
   // (Out of line: inlined into a loop of such hints, GCC 12 dropped the prefetches as dead code.)
   void prefetch(std::uint64_t h) const;
+  void prefetch_slot(std::uint32_t slot) const;
   std::optional<StateId> find(std::string_view bytes, std::uint64_t h) const;
 
   bool lossless() const { return mode_ == Mode::Lossless; }
@@ -65,7 +66,11 @@ class StateStore {
   // --- parallel insertion (see the header comment) ---
   // Prepares the table for `n` more states; false when candidate numbers would not fit in a slot
   // (then insert sequentially).
-  bool prepare_batch(std::size_t n);
+  // `par`, when given, runs body(begin, end) over a split of [0, count) on several threads: then a
+  // growth of the table rehashes in parallel (compare-and-swap into the new table; where equal-home
+  // states land in a run of slots does not matter to any lookup).
+  using ParallelFor = std::function<void(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body)>;
+  bool prepare_batch(std::size_t n, const ParallelFor* par = nullptr);
   struct Claim {
     enum Kind : std::uint8_t { Found, Marked, Lost } kind;  // stored already / holds a mark / beaten
     std::uint32_t value;                                    // Found: the id; Marked: the slot
@@ -98,7 +103,7 @@ class StateStore {
   std::uint32_t tag_field(std::uint32_t v) const { return v & ~kMarker & ~((1u << id_bits_) - 1); }
   bool equal(StateId id, std::string_view bytes, std::uint64_t h) const;
   StateId append(std::string_view bytes, std::uint64_t h);
-  void grow_to(std::size_t capacity);
+  void grow_to(std::size_t capacity, const ParallelFor* par = nullptr);
 
   static constexpr std::uint32_t kMarker = 0x80000000u;
   static constexpr std::size_t kBlock = std::size_t{1} << 20;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "model.h"
@@ -73,6 +74,30 @@ TEST(StateStore, ShrinkToFitKeepsEveryStateAndAllowsMore) {
     ASSERT_EQ(store.bytes(static_cast<StateId>(i)), state(i)) << i;
     ASSERT_EQ(store.find(state(i)), static_cast<StateId>(i)) << i;
   }
+}
+
+// A growth for a batch (prepare_batch) with a parallel runner rehashes on several threads at once,
+// compare-and-swap into the new table: every state is found again afterwards, and none twice.
+TEST(StateStore, ParallelRehashFindsEveryState) {
+  StateStore store;
+  const int n = 300'000;  // the parallel rehash starts at 4 pieces of 2^16 states
+  auto key = [](int i) {
+    std::string r = std::to_string(i);
+    r.push_back('p');
+    return r;
+  };
+  for (int i = 0; i < n; ++i) ASSERT_TRUE(store.insert(key(i)).second);
+  const StateStore::ParallelFor par = [](std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < 3; ++t) threads.emplace_back([&, t] { body(count * t / 3, count * (t + 1) / 3); });
+    for (auto& th : threads) th.join();
+  };
+  const std::size_t before = store.memory_bytes();
+  ASSERT_TRUE(store.prepare_batch(static_cast<std::size_t>(n), &par));
+  EXPECT_GT(store.memory_bytes(), before);  // it grew
+  for (int i = 0; i < n; ++i) ASSERT_EQ(store.find(key(i)), static_cast<StateId>(i)) << i;
+  for (int i = n; i < n + 1000; ++i) ASSERT_EQ(store.insert(key(i)), std::make_pair(static_cast<StateId>(i), true));
+  EXPECT_FALSE(store.find("-1p"));
 }
 
 TEST(StateEncoding, RoundTripsAndDropsDeadValues) {
