@@ -640,6 +640,78 @@ class Decider {
     return witness_of(ctx_, q, point.witness.point);
   }
 
+  // A collision VC whose footprints are unions: the parts of a that are separated from every part of
+  // b on a box (and those of b from every part of a) are separated on every box inside it, for every
+  // state of the box is a state of the larger one. The halves of that box then search the VC without
+  // them: the same question on the parts left (a part is one convex piece of the enclosure, the same
+  // piece on every box; ring and sector parts, several pieces, and touching pairs, whose overlaps share
+  // one budget, are never dropped). Only the proof search reads it; witnesses are the whole VC's.
+  struct Reduced {
+    Vc vc;  // kind, touching, id and the footprints left (nothing else is read)
+    ShapeReads reads;
+    std::vector<int> shape_vars;
+  };
+
+  static bool one_piece_each(const SymShape& s) {
+    std::vector<const SymShape*> parts;
+    flatten(s, parts);
+    return std::none_of(parts.begin(), parts.end(), [](const SymShape* p) {
+      return p->kind == frontend::ShapeKind::Ring || p->kind == frontend::ShapeKind::Sector;
+    });
+  }
+
+  // The parts separated from everything on `box` dropped, from the enclosures decided_on kept there
+  // (one piece per part, in flatten's order; the pieces of the parts left stay in `kept`); null when no
+  // part can be dropped.
+  std::shared_ptr<const Reduced> reduce(const Vc& vc, Enclosures& kept) const {
+    if (vc_shape(vc.kind) != VcShape::Disjoint || vc.touching || !kept.a || !kept.b) return nullptr;
+    std::vector<const SymShape*> pa, pb;
+    flatten(*vc.a, pa);
+    flatten(*vc.b, pb);
+    if (pa.size() + pb.size() <= 2 || kept.a->size() != pa.size() || kept.b->size() != pb.size()) return nullptr;
+    if (!one_piece_each(*vc.a) || !one_piece_each(*vc.b)) return nullptr;
+    std::vector<char> a_needed(pa.size(), 0), b_needed(pb.size(), 0);
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+      for (std::size_t j = 0; j < pb.size(); ++j) {
+        if (a_needed[i] && b_needed[j]) continue;  // both kept already: the pair changes nothing
+        if (!separated((*kept.a)[i].points, (*kept.b)[j].points, 0.0)) a_needed[i] = b_needed[j] = 1;
+      }
+    }
+    const auto kept_a = static_cast<std::size_t>(std::count(a_needed.begin(), a_needed.end(), 1));
+    const auto kept_b = static_cast<std::size_t>(std::count(b_needed.begin(), b_needed.end(), 1));
+    if (kept_a == pa.size() && kept_b == pb.size()) return nullptr;
+    if (kept_a == 0 || kept_b == 0) return nullptr;  // all separated: decided_on would have said so
+    auto left = [](const std::vector<const SymShape*>& parts, const std::vector<char>& needed) {
+      SymShape u;
+      u.kind = frontend::ShapeKind::Union;
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        if (needed[i]) u.parts.push_back(*parts[i]);
+      }
+      if (u.parts.size() == 1) return SymShape(u.parts[0]);
+      return u;
+    };
+    auto keep_needed = [](std::vector<ConvexPiece>& pieces, const std::vector<char>& needed) {
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        if (needed[i]) pieces[k++] = std::move(pieces[i]);
+      }
+      pieces.resize(k);
+    };
+    keep_needed(*kept.a, a_needed);
+    keep_needed(*kept.b, b_needed);
+    auto r = std::make_shared<Reduced>();
+    r->vc.id = vc.id;
+    r->vc.kind = vc.kind;
+    r->vc.touching = vc.touching;
+    r->vc.a = left(pa, a_needed);
+    r->vc.b = left(pb, b_needed);
+    r->reads.a = shape_variables(ctx_, *r->vc.a);
+    r->reads.b = shape_variables(ctx_, *r->vc.b);
+    std::set_union(r->reads.a.begin(), r->reads.a.end(), r->reads.b.begin(), r->reads.b.end(),
+                   std::back_inserter(r->shape_vars));
+    return r;
+  }
+
   // A box of the footprint search and, once examined, what happens to it there.
   struct Pending {
     enum Outcome { Gone, Decided, Split, Stuck };
@@ -650,6 +722,7 @@ class Decider {
     int split = -1;     // Split: the variable
     std::string error;  // an enclosure's failure on the box (the search reports the last one)
     std::unique_ptr<Pending> lo, hi;  // Split: the two halves, when examined ahead as well
+    std::shared_ptr<const Reduced> reduced;  // null: the VC's own footprints (see Reduced)
   };
 
   // The two halves of a box that splits.
@@ -658,6 +731,8 @@ class Decider {
     p.hi = std::make_unique<Pending>();
     p.lo->box = p.contracted;
     p.hi->box = std::move(p.contracted);
+    p.lo->reduced = p.reduced;
+    p.hi->reduced = p.reduced;
     const std::size_t v = static_cast<std::size_t>(p.split);
     const double m = p.hi->box[v].mid();
     p.lo->box[v].hi = m;
@@ -668,7 +743,7 @@ class Decider {
   // `depth` > 0: the halves of a box that splits are examined too (down to that many levels), so that a
   // task is large enough to be worth running in parallel; every half is taken by the search later, unless
   // a budget stops it first.
-  void examine(const Vc& vc, const Query& q, const ShapeReads& reads, Pending& p, int depth) const {
+  void examine(const Vc& whole, const Query& q, const ShapeReads& whole_reads, Pending& p, int depth) const {
     p.examined = true;
     p.contracted = p.box;
     if (!solver::contract(ctx_, q.box_hypothesis, p.contracted, solver_options())) {
@@ -676,14 +751,20 @@ class Decider {
       p.contracted = Box();
       return;
     }
+    const Vc& searched = p.reduced ? p.reduced->vc : whole;  // what this box searches
     Enclosures kept;
-    const auto ok = decided_on(vc, p.contracted, &p.error, &kept);
+    const auto ok = decided_on(searched, p.contracted, &p.error, &kept);
     if (ok && *ok) {
       p.outcome = Pending::Decided;
       p.contracted = Box();
       return;
     }
-    const auto v = split_variable(vc, p.contracted, q.shape_vars, &kept, &reads);
+    if (ok) {
+      if (auto fewer = reduce(searched, kept)) p.reduced = std::move(fewer);  // this box's split and its halves
+    }
+    const Vc& vc = p.reduced ? p.reduced->vc : whole;
+    const ShapeReads& reads = p.reduced ? p.reduced->reads : whole_reads;
+    const auto v = split_variable(vc, p.contracted, p.reduced ? p.reduced->shape_vars : q.shape_vars, &kept, &reads);
     p.outcome = v ? Pending::Split : Pending::Stuck;
     if (!v) return;
     p.split = *v;

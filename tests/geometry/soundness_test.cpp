@@ -283,6 +283,39 @@ initial B { x = 5; }
   EXPECT_EQ(verdict_of(*undefined->report, "c1/precondition/A"), VcVerdict::Unknown) << listing(*undefined->report);
 }
 
+// A collision VC searches the parts of a union footprint that are not yet separated (vc_discharge.cpp,
+// Reduced): the first part of A's footprint stays 2.5 from the post, so the search drops it on its first
+// box and goes on with the second, which drives along the line (y, y - 2). Posts placed 0.35 off that
+// line (clear by 0.14) and on it must be proved and refuted: a search that dropped the wrong part (a
+// piece taken for another) would prove both.
+TEST(Soundness, TheSearchDropsOnlyThePartsThatAreSeparated) {
+  const auto model = [](const std::string& post) {
+    return R"(
+type Pair {
+  state x between -3 and 3;
+  state y between -3 and 3;
+  footprint own = union(box(root * translate(x, 2, 0), point(0, 0, 0.25), vector(0.1, 0.1, 0.25)),
+                        box(root * translate(y, y - 2, 0), point(0, 0, 0.25), vector(0.1, 0.1, 0.25)));
+  motion Roam() { modifies x, y; }
+}
+process A : Pair on world program { A0: m_Roam; }
+obstacle post = box(world, point()" + post + R"(, 0.25), vector(0.05, 0.05, 0.25));
+initial A { x = 0; y = 0; }
+)";
+  };
+  const auto clear = run_model("parts-clear", model("1, -0.5"));
+  ASSERT_TRUE(clear->report);
+  EXPECT_EQ(verdict_of(*clear->report, "c1/inv-collision/A/post"), VcVerdict::Proved) << listing(*clear->report);
+  for (std::size_t i = 0; i < clear->report->set.vcs.size(); ++i) {
+    if (clear->report->set.vcs[i].id == "c1/inv-collision/A/post") {
+      EXPECT_GT(clear->report->results[i].boxes, 1u);
+    }
+  }
+  const auto hit = run_model("parts-hit", model("1, -1"));
+  ASSERT_TRUE(hit->report);
+  EXPECT_EQ(verdict_of(*hit->report, "c1/inv-collision/A/post"), VcVerdict::Refuted) << listing(*hit->report);
+}
+
 // Containment in a ball is compared in the inner part's own frame (enclosure.h, inside_ball_in_own_frame):
 // a turntable and a shoulder joint move an arm whose farthest rim point lies sqrt(0.7^2 + 0.05^2) =
 // 0.70178 from the ball's centre (the arm straight up). A ball of 0.75 holds it at every pose; balls of
