@@ -6,16 +6,21 @@
 namespace pgcd::checker {
 
 void ParentIndex::push(std::uint32_t children) {
-  const auto p = static_cast<StateId>(counts_.size());
+  const auto p = static_cast<StateId>(expanded_++);
   if ((p & 63) == 0) first_.push_back(next_child_);
-  counts_.push_back(static_cast<std::uint8_t>(std::min<std::uint32_t>(children, 255)));
-  if (children >= 255) large_.emplace(p, children);
+  const auto nibble = static_cast<std::uint8_t>(std::min(children, kEscape));
+  if ((p & 1) == 0) counts_.push_back(nibble);
+  else counts_[p >> 1] = static_cast<std::uint8_t>(counts_[p >> 1] | (nibble << 4));
+  if (children >= kEscape) large_.emplace_back(p, children);
   next_child_ += children;
 }
 
 std::uint32_t ParentIndex::count(StateId p) const {
-  const std::uint8_t c = counts_[p];
-  return c == 255 ? large_.at(p) : c;
+  const std::uint32_t c = (counts_[p >> 1] >> ((p & 1) * 4)) & 15;
+  if (c != kEscape) return c;
+  const auto it = std::lower_bound(large_.begin(), large_.end(), std::make_pair(p, std::uint32_t{0}));
+  PGCD_CHECK(it != large_.end() && it->first == p, "a parent index count without its side entry");
+  return it->second;
 }
 
 StateId ParentIndex::parent_of(StateId child) const {
@@ -37,7 +42,7 @@ StateId ParentIndex::parent_of(StateId child) const {
 }
 
 std::size_t ParentIndex::memory_bytes() const {
-  return counts_.memory_bytes() + first_.memory_bytes() + large_.size() * 32;
+  return counts_.memory_bytes() + first_.memory_bytes() + large_.capacity() * sizeof(large_[0]);
 }
 
 }  // namespace pgcd::checker

@@ -86,11 +86,13 @@ TEST(ConcurrentStore, LongStatesAndManyBlocks) {
 }
 
 TEST(ParentIndexTest, ParentsFromChildCounts) {
-  // State p has p % 5 children (and state 7 has 300, past the one-byte count).
+  // State p has p % 5 children (and states 7, 8, 64 and 2999 have 300, 15, 16 and 14: the four-bit
+  // count's escape at 15 and the side list, at even and odd states and at a checkpoint).
   ParentIndex idx;
   std::vector<StateId> parent{0};
   for (StateId p = 0; p < 3000; ++p) {
-    const std::uint32_t n = p == 7 ? 300 : (p == 0 ? 2 : p % 5);
+    const std::uint32_t n =
+        p == 7 ? 300 : p == 8 ? 15 : p == 64 ? 16 : p == 2999 ? 14 : (p == 0 ? 2 : p % 5);
     idx.push(n);
     for (std::uint32_t k = 0; k < n; ++k) parent.push_back(p);
   }
