@@ -644,8 +644,9 @@ class Decider {
   // b on a box (and those of b from every part of a) are separated on every box inside it, for every
   // state of the box is a state of the larger one. The halves of that box then search the VC without
   // them: the same question on the parts left (a part is one convex piece of the enclosure, the same
-  // piece on every box; ring and sector parts, several pieces, and touching pairs, whose overlaps share
-  // one budget, are never dropped). Only the proof search reads it; witnesses are the whole VC's.
+  // piece on every box; a footprint with ring or sector parts, several pieces each, keeps all its parts,
+  // and touching pairs, whose overlaps share one budget, are never dropped). Only the proof search reads
+  // it; witnesses are the whole VC's.
   struct Reduced {
     Vc vc;  // kind, touching, id and the footprints left (nothing else is read)
     ShapeReads reads;
@@ -668,18 +669,21 @@ class Decider {
     std::vector<const SymShape*> pa, pb;
     flatten(*vc.a, pa);
     flatten(*vc.b, pb);
-    if (pa.size() + pb.size() <= 2 || kept.a->size() != pa.size() || kept.b->size() != pb.size()) return nullptr;
-    if (!one_piece_each(*vc.a) || !one_piece_each(*vc.b)) return nullptr;
-    std::vector<char> a_needed(pa.size(), 0), b_needed(pb.size(), 0);
-    for (std::size_t i = 0; i < pa.size(); ++i) {
-      for (std::size_t j = 0; j < pb.size(); ++j) {
+    // A side's parts can be dropped when each is one piece (piece i is part i); the pieces of the
+    // other side are tested as they come, whatever parts they belong to.
+    const bool a_parts = pa.size() > 1 && kept.a->size() == pa.size() && one_piece_each(*vc.a);
+    const bool b_parts = pb.size() > 1 && kept.b->size() == pb.size() && one_piece_each(*vc.b);
+    if (!a_parts && !b_parts) return nullptr;
+    std::vector<char> a_needed(kept.a->size(), a_parts ? 0 : 1), b_needed(kept.b->size(), b_parts ? 0 : 1);
+    for (std::size_t i = 0; i < kept.a->size(); ++i) {
+      for (std::size_t j = 0; j < kept.b->size(); ++j) {
         if (a_needed[i] && b_needed[j]) continue;  // both kept already: the pair changes nothing
         if (!separated((*kept.a)[i].points, (*kept.b)[j].points, 0.0)) a_needed[i] = b_needed[j] = 1;
       }
     }
     const auto kept_a = static_cast<std::size_t>(std::count(a_needed.begin(), a_needed.end(), 1));
     const auto kept_b = static_cast<std::size_t>(std::count(b_needed.begin(), b_needed.end(), 1));
-    if (kept_a == pa.size() && kept_b == pb.size()) return nullptr;
+    if (kept_a == a_needed.size() && kept_b == b_needed.size()) return nullptr;
     if (kept_a == 0 || kept_b == 0) return nullptr;  // all separated: decided_on would have said so
     auto left = [](const std::vector<const SymShape*>& parts, const std::vector<char>& needed) {
       SymShape u;
@@ -703,8 +707,8 @@ class Decider {
     r->vc.id = vc.id;
     r->vc.kind = vc.kind;
     r->vc.touching = vc.touching;
-    r->vc.a = left(pa, a_needed);
-    r->vc.b = left(pb, b_needed);
+    r->vc.a = a_parts ? left(pa, a_needed) : *vc.a;
+    r->vc.b = b_parts ? left(pb, b_needed) : *vc.b;
     r->reads.a = shape_variables(ctx_, *r->vc.a);
     r->reads.b = shape_variables(ctx_, *r->vc.b);
     std::set_union(r->reads.a.begin(), r->reads.a.end(), r->reads.b.begin(), r->reads.b.end(),
@@ -776,6 +780,7 @@ class Decider {
 
   static constexpr int kAhead = 3;  // levels examined ahead per parallel task (up to 15 boxes)
   static constexpr std::size_t kSequentialFirst = 64;  // boxes examined one by one before that
+  static constexpr std::size_t kAheadAnyway = 1024;     // ... and from here on even with stuck boxes
 
   VcResult footprint(const Vc& vc, const Query& q) const {
     VcResult r;
@@ -820,9 +825,11 @@ class Decider {
         r.how = "not decided: the time limit was reached after " + std::to_string(enclosure_boxes) + " state boxes";
         return r;
       }
-      // Ahead of time only in a long search that has met no stuck box: a search that stops at its
-      // eighth stuck box (a refuted VC, often after a few dozen boxes) would waste what it examined ahead.
-      if (!work.back().examined && (enclosure_boxes < kSequentialFirst || !stuck.empty())) {
+      // Ahead of time only in a long search that has met no stuck box, or a very long one: a search that
+      // stops at its eighth stuck box (a refuted VC, often after a few dozen boxes) would waste what it
+      // examined ahead; past kAheadAnyway boxes that waste (at most one batch) is small beside the search.
+      const bool ahead = enclosure_boxes >= kSequentialFirst && (stuck.empty() || enclosure_boxes >= kAheadAnyway);
+      if (!work.back().examined && !ahead) {
         examine(vc, q, reads, work.back(), 0);
       } else if (!work.back().examined) {
         batch.clear();
