@@ -13,7 +13,7 @@
 namespace pgcd::checker {
 
 namespace {
-constexpr std::size_t kMinCapacity = 1024;
+constexpr std::size_t kMinCapacity = 64;  // small searches stay small: the table grows by 1.25
 // Load factor 0.8: linear probing stays short because the tag settles most occupied slots at once.
 bool over_load(std::size_t n, std::size_t capacity) { return n * 5 > capacity * 4; }
 // Capacities need not be powers of two: the home slot is the high half of hash * capacity, and the
@@ -77,7 +77,7 @@ std::string_view StateStore::bytes(StateId id) const {
     return l == 255 ? long_lengths_.at(j) : l;
   };
   // A group's 16 lengths lie in one segment of lengths_ (segments hold a multiple of 16): one lookup.
-  static_assert(decltype(lengths_)::kSegment % 16 == 0);
+  static_assert(decltype(lengths_)::kSegment % 16 == 0 && decltype(lengths_)::kFirst % 16 == 0);
   const StateId first = id & ~StateId{15};
   const std::uint8_t* l = &lengths_[first];
   const char* p = groups_[id >> 4];
