@@ -1,5 +1,6 @@
 #include "model.h"
 
+#include <bit>
 #include <map>
 #include <unordered_map>
 
@@ -217,6 +218,18 @@ Model build_model(const SystemSpec& system, DataSemantics semantics, frontend::D
         ml.duration_params = t->second.params;
       }
       pm.locs.push_back(std::move(ml));
+    }
+    pm.loc_bits = static_cast<unsigned>(std::bit_width(pm.locs.size()));
+    for (std::size_t k = 0; k < pm.locs.size(); ++k) {
+      ProcessModel::LocCode c;
+      if (pm.data.last_live[k]) c.flags |= ProcessModel::LocCode::kLastLive;
+      if (pm.locs[k].kind == LocKind::Receive) c.flags |= ProcessModel::LocCode::kReceive;
+      if (pm.locs[k].kind == LocKind::Motion) c.flags |= ProcessModel::LocCode::kMotion;
+      c.live_begin = static_cast<std::uint32_t>(pm.live_slots.size());
+      for (std::size_t i = 0; i < pm.data.live[k].size(); ++i)
+        if (pm.data.live[k][i]) pm.live_slots.push_back(static_cast<std::uint32_t>(i));
+      c.live_end = static_cast<std::uint32_t>(pm.live_slots.size());
+      pm.codes.push_back(c);
     }
     pm.cfa = std::move(cfas[p]);
     m.procs.push_back(std::move(pm));

@@ -61,6 +61,17 @@ struct ProcessModel {
   ProcessData data;
   std::vector<MLoc> locs;   // parallel to cfa.locs
   std::size_t slot_base = 0;  // the first of this process's slots in State::slots
+  // The state encoding's view of each location (state.cpp), built by build_model from `data` and
+  // `locs`: whether the last motion is written, whether it is a receive or a motion, and the range of
+  // `live_slots` (the slots live there, in slot order) that are written.
+  struct LocCode {
+    enum : std::uint8_t { kLastLive = 1, kReceive = 2, kMotion = 4 };
+    std::uint8_t flags = 0;
+    std::uint32_t live_begin = 0, live_end = 0;
+  };
+  std::vector<LocCode> codes;             // parallel to locs
+  std::vector<std::uint32_t> live_slots;  // the live slots of every location, back to back
+  unsigned loc_bits = 0;                  // bits of a location in the encoding: bit_width(locs.size())
   const frontend::ModelInfo* info = nullptr;           // ProcessSpec::info, for timed durations
   const frontend::ResolvedProcess* resolved = nullptr;  // ProcessSpec::resolved
 };

@@ -54,13 +54,20 @@ double get_double(std::string_view b, std::size_t pos) {
   return d;
 }
 
-// Locations (and last motions) take w = bit_width(locations) bits; the all-ones value, which no
-// location has, stands for kTerminated / kNoMotion.
-unsigned loc_bits(const ProcessModel& pm) { return static_cast<unsigned>(std::bit_width(pm.locs.size())); }
+// Locations (and last motions) take w = ProcessModel::loc_bits = bit_width(locations) bits; the
+// all-ones value, which no location has, stands for kTerminated / kNoMotion.
 
+// Bytes in stream order as a little-endian word (and back: the same swap).
+std::uint64_t le64(std::uint64_t x) {
+  if constexpr (std::endian::native == std::endian::big) return __builtin_bswap64(x);
+  return x;
+}
+
+// Writes a bit stream into 64-bit words (not through a char pointer: a char store may alias anything,
+// so the compiler reloaded the state and the model after every byte, most of the encoder's time).
 class BitWriter {
  public:
-  explicit BitWriter(char* out) : out_(out) {}
+  explicit BitWriter(std::uint64_t* words) : w_(words), begin_(words) {}
   // A location of w <= 16 bits; 0xFFFF (kTerminated, kNoMotion) is written as all ones.
   void put(std::uint16_t v, unsigned w) {
     const std::uint32_t mask = (1u << w) - 1;
@@ -68,33 +75,34 @@ class BitWriter {
   }
   // The low w <= 32 bits of v.
   void bits(std::uint64_t v, unsigned w) {
-    acc_ |= (v & ((std::uint64_t{1} << w) - 1)) << bits_;
+    v &= (std::uint64_t{1} << w) - 1;
+    acc_ |= v << bits_;  // bits_ < 64: the bits past the word are carried below
     bits_ += w;
-    for (; bits_ >= 8; bits_ -= 8, acc_ >>= 8) *out_++ = static_cast<char>(acc_ & 0xFF);
+    if (bits_ >= 64) {
+      *w_++ = le64(acc_);
+      bits_ -= 64;
+      acc_ = bits_ ? v >> (w - bits_) : 0;
+    }
   }
   void bits64(std::uint64_t v) {
     bits(v & 0xFFFFFFFFu, 32);
     bits(v >> 32, 32);
   }
-  // Writes the last partial byte (zero padded); returns the end of the encoding.
-  char* flush() {
-    if (bits_ > 0) *out_++ = static_cast<char>(acc_ & 0xFF);
+  // Writes the last partial word (zero padded); returns the length of the stream in bytes.
+  std::size_t finish() {
+    const std::size_t n = static_cast<std::size_t>(w_ - begin_) * 8 + (bits_ + 7) / 8;
+    if (bits_ > 0) *w_++ = le64(acc_);
     acc_ = 0;
     bits_ = 0;
-    return out_;
+    return n;
   }
 
  private:
-  char* out_;
+  std::uint64_t* w_;
+  std::uint64_t* begin_;
   std::uint64_t acc_ = 0;
   unsigned bits_ = 0;
 };
-
-// Bytes in stream order as a little-endian word.
-std::uint64_t le64(std::uint64_t x) {
-  if constexpr (std::endian::native == std::endian::big) return __builtin_bswap64(x);
-  return x;
-}
 
 class BitReader {
  public:
@@ -234,19 +242,25 @@ void get_value_bits(BitReader& r, Value& out) {
              "a corrupt state encoding (a small number in long form)");
 }
 
-// Writes the encoding of `s` at `out`, which has room for max_encoded_bytes(m); returns its end.
-char* put_state(const Model& m, const State& s, char* out) {
-  BitWriter w(out);
+// Writes the encoding of `s` into `words`, which have room for max_encoded_bytes(m) plus a word;
+// returns its length in bytes (the stream is the words' bytes in memory order).
+std::size_t put_state(const Model& m, const State& s, std::uint64_t* words) {
+  using Code = ProcessModel::LocCode;
+  BitWriter w(words);
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
     const auto& pm = m.procs[p];
-    const unsigned lw = loc_bits(pm);
+    const unsigned lw = pm.loc_bits;
     const std::uint16_t loc = s.loc[p];
     w.put(loc, lw);
     // Parked: the last motion is all that remains of the process.
-    if (loc == kTerminated || pm.data.last_live[loc]) w.put(s.last[p], lw);
-    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) w.bits(s.waited[p] ? 1 : 0, 1);
-    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion)
-      w.bits(s.remaining[p].is_zero() ? 0 : 1, 1);
+    if (loc == kTerminated) {
+      w.put(s.last[p], lw);
+      continue;
+    }
+    const std::uint8_t f = pm.codes[loc].flags;
+    if (f & Code::kLastLive) w.put(s.last[p], lw);
+    if (f & Code::kReceive) w.bits(s.waited[p] ? 1 : 0, 1);
+    if (m.timed && (f & Code::kMotion)) w.bits(s.remaining[p].is_zero() ? 0 : 1, 1);
   }
   if (m.timed) {
     for (std::size_t p = 0; p < m.procs.size(); ++p) {
@@ -260,12 +274,11 @@ char* put_state(const Model& m, const State& s, char* out) {
     const auto& pm = m.procs[p];
     const std::uint16_t loc = s.loc[p];
     if (loc == kTerminated) continue;
-    const auto& live = pm.data.live[loc];
+    const Code& c = pm.codes[loc];
     const Value* slots = s.slots.data() + pm.slot_base;
-    for (std::size_t i = 0; i < live.size(); ++i)
-      if (live[i]) put_value_bits(slots[i], w);
+    for (std::uint32_t k = c.live_begin; k < c.live_end; ++k) put_value_bits(slots[pm.live_slots[k]], w);
   }
-  return w.flush();
+  return w.finish();
 }
 
 // An upper bound on the length of any state's encoding: per process a location and a last motion
@@ -337,14 +350,14 @@ State initial_state(const Model& m) {
 }
 
 void encode_state(const Model& m, const State& s, std::string& out) {
-  const std::size_t bound = max_encoded_bytes(m);
-  constexpr std::size_t kStack = 1024;
-  if (bound <= kStack) {
-    char buf[kStack];
-    out.append(buf, static_cast<std::size_t>(put_state(m, s, buf) - buf));
+  const std::size_t words = max_encoded_bytes(m) / 8 + 2;
+  constexpr std::size_t kStack = 128;
+  if (words <= kStack) {
+    std::uint64_t buf[kStack];
+    out.append(reinterpret_cast<const char*>(buf), put_state(m, s, buf));
   } else {
-    std::string big(bound, '\0');
-    out.append(big.data(), static_cast<std::size_t>(put_state(m, s, big.data()) - big.data()));
+    std::vector<std::uint64_t> big(words);
+    out.append(reinterpret_cast<const char*>(big.data()), put_state(m, s, big.data()));
   }
 }
 
@@ -360,14 +373,20 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   BitReader r(b);
   for (std::size_t p = 0; p < n; ++p) {
     const auto& pm = m.procs[p];
-    const unsigned w = loc_bits(pm);
+    const unsigned w = pm.loc_bits;
     const std::uint16_t loc = r.get(w);
     out.loc[p] = loc;
     out.last[p] = kNoMotion;
-    if (loc == kTerminated || pm.data.last_live[loc]) out.last[p] = r.get(w);
     out.waited[p] = 0;
-    if (loc != kTerminated && pm.locs[loc].kind == LocKind::Receive) out.waited[p] = r.bits(1) != 0;
-    if (m.timed && loc != kTerminated && pm.locs[loc].kind == LocKind::Motion) in_progress[p] = r.bits(1) != 0;
+    if (loc == kTerminated) {
+      out.last[p] = r.get(w);
+      continue;
+    }
+    PGCD_CHECK(loc < pm.codes.size(), "a corrupt state encoding (a location)");
+    const std::uint8_t f = pm.codes[loc].flags;
+    if (f & ProcessModel::LocCode::kLastLive) out.last[p] = r.get(w);
+    if (f & ProcessModel::LocCode::kReceive) out.waited[p] = r.bits(1) != 0;
+    if (m.timed && (f & ProcessModel::LocCode::kMotion)) in_progress[p] = r.bits(1) != 0;
   }
   for (std::size_t p = 0; p < in_progress.size(); ++p) {
     if (!in_progress[p]) continue;
@@ -383,11 +402,9 @@ void decode_state(const Model& m, std::string_view b, State& out) {
       for (std::size_t i = 0; i < end; ++i) slots[i] = Value::unknown();
       continue;
     }
-    const auto& live = pm.data.live[loc];
-    for (std::size_t i = 0; i < end; ++i) {
-      if (i < live.size() && live[i]) get_value_bits(r, slots[i]);
-      else slots[i] = Value::unknown();
-    }
+    for (std::size_t i = 0; i < end; ++i) slots[i] = Value::unknown();
+    const ProcessModel::LocCode& c = pm.codes[loc];
+    for (std::uint32_t k = c.live_begin; k < c.live_end; ++k) get_value_bits(r, slots[pm.live_slots[k]]);
   }
   PGCD_CHECK(r.byte_end() == b.size(), "a corrupt state encoding (its length)");
 }
