@@ -822,16 +822,12 @@ std::optional<bool> enclosure_inside(const solver::Context& ctx, const SymShape&
   return true;
 }
 
-std::optional<double> ball_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,
-                                               const solver::Box& box, const EnclosureOptions& options) {
-  if (ball.kind != ShapeKind::Sphere || ball.scalars.empty() || !inner.frame.chain) return std::nullopt;
-  std::string ignored;
-  Outer outer(ctx, box, options, &ignored);
-  Values& val = outer.values();
-  // The ball's centre (its frame's origin), carried into inner's frame through the inverse of each
-  // factor of inner's frame, first factor first: local = fn^-1 ... f1^-1 world.
-  IV q{val(ball.frame.t[0]), val(ball.frame.t[1]), val(ball.frame.t[2])};
-  for (const FrameFactor& f : *inner.frame.chain) {
+namespace {
+
+// The point `world` (an interval box) carried into inner's frame through the inverse of each factor of
+// inner's frame, first factor first: local = fn^-1 ... f1^-1 world. nullopt: a factor of another kind.
+std::optional<IV> into_own_frame(Values& val, const std::vector<FrameFactor>& chain, IV q) {
+  for (const FrameFactor& f : chain) {
     if (f.axis < 0) {
       for (std::size_t i = 0; i < 3; ++i) q[i] = q[i] - val(f.t[i]);
       continue;
@@ -846,6 +842,25 @@ std::optional<double> ball_excess_in_own_frame(const solver::Context& ctx, const
     q[p] = c * x + sn * y;
     q[r] = c * y - sn * x;
   }
+  return q;
+}
+
+bool turns_about_z_only(const std::shared_ptr<const std::vector<FrameFactor>>& chain) {
+  return chain && std::all_of(chain->begin(), chain->end(), [](const FrameFactor& f) { return f.axis < 0 || f.axis == 2; });
+}
+
+}  // namespace
+
+std::optional<double> ball_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,
+                                               const solver::Box& box, const EnclosureOptions& options) {
+  if (ball.kind != ShapeKind::Sphere || ball.scalars.empty() || !inner.frame.chain) return std::nullopt;
+  std::string ignored;
+  Outer outer(ctx, box, options, &ignored);
+  Values& val = outer.values();
+  // The ball's centre (its frame's origin) in inner's frame.
+  const auto centre = into_own_frame(val, *inner.frame.chain, {val(ball.frame.t[0]), val(ball.frame.t[1]), val(ball.frame.t[2])});
+  if (!centre) return std::nullopt;
+  const IV& q = *centre;
   const Interval radius = val(ball.scalars[0]);
   std::vector<LocalPiece> pieces;
   if (!outer.local(inner, pieces) || !val.ok()) return std::nullopt;
@@ -861,6 +876,109 @@ std::optional<double> ball_excess_in_own_frame(const solver::Context& ctx, const
     }
   }
   return excess;
+}
+
+namespace {
+
+// ring_excess_in_own_frame's two answers: `shown` the largest violation of the better test per piece
+// (-inf: inside), `to_split` the disk test's alone (what splitting the box can make small: the box test
+// also reads inner's heading, and splitting the heading only helps it where the disk test suffices).
+struct RingExcess {
+  double shown = 0;
+  double to_split = 0;
+};
+
+std::optional<RingExcess> ring_excess(const solver::Context& ctx, const SymShape& inner, const SymShape& ring,
+                                      const solver::Box& box, const EnclosureOptions& options) {
+  if (ring.kind != ShapeKind::Ring || ring.scalars.size() < 3) return std::nullopt;
+  if (!turns_about_z_only(inner.frame.chain) || !turns_about_z_only(ring.frame.chain)) return std::nullopt;
+  std::string ignored;
+  Outer outer(ctx, box, options, &ignored);
+  Values& val = outer.values();
+  // Both frames turn about z only, so the ring's axis is inner's z axis, and the ring, symmetric about
+  // its axis, is the same set in inner's frame about its origin carried there.
+  const auto centre = into_own_frame(val, *inner.frame.chain, {val(ring.frame.t[0]), val(ring.frame.t[1]), val(ring.frame.t[2])});
+  if (!centre) return std::nullopt;
+  const IV& c = *centre;
+  const Interval r1 = val(ring.scalars[0]), r2 = val(ring.scalars[1]), h = val(ring.scalars[2]);
+  std::vector<LocalPiece> pieces;
+  if (!outer.local(inner, pieces) || !val.ok()) return std::nullopt;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (!(r2.lo >= 0)) return RingExcess{inf, inf};
+  // Ring membership (shape_membership): r1 <= |p_xy| <= r2 and 0 <= p_z <= h about its origin. Each
+  // piece is tested through its bounding box in inner's frame (it lies inside it): the box's farthest
+  // point from the centre within r2 (a disk is convex), its z range within [c_z, c_z + h], and its
+  // nearest point at least r1 away (the hole is a disk, the box convex: its distance to the centre,
+  // exact per axis for an axis-aligned box). The largest violation is returned, -inf when none.
+  RingExcess excess{-inf, -inf};
+  auto violated = [&](double by, double to_split) {
+    if (std::isnan(by)) by = inf;
+    if (std::isnan(to_split)) to_split = inf;
+    if (by > 0) excess.shown = std::max(excess.shown, by);
+    if (to_split > 0) excess.to_split = std::max(excess.to_split, to_split);
+  };
+  const double r2_sq = solver::mul_down(r2.lo, r2.lo);
+  const double r1_sq = r1.hi > 0 ? solver::mul_up(r1.hi, r1.hi) : 0.0;
+  // The distance between the two vertical axes, from the world origins of the frames: the same in every
+  // frame that turns about z, so the heading of inner does not enter it (the carried centre's interval
+  // grows with the heading's range; this does not).
+  const Interval d = solver::sqrt(solver::sqr(val(ring.frame.t[0]) - val(inner.frame.t[0])) +
+                                  solver::sqr(val(ring.frame.t[1]) - val(inner.frame.t[1])));
+  if (!val.ok()) return std::nullopt;
+  for (const LocalPiece& piece : pieces) {
+    if (piece.empty()) continue;
+    IV bb{piece[0][0], piece[0][1], piece[0][2]};
+    Interval rho = P(0);  // the piece's largest distance from inner's z axis
+    for (const IV& v : piece) {
+      for (std::size_t i = 0; i < 3; ++i) bb[i] = solver::hull(bb[i], v[i]);
+      rho = solver::max(rho, solver::sqrt(solver::sqr(v[0]) + solver::sqr(v[1])));
+    }
+    // z, in both tests: inner's z axis is the ring's, its origin c[2] above the ring's floor.
+    const double below = c[2].hi - bb[2].lo, above = bb[2].hi - (c[2] + h).lo;
+    violated(below, below);
+    violated(above, above);
+    // (1) The piece's bounding box about the carried centre.
+    double by_box = -inf;
+    auto box_violated = [&](double by) {
+      if (std::isnan(by)) by = inf;
+      if (by > 0) by_box = std::max(by_box, by);
+    };
+    const Interval far = solver::sqr(solver::max(solver::abs(P(bb[0].lo) - c[0]), solver::abs(P(bb[0].hi) - c[0]))) +
+                         solver::sqr(solver::max(solver::abs(P(bb[1].lo) - c[1]), solver::abs(P(bb[1].hi) - c[1])));
+    box_violated(far.hi - r2_sq);
+    // How far the centre lies outside the box along x and y, at least (0 where it may be inside).
+    const Interval gx = solver::max(P(0), solver::max(P(bb[0].lo) - c[0], c[0] - P(bb[0].hi)));
+    const Interval gy = solver::max(P(0), solver::max(P(bb[1].lo) - c[1], c[1] - P(bb[1].hi)));
+    const Interval near = solver::sqr(gx) + solver::sqr(gy);
+    box_violated(r1_sq - near.lo);
+    // (2) The piece within rho of inner's axis, whose distance from the ring's axis is d: every point of
+    // it lies between d - rho and d + rho from the ring's axis, at any heading.
+    double by_disk = -inf;
+    const double out = (d + rho).hi - r2.lo, in = r1.hi - (d - rho).lo;
+    if (std::isnan(out) || out > 0) by_disk = std::max(by_disk, std::isnan(out) ? inf : out);
+    if (std::isnan(in) || in > 0) by_disk = std::max(by_disk, std::isnan(in) ? inf : in);
+    // To split: the disk test's violation and the width of d, which only the position's variables narrow
+    // (a box around the ring's centre has d.lo = 0 whatever half of x is taken: without the width, the
+    // heading, the widest variable, would win the tie and be split for nothing).
+    violated(std::min(by_box, by_disk), by_disk == -inf ? by_disk : by_disk + d.width());
+  }
+  return excess;
+}
+
+}  // namespace
+
+std::optional<double> ring_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ring,
+                                               const solver::Box& box, const EnclosureOptions& options) {
+  const auto e = ring_excess(ctx, inner, ring, box, options);
+  if (!e) return std::nullopt;
+  return e->to_split;
+}
+
+std::optional<bool> inside_ring_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ring,
+                                             const solver::Box& box, const EnclosureOptions& options) {
+  const auto excess = ring_excess(ctx, inner, ring, box, options);
+  if (!excess) return std::nullopt;
+  return excess->shown == -std::numeric_limits<double>::infinity();
 }
 
 std::optional<bool> inside_ball_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,

@@ -368,13 +368,15 @@ class Decider {
     flatten(b, b_parts);
     for (const SymShape* ap : a_parts) {
       bool inside = false;
-      // A ball of b first, in ap's own frame (enclosure.h): the rotations of ap's frame do not blow up.
+      // A ball or ring of b first, in ap's own frame (enclosure.h): the rotations of ap's frame do not
+      // blow up.
       for (const SymShape* bp : b_parts) {
-        if (bp->kind != frontend::ShapeKind::Sphere) continue;
-        if (inside_ball_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure).value_or(false)) {
-          inside = true;
-          break;
+        if (bp->kind == frontend::ShapeKind::Sphere) {
+          inside = inside_ball_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure).value_or(false);
+        } else if (bp->kind == frontend::ShapeKind::Ring) {
+          inside = inside_ring_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure).value_or(false);
         }
+        if (inside) break;
       }
       if (!inside && ap->kind != frontend::ShapeKind::Hull) {
         for (const SymShape* bp : b_parts) {
@@ -472,9 +474,9 @@ class Decider {
     return best;
   }
 
-  // Containment in balls compared in the inner parts' own frames (contained_on): the largest excess over
-  // a's parts, each measured against its best ball of b; nullopt when some part of a has no such ball
-  // (the world extent measures it then). A part that is inside counts -inf.
+  // Containment in balls and rings compared in the inner parts' own frames (contained_on): the largest
+  // excess over a's parts, each measured against its best ball or ring of b; nullopt when some part of a
+  // has none (the world extent measures it then). A part that is inside counts -inf.
   std::optional<double> ball_excess(const SymShape& a, const SymShape& b, const Box& box) const {
     std::vector<const SymShape*> a_parts, b_parts;
     flatten(a, a_parts);
@@ -483,8 +485,10 @@ class Decider {
     for (const SymShape* ap : a_parts) {
       std::optional<double> best;
       for (const SymShape* bp : b_parts) {
-        if (bp->kind != frontend::ShapeKind::Sphere) continue;
-        if (const auto e = ball_excess_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure)) best = best ? std::min(*best, *e) : *e;
+        std::optional<double> e;
+        if (bp->kind == frontend::ShapeKind::Sphere) e = ball_excess_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure);
+        if (bp->kind == frontend::ShapeKind::Ring) e = ring_excess_in_own_frame(ctx_, *ap, *bp, box, options_.enclosure);
+        if (e) best = best ? std::min(*best, *e) : *e;
       }
       if (!best) return std::nullopt;
       worst = std::max(worst, *best);

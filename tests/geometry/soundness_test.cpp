@@ -316,6 +316,40 @@ initial A { x = 0; y = 0; }
   EXPECT_EQ(verdict_of(*hit->report, "c1/inv-collision/A/post"), VcVerdict::Refuted) << listing(*hit->report);
 }
 
+// Containment in a ring is compared through the distance of the two vertical axes (enclosure.h,
+// inside_ring_in_own_frame): a block of half-diagonal 0.1118 that keeps its centre 0.49 to 0.51 from the
+// ring's axis, at any heading, lies between 0.3782 and 0.6218 from it, and its top is at 0.1. The ring
+// (0.37, 0.63, 0.1) holds it; rings short by 2 mm outside (0.62), inside (0.38) or at the top (0.099)
+// do not, and must be refuted. (Before this test the world enclosures left the first unknown.)
+TEST(Soundness, ABlockCirclingInARingIsComparedAtEveryHeading) {
+  const auto model = [](const std::string& ring) {
+    return R"(
+type Puck {
+  state x between -2 and 2;
+  state y between -2 and 2;
+  state theta between -pi and pi;
+  frame pose = root * translate(x, y, 0) * rotz(theta);
+  footprint own = box(pose, point(0, 0, 0.05), vector(0.1, 0.05, 0.05));
+  motion Circle() {
+    modifies x, y, theta;
+    inv 0.49 <= dist(origin(pose), point(root, 0, 0, 0)) && dist(origin(pose), point(root, 0, 0, 0)) <= 0.51;
+    footprint inv = ring(root, )" + ring + R"();
+  }
+}
+process A : Puck on world program { A0: m_Circle; }
+initial A { x = 0.5; y = 0; theta = 0; }
+)";
+  };
+  const auto holds = run_model("ring-holds", model("0.37, 0.63, 0.1"));
+  ASSERT_TRUE(holds->report);
+  EXPECT_EQ(verdict_of(*holds->report, "c1/inv-containment/A"), VcVerdict::Proved) << listing(*holds->report);
+  for (const char* ring : {"0.37, 0.62, 0.1", "0.38, 0.63, 0.1", "0.37, 0.63, 0.099"}) {
+    const auto short_of = run_model(std::string("ring-short-") + ring, model(ring));
+    ASSERT_TRUE(short_of->report);
+    EXPECT_EQ(verdict_of(*short_of->report, "c1/inv-containment/A"), VcVerdict::Refuted) << ring << "\n" << listing(*short_of->report);
+  }
+}
+
 // Containment in a ball is compared in the inner part's own frame (enclosure.h, inside_ball_in_own_frame):
 // a turntable and a shoulder joint move an arm whose farthest rim point lies sqrt(0.7^2 + 0.05^2) =
 // 0.70178 from the ball's centre (the arm straight up). A ball of 0.75 holds it at every pose; balls of

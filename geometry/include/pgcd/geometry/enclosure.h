@@ -65,6 +65,21 @@ std::optional<bool> inside_ball_in_own_frame(const solver::Context& ctx, const S
 std::optional<double> ball_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ball,
                                                const solver::Box& box, const EnclosureOptions& options);
 
+// Whether `inner` lies inside the ring `ring` at every state of `box`, compared in inner's own frame as
+// for a ball: where both frames turn about z only, the ring's axis is inner's z axis and the ring, which
+// is symmetric about it, is the same set about its origin carried into inner's frame. Each of inner's
+// local pieces is tested through its bounding box there (exact for a box footprint): inside the outer
+// disk, between the ring's floor and top, and at least r1 from the axis. false: not shown; nullopt:
+// not applicable (another kind, a frame that turns about x or y, a term undefined on the box).
+std::optional<bool> inside_ring_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ring,
+                                             const solver::Box& box, const EnclosureOptions& options);
+
+// How far the disk test of inside_ring_in_own_frame misses (its largest violation plus the width of the
+// axes' distance, -inf when it shows the containment), to choose splits: the heading, which only the
+// box test reads, is then never split for it.
+std::optional<double> ring_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ring,
+                                               const solver::Box& box, const EnclosureOptions& options);
+
 // outer_enclosure(...) with each piece's points unsorted and with their duplicates (the same hulls and
 // the same bounds along every direction, for measures that only read those).
 std::optional<std::vector<ConvexPiece>> outer_points(const solver::Context& ctx, const SymShape& shape,
