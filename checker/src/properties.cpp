@@ -167,7 +167,6 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   };
   State s;
   SuccessorBuffer succs;  // reused: no allocation per state
-  std::string bytes;
   // With merged chains (local_chains.h) the edges are the merged transitions (their inner states are
   // not stored): from a Local state its chains, from any other every zero-time step followed by the
   // chains from where it leads (merged_edges, EdgeSet::AllZeroTime).
@@ -175,26 +174,36 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   if (x.merged) por.emplace(m);
   std::vector<ChainSuccessor> chains;
   const Step merged_hint{StepKind::Local, kNoProcess, kNoProcess, 0};
+  // A state's successors are all encoded and their table slots prefetched before they are looked up,
+  // so that the cache misses of the lookups overlap (the search does the same, explorer.h).
+  std::vector<std::string> encs;
+  std::vector<std::uint64_t> hashes;
+  auto encode = [&](std::size_t k, const State& t) {
+    if (encs.size() <= k) {
+      encs.resize(k + 1);
+      hashes.resize(k + 1);
+    }
+    encs[k].clear();
+    encode_state(m, t, encs[k]);
+    hashes[k] = StateStore::hash(encs[k]);
+    x.store.prefetch(hashes[k]);
+  };
   auto expand = [&](StateId id) {
     Frame f{id, {}, 0};
     decode_state(m, x.store.bytes(id), s);
     if (por) {
       chains.clear();
       merged_edges(m, *por, s, EdgeSet::AllZeroTime, chains);
-      for (const auto& ch : chains) {
-        bytes.clear();
-        encode_state(m, ch.state, bytes);
-        if (auto t = x.store.find(bytes)) f.succ.push_back({*t, merged_hint});
-      }
+      for (std::size_t k = 0; k < chains.size(); ++k) encode(k, chains[k].state);
+      for (std::size_t k = 0; k < chains.size(); ++k)
+        if (auto t = x.store.find(encs[k], hashes[k])) f.succ.push_back({*t, merged_hint});
       return f;
     }
     succs.clear();
     zero_time_steps(m, s, succs);
-    for (const auto& sc : succs) {
-      bytes.clear();
-      encode_state(m, sc.state, bytes);
-      if (auto t = x.store.find(bytes)) f.succ.push_back({*t, sc.step});  // unstored: beyond a limit
-    }
+    for (std::size_t k = 0; k < succs.size(); ++k) encode(k, succs[k].state);
+    for (std::size_t k = 0; k < succs.size(); ++k)  // unstored: beyond a limit
+      if (auto t = x.store.find(encs[k], hashes[k])) f.succ.push_back({*t, succs[k].step});
     return f;
   };
   std::vector<Frame> stack;
