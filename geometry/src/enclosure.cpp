@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 #include <unordered_set>
@@ -38,6 +39,16 @@ using LocalPiece = std::vector<IV>;
 
 
 Interval P(double v) { return Interval::point(v); }
+
+// The corners of an interval box (one value per zero-width interval).
+void box_corners(const IV& w, std::vector<Point3>& out) {
+  const int nx = w[0].is_point() ? 1 : 2, ny = w[1].is_point() ? 1 : 2, nz = w[2].is_point() ? 1 : 2;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      for (int k = 0; k < nz; ++k) out.push_back({i ? w[0].hi : w[0].lo, j ? w[1].hi : w[1].lo, k ? w[2].hi : w[2].lo});
+    }
+  }
+}
 
 // The exact angle 2 pi k / n (as an enclosure).
 Interval turn(double k, int n) { return solver::pi_interval() * P(2.0 * k) / P(n); }
@@ -330,17 +341,7 @@ class Outer {
     return false;
   }
 
-  // The corners of an interval box (one value per zero-width interval).
-  static void corners(const IV& w, std::vector<Point3>& out) {
-    const int nx = w[0].is_point() ? 1 : 2, ny = w[1].is_point() ? 1 : 2, nz = w[2].is_point() ? 1 : 2;
-    for (int i = 0; i < nx; ++i) {
-      for (int j = 0; j < ny; ++j) {
-        for (int k = 0; k < nz; ++k) {
-          out.push_back({i ? w[0].hi : w[0].lo, j ? w[1].hi : w[1].lo, k ? w[2].hi : w[2].lo});
-        }
-      }
-    }
-  }
+  static void corners(const IV& w, std::vector<Point3>& out) { box_corners(w, out); }
 
   bool finish(ConvexPiece& piece, std::vector<ConvexPiece>& out) {
     for (const Point3& p : piece.points) {
@@ -826,8 +827,10 @@ namespace {
 
 // The point `world` (an interval box) carried into inner's frame through the inverse of each factor of
 // inner's frame, first factor first: local = fn^-1 ... f1^-1 world. nullopt: a factor of another kind.
-std::optional<IV> into_own_frame(Values& val, const std::vector<FrameFactor>& chain, IV q) {
-  for (const FrameFactor& f : chain) {
+std::optional<IV> into_own_frame(Values& val, const std::vector<FrameFactor>& chain, IV q,
+                                 std::size_t count = std::numeric_limits<std::size_t>::max()) {
+  for (std::size_t k = 0; k < chain.size() && k < count; ++k) {
+    const FrameFactor& f = chain[k];
     if (f.axis < 0) {
       for (std::size_t i = 0; i < 3; ++i) q[i] = q[i] - val(f.t[i]);
       continue;
@@ -972,6 +975,79 @@ std::optional<double> ring_excess_in_own_frame(const solver::Context& ctx, const
   const auto e = ring_excess(ctx, inner, ring, box, options);
   if (!e) return std::nullopt;
   return e->to_split;
+}
+
+std::optional<std::vector<RingFramePieces>> pieces_about_ring_axis(const solver::Context& ctx, const SymShape& shape,
+                                                                  const SymShape& ring, const solver::Box& box,
+                                                                  const EnclosureOptions& options) {
+  if (ring.kind != ShapeKind::Ring || ring.scalars.size() < 3 || !turns_about_z_only(ring.frame.chain)) return std::nullopt;
+  std::vector<const SymShape*> parts;
+  std::function<void(const SymShape&)> flatten = [&](const SymShape& x) {
+    if (x.kind == ShapeKind::Union) {
+      for (const SymShape& p : x.parts) flatten(p);
+    } else {
+      parts.push_back(&x);
+    }
+  };
+  flatten(shape);
+  std::string ignored;
+  Outer outer(ctx, box, options, &ignored);
+  Values& val = outer.values();
+  std::vector<LocalPiece> ring_local;
+  if (!outer.local(ring, ring_local) || !val.ok()) return std::nullopt;
+  const IV ring_origin{val(ring.frame.t[0]), val(ring.frame.t[1]), val(ring.frame.t[2])};
+  std::vector<RingFramePieces> out;
+  for (const SymShape* part : parts) {
+    if (part->kind == ShapeKind::Hull || !part->frame.chain) return std::nullopt;
+    const std::vector<FrameFactor>& chain = *part->frame.chain;
+    // The leading factors that turn about z (or translate): P. The part is F = P S; the suffix S is
+    // applied to its local pieces with interval arithmetic, the ring carried through P^-1.
+    std::size_t k = 0;
+    while (k < chain.size() && (chain[k].axis < 0 || chain[k].axis == 2)) ++k;
+    const auto centre = into_own_frame(val, chain, ring_origin, k);
+    if (!centre) return std::nullopt;
+    std::vector<LocalPiece> local;
+    if (!outer.local(*part, local) || !val.ok()) return std::nullopt;
+    RingFramePieces r;
+    for (LocalPiece& piece : local) {
+      ConvexPiece cp;
+      for (IV v : piece) {
+        for (std::size_t f = chain.size(); f-- > k;) {
+          const FrameFactor& factor = chain[f];
+          if (factor.axis < 0) {
+            for (std::size_t i = 0; i < 3; ++i) v[i] = v[i] + val(factor.t[i]);
+            continue;
+          }
+          if (factor.axis > 2) return std::nullopt;
+          // R(a) on the rotated plane (p, q) as in SymbolicModel's rotation(): (c x - s y, s x + c y).
+          const Interval a = val(factor.angle);
+          const Interval c = solver::cos(a), sn = solver::sin(a);
+          const std::size_t p = factor.axis == 0 ? 1 : factor.axis == 1 ? 2 : 0;
+          const std::size_t q = (p + 1) % 3;
+          const Interval x = v[p], y = v[q];
+          v[p] = c * x - sn * y;
+          v[q] = sn * x + c * y;
+        }
+        box_corners(v, cp.points);
+      }
+      r.part.push_back(std::move(cp));
+    }
+    for (const LocalPiece& piece : ring_local) {
+      ConvexPiece cp;
+      for (const IV& v : piece) box_corners({v[0] + (*centre)[0], v[1] + (*centre)[1], v[2] + (*centre)[2]}, cp.points);
+      r.ring.push_back(std::move(cp));
+    }
+    if (!val.ok()) return std::nullopt;
+    for (const auto* pieces : {&r.part, &r.ring}) {
+      for (const ConvexPiece& cp : *pieces) {
+        for (const Point3& x : cp.points) {
+          if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) return std::nullopt;
+        }
+      }
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 std::optional<bool> inside_ring_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ring,

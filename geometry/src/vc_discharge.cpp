@@ -311,6 +311,18 @@ class Decider {
       return false;
     };
     if (!vc.touching) {
+      // Against a ring, about its axis first (enclosure.h): a cart's heading and a turntable drop out.
+      if (const auto about = about_ring_axis(vc, box)) {
+        const bool apart = std::all_of(about->begin(), about->end(), [](const RingFramePieces& r) {
+          for (const ConvexPiece& pa : r.part) {
+            for (const ConvexPiece& pb : r.ring) {
+              if (!separated(pa.points, pb.points, 0.0)) return false;
+            }
+          }
+          return true;
+        });
+        if (apart) return true;
+      }
       for (const ConvexPiece& pa : *a) {
         for (const ConvexPiece& pb : *b) {
           if (!separated(pa.points, pb.points, 0.0)) return undecided();
@@ -347,6 +359,31 @@ class Decider {
       if (!separated(pa->points, pb->points, share)) return undecided();
     }
     return true;
+  }
+
+  // The pieces of a collision VC's footprints about the axis of a ring, when one of them is a ring
+  // (pieces_about_ring_axis); nullopt otherwise.
+  std::optional<std::vector<RingFramePieces>> about_ring_axis(const Vc& vc, const Box& box) const {
+    if (vc_shape(vc.kind) != VcShape::Disjoint) return std::nullopt;
+    if (vc.b->kind == frontend::ShapeKind::Ring) return pieces_about_ring_axis(ctx_, *vc.a, *vc.b, box, options_.enclosure);
+    if (vc.a->kind == frontend::ShapeKind::Ring) return pieces_about_ring_axis(ctx_, *vc.b, *vc.a, box, options_.enclosure);
+    return std::nullopt;
+  }
+
+  // How undecided a box is about the ring's axis: the extents of the pieces there (what a split can make
+  // small: the variables of the factors that turn about z barely enter them, so they are not split for
+  // nothing); nullopt where that comparison does not apply.
+  std::optional<double> extent_about_ring_axis(const Vc& vc, const Box& box) const {
+    const auto about = about_ring_axis(vc, box);
+    if (!about) return std::nullopt;
+    double total = 0;
+    for (const RingFramePieces& r : *about) {
+      for (const auto* pieces : {&r.part, &r.ring}) {
+        const Bounds b = bounds_of(*pieces);
+        for (std::size_t i = 0; i < 3; ++i) total += b.hi[i] - b.lo[i];
+      }
+    }
+    return total;
   }
 
   static void flatten(const SymShape& s, std::vector<const SymShape*>& out) {
@@ -530,6 +567,21 @@ class Decider {
       if (splittable(box[static_cast<std::size_t>(v)])) candidates.push_back(v);
     }
     if (candidates.size() <= 1) return candidates.empty() ? std::nullopt : std::optional<int>(candidates[0]);
+    if (!vc.touching && extent_about_ring_axis(vc, box)) {
+      std::optional<int> best;
+      double best_measure = std::numeric_limits<double>::infinity();
+      for (const int v : candidates) {
+        Box fixed = box;
+        fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
+        const double m = extent_about_ring_axis(vc, fixed).value_or(std::numeric_limits<double>::infinity());
+        if (m < best_measure || (m == best_measure && best &&
+                                 box[static_cast<std::size_t>(v)].width() > box[static_cast<std::size_t>(*best)].width())) {
+          best_measure = m;
+          best = v;
+        }
+      }
+      if (best) return best;
+    }
     std::optional<Point3> direction;
     std::optional<std::vector<ConvexPiece>> own_a, own_b;
     const std::vector<ConvexPiece>* box_a = nullptr;

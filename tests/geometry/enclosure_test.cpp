@@ -1,9 +1,11 @@
 // Polytope enclosures of symbolic shapes over boxes of states: soundness by sampling against
 // the exact membership of shape_membership.h, tightness, the inner test, and shape_variables.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -433,6 +435,91 @@ TEST(EnclosureInside, APieceMustLieInOnePartOfAUnion) {
   EXPECT_EQ(enclosure_inside(ctx, bar(0.7, 1.35), balls, box, {}, &error), std::optional<bool>(true)) << error;
   // Up to 1.55: at u = 0.1 its end corners lie 0.654 from the centre.
   EXPECT_EQ(enclosure_inside(ctx, bar(0.7, 1.55), balls, box, {}, &error), std::optional<bool>(false)) << error;
+}
+
+// pieces_about_ring_axis places a part in the frame after the factors of its frame that turn about z,
+// and the ring's centre there: at every state each point keeps its distance from the ring's axis and
+// its height above the ring's floor, as in the world (a cylinder on rotz(c) * translate(0, 0, 0.3) *
+// roty(b), a ring at (0.3, 0.1, 0)). A rotation the wrong way round, or a centre left unturned, moves
+// the points relative to the axis.
+TEST(RingAxis, PiecesKeepTheirDistanceFromTheRingsAxis) {
+  solver::Context ctx;
+  const TermId c = ctx.var("c", {-3, 3}), b = ctx.var("b", {-1.5, 1.5});
+  auto k = [&](double v) { return ctx.constant(v); };
+  const TermId cc = ctx.cos(c), sc = ctx.sin(c), cb = ctx.cos(b), sb = ctx.sin(b);
+  SymShape boom;
+  boom.kind = ShapeKind::Cylinder;
+  boom.frame.r = {ctx.mul(cc, cb), ctx.neg(sc), ctx.mul(cc, sb),  //
+                  ctx.mul(sc, cb), cc,          ctx.mul(sc, sb),  //
+                  ctx.neg(sb),     k(0),        cb};
+  boom.frame.t = {k(0), k(0), k(0.3)};
+  FrameFactor turn, lift, tilt;
+  turn.axis = 2;
+  turn.angle = c;
+  lift.t = {k(0), k(0), k(0.3)};
+  tilt.axis = 1;
+  tilt.angle = b;
+  boom.frame.chain = std::make_shared<const std::vector<FrameFactor>>(std::vector<FrameFactor>{turn, lift, tilt});
+  boom.scalars = {k(0.05), k(0.4), k(0)};
+  SymShape ring;
+  ring.kind = ShapeKind::Ring;
+  ring.frame = world_frame(ctx);
+  ring.frame.t = {k(0.3), k(0.1), k(0)};
+  FrameFactor shift;
+  shift.t = ring.frame.t;
+  ring.frame.chain = std::make_shared<const std::vector<FrameFactor>>(std::vector<FrameFactor>{shift});
+  ring.scalars = {k(0.6), k(0.8), k(0.3)};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uc(-3, 3), ub(-1.5, 1.5);
+  for (int trial = 0; trial < 50; ++trial) {
+    solver::Box box = ctx.domain();
+    box[0] = Interval::point(uc(rng));
+    box[1] = Interval::point(ub(rng));
+    std::string error;
+    const auto world = outer_enclosure(ctx, boom, box, {}, &error);
+    const auto world_ring = outer_enclosure(ctx, ring, box, {}, &error);
+    const auto about = pieces_about_ring_axis(ctx, boom, ring, box, {});
+    ASSERT_TRUE(world && world_ring && about) << error;
+    ASSERT_EQ(about->size(), 1u);
+    const RingFramePieces& r = (*about)[0];
+    ASSERT_EQ(r.part.size(), world->size());
+    // The ring's centre there: its pieces are the world ones (the ring frame only translates) moved by
+    // centre - (0.3, 0.1, 0); the middles of their bounding boxes tell by how much.
+    auto middle = [](const std::vector<ConvexPiece>& pieces) {
+      Point3 lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+      for (const ConvexPiece& piece : pieces) {
+        for (const Point3& p : piece.points) {
+          for (std::size_t i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
+        }
+      }
+      return Point3{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+    };
+    const Point3 there_mid = middle(r.ring), here_mid = middle(*world_ring);
+    const Point3 centre{0.3 + there_mid[0] - here_mid[0], 0.1 + there_mid[1] - here_mid[1], there_mid[2] - here_mid[2]};
+    // P^-1 (0.3, 0.1, 0), P = rotz(c) * translate(0, 0, 0.3), worked out by hand.
+    const double cc0 = std::cos(box[0].lo), sc0 = std::sin(box[0].lo);
+    EXPECT_NEAR(centre[0], cc0 * 0.3 + sc0 * 0.1, 1e-9);
+    EXPECT_NEAR(centre[1], -sc0 * 0.3 + cc0 * 0.1, 1e-9);
+    EXPECT_NEAR(centre[2], -0.3, 1e-9);
+    // The world enclosure sorts its points; compare the sets of (distance from the axis, height).
+    auto measures = [](const std::vector<Point3>& points, const Point3& axis) {
+      std::vector<std::pair<double, double>> m;
+      for (const Point3& p : points) m.emplace_back(std::hypot(p[0] - axis[0], p[1] - axis[1]), p[2] - axis[2]);
+      std::sort(m.begin(), m.end());
+      return m;
+    };
+    const auto there = measures(r.part[0].points, centre);
+    const auto here = measures((*world)[0].points, {0.3, 0.1, 0});
+    ASSERT_FALSE(there.empty());
+    // Same extreme distances and heights (the point sets differ by duplicates only).
+    EXPECT_NEAR(there.front().first, here.front().first, 1e-9) << trial;
+    EXPECT_NEAR(there.back().first, here.back().first, 1e-9) << trial;
+    double there_lo = 1e9, there_hi = -1e9, here_lo = 1e9, here_hi = -1e9;
+    for (const auto& [d, z] : there) there_lo = std::min(there_lo, z), there_hi = std::max(there_hi, z);
+    for (const auto& [d, z] : here) here_lo = std::min(here_lo, z), here_hi = std::max(here_hi, z);
+    EXPECT_NEAR(there_lo, here_lo, 1e-9) << trial;
+    EXPECT_NEAR(there_hi, here_hi, 1e-9) << trial;
+  }
 }
 
 TEST(ShapeVariables, WalksTheDag) {

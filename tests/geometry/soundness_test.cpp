@@ -350,6 +350,39 @@ initial A { x = 0.5; y = 0; theta = 0; }
   }
 }
 
+// A collision with a ring is compared about the ring's axis (enclosure.h, pieces_about_ring_axis): the
+// turntable c of a crane drops out where the ring is centred on it, and stays in where it is not. The
+// boom (radius 0.03) leaves the shoulder at height 0.3 and may dip 1.7 degrees below the horizontal.
+// A boom of 0.5 stays inside the ring's hole (0.6); one of 0.7 reaches into the ring at every heading;
+// and a ring centred 0.3 off the axis meets the boom of 0.5 only where it points away from the centre
+// (c near pi), which a wrong turn of the centre into the boom's frame would miss.
+TEST(Soundness, ACraneTurningInARingIsComparedAboutTheRingsAxis) {
+  const auto model = [](const std::string& length, const std::string& centre) {
+    return R"(
+type Crane {
+  state c between -pi and pi;
+  state b between 0 and 1.6;
+  frame base = root * rotz(c);
+  frame boom = base * translate(0, 0, 0.3) * roty(b);
+  footprint own = union(cylinder(base, 0.05, 0.3), cylinder(boom, 0.03, )" + length + R"());
+  motion Swing() { modifies c, b; }
+}
+process A : Crane on world program { A0: m_Swing; }
+obstacle halo = ring(world * translate()" + centre + R"(, 0, 0) * rotz(0.4), 0.6, 0.8, 0.3);
+initial A { c = 0; b = 0; }
+)";
+  };
+  const auto clear = run_model("crane-clear", model("0.5", "0"));
+  ASSERT_TRUE(clear->report);
+  EXPECT_EQ(verdict_of(*clear->report, "c1/inv-collision/A/halo"), VcVerdict::Proved) << listing(*clear->report);
+  const auto long_boom = run_model("crane-long", model("0.7", "0"));
+  ASSERT_TRUE(long_boom->report);
+  EXPECT_EQ(verdict_of(*long_boom->report, "c1/inv-collision/A/halo"), VcVerdict::Refuted) << listing(*long_boom->report);
+  const auto off_axis = run_model("crane-off-axis", model("0.5", "0.3"));
+  ASSERT_TRUE(off_axis->report);
+  EXPECT_EQ(verdict_of(*off_axis->report, "c1/inv-collision/A/halo"), VcVerdict::Refuted) << listing(*off_axis->report);
+}
+
 // Containment in a ball is compared in the inner part's own frame (enclosure.h, inside_ball_in_own_frame):
 // a turntable and a shoulder joint move an arm whose farthest rim point lies sqrt(0.7^2 + 0.05^2) =
 // 0.70178 from the ball's centre (the arm straight up). A ball of 0.75 holds it at every pose; balls of

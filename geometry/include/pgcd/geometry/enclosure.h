@@ -80,6 +80,21 @@ std::optional<bool> inside_ring_in_own_frame(const solver::Context& ctx, const S
 std::optional<double> ring_excess_in_own_frame(const solver::Context& ctx, const SymShape& inner, const SymShape& ring,
                                                const solver::Box& box, const EnclosureOptions& options);
 
+// A shape and a ring compared about the ring's axis: each part of `shape` in the frame that follows the
+// leading factors of its frame that turn about z or translate (P, whose variables - a cart's heading, a
+// turntable - then play no part), and the ring carried through P^-1 into that frame. P turns about z,
+// and the ring, symmetric about its vertical axis, is the same set about its origin carried there; so
+// the part and the ring are apart at a state exactly where these two are. Per part, its pieces and the
+// ring's (outer enclosures over the box, in that frame).
+struct RingFramePieces {
+  std::vector<ConvexPiece> part, ring;
+};
+// nullopt: not applicable (`ring` not a ring, or turning about x or y; a part without its factors; a
+// term undefined on the box).
+std::optional<std::vector<RingFramePieces>> pieces_about_ring_axis(const solver::Context& ctx, const SymShape& shape,
+                                                                  const SymShape& ring, const solver::Box& box,
+                                                                  const EnclosureOptions& options);
+
 // outer_enclosure(...) with each piece's points unsorted and with their duplicates (the same hulls and
 // the same bounds along every direction, for measures that only read those).
 std::optional<std::vector<ConvexPiece>> outer_points(const solver::Context& ctx, const SymShape& shape,
