@@ -1092,6 +1092,56 @@ std::optional<std::array<Point3, 2>> outer_bounds(const solver::Context& ctx, co
   return b;
 }
 
+std::optional<std::array<Point3, 2>> shape_bounds(const solver::Context& ctx, const SymShape& shape,
+                                                  const solver::Box& box, const EnclosureOptions& options,
+                                                  std::string* error) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::array<Point3, 2> b{Point3{inf, inf, inf}, Point3{-inf, -inf, -inf}};
+  auto grow = [&](const std::array<Point3, 2>& part) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      b[0][i] = std::min(b[0][i], part[0][i]);
+      b[1][i] = std::max(b[1][i], part[1][i]);
+    }
+  };
+  std::vector<const SymShape*> parts;
+  std::function<void(const SymShape&)> flatten = [&](const SymShape& x) {
+    if (x.kind == ShapeKind::Union) {
+      for (const SymShape& p : x.parts) flatten(p);
+    } else {
+      parts.push_back(&x);
+    }
+  };
+  flatten(shape);
+  Values val(ctx, box);
+  for (const SymShape* part : parts) {
+    if (part->kind != ShapeKind::Cylinder || part->scalars.size() < 3) {
+      const auto pb = outer_bounds(ctx, *part, box, options, error);
+      if (!pb) return std::nullopt;
+      grow(*pb);
+      continue;
+    }
+    // A cylinder: its axis from z0 to z1 in its frame, and its disks, which reach rho sqrt(1 - n_i^2)
+    // along world axis i (n = R e_z, the axis' direction; R a rotation at every state).
+    const Interval r = val(part->scalars[0]), h = val(part->scalars[1]), e = val(part->scalars[2]);
+    const Interval rho = P(std::max(0.0, (r + e).hi));
+    const double z0 = -e.hi, z1 = std::max(z0, (h + e).hi);
+    std::array<Point3, 2> pb;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Interval n = val(part->frame.r[3 * i + 2]), t = val(part->frame.t[i]);
+      const Interval end0 = n * P(z0) + t, end1 = n * P(z1) + t;
+      const Interval reach = rho * solver::sqrt(solver::max(P(0), P(1) - solver::sqr(n)));
+      pb[0][i] = (solver::min(end0, end1) - reach).lo;
+      pb[1][i] = (solver::max(end0, end1) + reach).hi;
+    }
+    if (!val.ok()) {
+      if (error != nullptr) *error = "a term of the shape is undefined on the box";
+      return std::nullopt;
+    }
+    grow(pb);
+  }
+  return b;
+}
+
 std::vector<int> shape_variables(const solver::Context& ctx, const SymShape& shape) {
   std::unordered_set<TermId> seen;
   std::vector<int> vars;

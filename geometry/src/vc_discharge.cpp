@@ -488,7 +488,7 @@ class Decider {
       if (const auto excess = ball_excess(*vc.a, *vc.b, box)) return *excess;
     }
     if (vc_shape(vc.kind) == VcShape::Contained || !direction) {
-      const auto bb = outer_bounds(ctx_, *vc.a, box, options_.enclosure, &ignored);
+      const auto bb = shape_bounds(ctx_, *vc.a, box, options_.enclosure, &ignored);
       if (!bb) return std::numeric_limits<double>::infinity();
       return ((*bb)[1][0] - (*bb)[0][0]) + ((*bb)[1][1] - (*bb)[0][1]) + ((*bb)[1][2] - (*bb)[0][2]);
     }

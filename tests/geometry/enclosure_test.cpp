@@ -522,6 +522,44 @@ TEST(RingAxis, PiecesKeepTheirDistanceFromTheRingsAxis) {
   }
 }
 
+// shape_bounds holds every point of a cylinder at every state of random boxes (the frame rotz(theta) *
+// rotx(phi) of the fixture), and is no larger than outer_bounds, whose circumscribed polygon's corners
+// stick out; on degenerate boxes it is the cylinder's own bounding box up to rounding.
+TEST(ShapeBounds, HoldTheCylinderAndAreNoLargerThanItsEnclosure) {
+  Fixture f;
+  const SymShape s = f.shape(ShapeKind::Cylinder, {f.r, f.ctx.add(f.c(1), f.u), f.c(0.05)});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int sampled = 0;
+  for (int b = 0; b < 60; ++b) {
+    const solver::Box box = random_box(f.ctx, rng, b % 4 == 0);
+    std::string error;
+    const auto tight = shape_bounds(f.ctx, s, box, EnclosureOptions{}, &error);
+    const auto loose = outer_bounds(f.ctx, s, box, EnclosureOptions{}, &error);
+    ASSERT_TRUE(tight && loose) << error;
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_GE((*tight)[0][i], (*loose)[0][i] - 1e-12);
+      EXPECT_LE((*tight)[1][i], (*loose)[1][i] + 1e-12);
+    }
+    for (int k = 0; k < 20; ++k) {
+      const PlacedShape placed = place(f.ctx, s, random_state(box, rng));
+      const double radius = placed.scalars[0] + placed.scalars[2], bottom = -placed.scalars[2];
+      const double top = placed.scalars[1] + placed.scalars[2];
+      for (int n = 0; n < 40; ++n) {
+        // A point of the cylinder: on its rim or axis, at any height.
+        const double a = 2 * M_PI * unit(rng), rr = n % 2 == 0 ? radius : radius * unit(rng);
+        const Eigen::Vector3d w = placed.frame * Eigen::Vector3d(rr * std::cos(a), rr * std::sin(a), bottom + (top - bottom) * unit(rng));
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_GE(w[i], (*tight)[0][static_cast<std::size_t>(i)] - 1e-9) << "box " << b;
+          EXPECT_LE(w[i], (*tight)[1][static_cast<std::size_t>(i)] + 1e-9) << "box " << b;
+        }
+        ++sampled;
+      }
+    }
+  }
+  EXPECT_GT(sampled, 40000);
+}
+
 TEST(ShapeVariables, WalksTheDag) {
   Fixture f;
   SymShape s = f.shape(ShapeKind::Sphere, {f.c(1)});

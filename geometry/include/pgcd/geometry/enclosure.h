@@ -107,6 +107,13 @@ std::optional<std::array<Point3, 2>> outer_bounds(const solver::Context& ctx, co
                                                  const solver::Box& box, const EnclosureOptions& options,
                                                  std::string* error);
 
+// A bounding box {lo, hi} of `shape` over `box`, for measures: a cylinder's from its axis and the reach
+// of its disks (the true cylinder's, cheaper and tighter than the circumscribed polygon's vertices),
+// other kinds as outer_bounds. nullopt as outer_enclosure.
+std::optional<std::array<Point3, 2>> shape_bounds(const solver::Context& ctx, const SymShape& shape,
+                                                  const solver::Box& box, const EnclosureOptions& options,
+                                                  std::string* error);
+
 // The terms `shape` depends on, as variable indices of ctx (to choose where to split a box).
 std::vector<int> shape_variables(const solver::Context& ctx, const SymShape& shape);
 
