@@ -28,7 +28,7 @@
 // those of the current one (the lookups are cache misses: a third of the time of a large search).
 //
 // Storage: the store keeps bit-packed state bytes (state.h) or, with hash compaction, only
-// a 64-bit hash per state plus the frontier's bytes; parent links cost about a byte per state
+// a 64-bit hash per state plus the frontier's bytes; parent links cost about half a byte per state
 // (parent_index.h) and traces replay the steps (trace.cpp). Memory limits count the store, the
 // links, the combinations and the chunk buffers.
 #pragma once
