@@ -106,7 +106,15 @@ class BitWriter {
 
 class BitReader {
  public:
-  explicit BitReader(std::string_view b) : b_(b) {}
+  // A short state is copied into a zero-padded buffer first, so that every read is one unaligned
+  // 8-byte load (states are about as long as a load: with bounds checks most reads went byte by byte).
+  explicit BitReader(std::string_view b) : b_(b) {
+    if (b.size() + 8 <= sizeof buf_) {
+      if (!b.empty()) std::memcpy(buf_, b.data(), b.size());
+      std::memset(buf_ + b.size(), 0, 8);
+      padded_ = b.size() + 8;
+    }
+  }
   // A location of w <= 16 bits (all ones: 0xFFFF).
   std::uint16_t get(unsigned w) {
     const std::uint32_t mask = (1u << w) - 1;
@@ -117,7 +125,10 @@ class BitReader {
   std::uint64_t bits(unsigned w) {
     const std::size_t i = pos_ >> 3;
     std::uint64_t x = 0;
-    if (i + 8 <= b_.size()) {
+    if (i + 8 <= padded_) {
+      std::memcpy(&x, buf_ + i, 8);
+      x = le64(x);
+    } else if (i + 8 <= b_.size()) {
       std::memcpy(&x, b_.data() + i, 8);
       x = le64(x);
     } else {
@@ -137,6 +148,8 @@ class BitReader {
  private:
   std::string_view b_;
   std::size_t pos_ = 0;
+  std::size_t padded_ = 0;  // bytes of buf_ that may be read: the state and 8 zeros (0: not copied)
+  char buf_[256];
 };
 
 // Writes the encoding of `v` (at most kMaxValueBytes) at `out`; returns its end.
