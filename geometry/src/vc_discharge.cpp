@@ -803,10 +803,12 @@ class Decider {
   // `depth` > 0: the halves of a box that splits are examined too (down to that many levels), so that a
   // task is large enough to be worth running in parallel; every half is taken by the search later, unless
   // a budget stops it first.
-  void examine(const Vc& whole, const Query& q, const ShapeReads& whole_reads, Pending& p, int depth) const {
+  // `hypothesis`: q.box_hypothesis, prepared once for the search.
+  void examine(const Vc& whole, const Query& q, const solver::PreparedFormula& hypothesis, const ShapeReads& whole_reads,
+               Pending& p, int depth) const {
     p.examined = true;
     p.contracted = p.box;
-    if (!solver::contract(ctx_, q.box_hypothesis, p.contracted, solver_options())) {
+    if (!solver::contract(ctx_, hypothesis, p.contracted, solver_options())) {
       p.outcome = Pending::Gone;
       p.contracted = Box();
       return;
@@ -830,8 +832,8 @@ class Decider {
     p.split = *v;
     if (depth <= 0) return;
     halves(p);
-    examine(vc, q, reads, *p.lo, depth - 1);
-    examine(vc, q, reads, *p.hi, depth - 1);
+    examine(whole, q, hypothesis, whole_reads, *p.lo, depth - 1);
+    examine(whole, q, hypothesis, whole_reads, *p.hi, depth - 1);
   }
 
   static constexpr int kAhead = 3;  // levels examined ahead per parallel task (up to 15 boxes)
@@ -864,6 +866,7 @@ class Decider {
     ShapeReads reads;
     reads.a = shape_variables(ctx_, *vc.a);
     reads.b = shape_variables(ctx_, *vc.b);
+    const std::shared_ptr<const solver::PreparedFormula> hypothesis = solver::prepare_formula(ctx_, q.box_hypothesis);
     std::vector<Pending> work(1);
     work[0].box = root;  // root is read again by the last resort
     std::vector<Box> stuck;  // undecided boxes that cannot be split further (or left by the budget)
@@ -886,14 +889,14 @@ class Decider {
       // examined ahead; past kAheadAnyway boxes that waste (at most one batch) is small beside the search.
       const bool ahead = enclosure_boxes >= kSequentialFirst && (stuck.empty() || enclosure_boxes >= kAheadAnyway);
       if (!work.back().examined && !ahead) {
-        examine(vc, q, reads, work.back(), 0);
+        examine(vc, q, *hypothesis, reads, work.back(), 0);
       } else if (!work.back().examined) {
         batch.clear();
         const std::size_t left = options_.enclosure_boxes - enclosure_boxes;
         for (std::size_t k = work.size(); k-- > 0 && batch.size() < std::min(lookahead, left);) {
           if (!work[k].examined) batch.push_back(&work[k]);
         }
-        tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t k) { examine(vc, q, reads, *batch[k], kAhead); });
+        tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t k) { examine(vc, q, *hypothesis, reads, *batch[k], kAhead); });
       }
       Pending item = std::move(work.back());
       work.pop_back();

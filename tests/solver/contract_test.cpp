@@ -186,6 +186,33 @@ TEST(ContractTest, ContractNarrowsAStateBox) {
   EXPECT_FALSE(contract(c, c.ge(tip_y, c.constant(0.7)), empty_box));
 }
 
+// A prepared formula contracts every box exactly as the formula itself (the search prepares its
+// hypothesis once and contracts thousands of boxes with it), also with disjunctions, on random boxes.
+TEST(ContractTest, APreparedFormulaContractsAsTheFormula) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-3, 3), w(0, 1.5);
+  for (int trial = 0; trial < 200; ++trial) {
+    Context c;
+    const TermId x = c.var("x", {-3, 3});
+    const TermId y = c.var("y", {-3, 3});
+    const FormulaId f = trial % 2 == 0 ? c.conj(random_formula(c, x, y, rng), random_formula(c, x, y, rng))
+                                       : c.disj(random_formula(c, x, y, rng), random_formula(c, x, y, rng));
+    const auto prepared = prepare_formula(c, f);
+    for (int k = 0; k < 5; ++k) {
+      const double x0 = u(rng), y0 = u(rng);
+      Box plain{Interval(x0, x0 + w(rng)), Interval(y0, y0 + w(rng))};
+      Box again = plain;
+      const bool a = contract(c, f, plain);
+      const bool b = contract(c, *prepared, again);
+      ASSERT_EQ(a, b) << trial;
+      if (a) {
+        EXPECT_EQ(plain[0], again[0]) << trial;
+        EXPECT_EQ(plain[1], again[1]) << trial;
+      }
+    }
+  }
+}
+
 TEST(LocalSearchTest, CeresFindsWitnessesOfEqualities) {
   // The circle meets y = sin(3x) + 0.1 cos(5y): two equalities; midpoints of bisected boxes only
   // satisfy both within 1e-9 after very deep bisection.

@@ -109,9 +109,41 @@ Truth eval_formula(const Context& ctx, const SubDag& dag, FormulaId f, const std
   return Truth::Unknown;
 }
 
+}  // namespace
+
+// The part of a Contractor that depends on the formula alone: its terms and the cones of its atoms.
+struct PreparedFormula {
+  FormulaId root = -1;
+  SubDag dag;
+  std::unordered_map<FormulaId, std::vector<std::int32_t>> cones;  // every atom of root
+};
+
+namespace {
+
+// The local terms an atom reads, descending (parents before children).
+std::vector<std::int32_t> cone_of(const Context& ctx, const SubDag& dag, FormulaId f) {
+  std::vector<std::int32_t> c;
+  const std::int32_t root = dag.local(ctx.formula(f).term);
+  if (root < 0) return c;
+  std::vector<char> in(dag.terms.size(), 0);
+  in[static_cast<std::size_t>(root)] = 1;
+  for (std::size_t i = static_cast<std::size_t>(root) + 1; i-- > 0;) {
+    if (!in[i]) continue;
+    c.push_back(static_cast<std::int32_t>(i));
+    if (dag.a[i] >= 0) in[static_cast<std::size_t>(dag.a[i])] = 1;
+    if (dag.b[i] >= 0) in[static_cast<std::size_t>(dag.b[i])] = 1;
+  }
+  return c;
+}
+
 class Contractor {
  public:
-  Contractor(const Context& ctx, FormulaId root) : ctx_(ctx), dag_(sub_dag_of_formula(ctx, root)) {
+  Contractor(const Context& ctx, FormulaId root) : ctx_(ctx), own_(sub_dag_of_formula(ctx, root)), dag_(own_) {
+    v_.resize(dag_.terms.size());
+  }
+  // With the terms and cones of a prepared formula (not copied: `prepared` must outlive this).
+  Contractor(const Context& ctx, const PreparedFormula& prepared)
+      : ctx_(ctx), dag_(prepared.dag), prepared_cones_(&prepared.cones) {
     v_.resize(dag_.terms.size());
   }
 
@@ -151,18 +183,12 @@ class Contractor {
  private:
   // The local terms an atom reads, descending (parents before children).
   const std::vector<std::int32_t>& cone(FormulaId f) {
-    std::vector<std::int32_t>& c = cones_[f];
-    if (!c.empty()) return c;
-    const std::int32_t root = dag_.local(ctx_.formula(f).term);
-    if (root < 0) return c;
-    std::vector<char> in(dag_.terms.size(), 0);
-    in[static_cast<std::size_t>(root)] = 1;
-    for (std::size_t i = static_cast<std::size_t>(root) + 1; i-- > 0;) {
-      if (!in[i]) continue;
-      c.push_back(static_cast<std::int32_t>(i));
-      if (dag_.a[i] >= 0) in[static_cast<std::size_t>(dag_.a[i])] = 1;
-      if (dag_.b[i] >= 0) in[static_cast<std::size_t>(dag_.b[i])] = 1;
+    if (prepared_cones_ != nullptr) {
+      const auto it = prepared_cones_->find(f);
+      if (it != prepared_cones_->end()) return it->second;
     }
+    std::vector<std::int32_t>& c = cones_[f];
+    if (c.empty()) c = cone_of(ctx_, dag_, f);
     return c;
   }
 
@@ -285,7 +311,9 @@ class Contractor {
   }
 
   const Context& ctx_;
-  SubDag dag_;
+  SubDag own_;          // built here, unless a prepared formula's is read
+  const SubDag& dag_;   // own_ or the prepared formula's
+  const std::unordered_map<FormulaId, std::vector<std::int32_t>>* prepared_cones_ = nullptr;
   std::unordered_map<FormulaId, std::vector<std::int32_t>> cones_;
   std::vector<Interval> v_;  // per local term
 };
@@ -434,6 +462,35 @@ bool contract(const Context& ctx, FormulaId f, Box& box, const Options& options)
   Contractor contractor(ctx, f);
   if (!fixpoint(contractor, f, box, options)) return false;
   return evaluate_on(ctx, contractor.dag(), f, box, 0.0) != Truth::False;
+}
+
+std::shared_ptr<const PreparedFormula> prepare_formula(const Context& ctx, FormulaId f) {
+  auto p = std::make_shared<PreparedFormula>();
+  p->root = f;
+  p->dag = sub_dag_of_formula(ctx, f);
+  std::vector<FormulaId> stack{f};
+  while (!stack.empty()) {
+    const FormulaId g = stack.back();
+    stack.pop_back();
+    const FormulaNode& n = ctx.formula(g);
+    if (n.kind == FKind::Atom) {
+      if (!p->cones.count(g)) p->cones.emplace(g, cone_of(ctx, p->dag, g));
+    } else {
+      for (const FormulaId c : n.children) stack.push_back(c);
+    }
+  }
+  return p;
+}
+
+bool contract(const Context& ctx, const PreparedFormula& prepared, Box& box, const Options& options) {
+  check_rounding_mode();
+  if (box.size() != ctx.variables().size()) throw std::invalid_argument("box size mismatch");
+  for (const Interval& d : box) {
+    if (d.is_empty()) return false;
+  }
+  Contractor contractor(ctx, prepared);
+  if (!fixpoint(contractor, prepared.root, box, options)) return false;
+  return evaluate_on(ctx, contractor.dag(), prepared.root, box, 0.0) != Truth::False;
 }
 
 std::vector<Box> pave(const Context& ctx, FormulaId f, const Box& box, std::size_t max_boxes,

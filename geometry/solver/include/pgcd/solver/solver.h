@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstddef>
 #include <optional>
+#include <memory>
 #include <vector>
 
 #include "pgcd/solver/formula.h"
@@ -84,6 +85,13 @@ bool check_witness(const Context& ctx, FormulaId f, const std::vector<double>& p
 // Returns false when the box is proved to hold no point satisfying f (box is then unspecified); otherwise
 // box is narrowed to a superset of the solutions it held. Throws like solve().
 bool contract(const Context& ctx, FormulaId f, Box& box, const Options& options = {});
+
+// A formula prepared for contract() on many boxes: the terms it reads and the cone of each of its atoms,
+// found once (contract(ctx, f, ...) finds them on every call). Immutable: threads may share it.
+struct PreparedFormula;
+std::shared_ptr<const PreparedFormula> prepare_formula(const Context& ctx, FormulaId f);
+// contract(ctx, f, box, options) for the f that `prepared` was made from (the same result).
+bool contract(const Context& ctx, const PreparedFormula& prepared, Box& box, const Options& options = {});
 
 // A cover of the solutions of f in box, at most max_boxes boxes: breadth-first, each box is contracted,
 // dropped when refuted, kept when certainly inside f or no wider than min_width (relative, like
