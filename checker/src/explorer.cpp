@@ -195,7 +195,11 @@ class Search {
         break;
       last_check_ = next;
       const StateId begin = next;
-      const std::size_t count = std::min<std::size_t>(x_.store.size() - next, chunk_max_);
+      // A parallel chunk is at most 1/64 of the states stored so far (at least 64): a batch grows the
+      // table for all its candidates at once, which in a small search left it twice too large.
+      const std::size_t cap =
+          chunk_max_ > kSequentialChunk ? std::clamp<std::size_t>(x_.store.size() / 64, 64, chunk_max_) : chunk_max_;
+      const std::size_t count = std::min<std::size_t>(x_.store.size() - next, cap);
       expand_chunk(begin, count);
       const bool batched = claim_chunk(begin, count);
       const std::size_t judged = judge_chunk(begin, count, batched, stopped);
