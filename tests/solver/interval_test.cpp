@@ -26,6 +26,30 @@ TEST(IntervalTest, OneThirdEnclosesAndIsNotDegenerate) {
   EXPECT_EQ(c, third);
 }
 
+// sqr is pow(a, 2) bound for bound: signs, zero inside, points, infinite and empty intervals.
+TEST(IntervalTest, SquareIsTheSecondPower) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const Interval cases[] = {Interval(0.1, 0.3),   Interval(-0.3, -0.1), Interval(-0.2, 0.7), Interval(-0.7, 0.2),
+                            Interval::point(0.1), Interval::point(-3),  Interval(0, 0),      Interval(1e-200, 1e-150),
+                            Interval(1e200, 1e300), Interval(-inf, 2),  Interval(-1, inf),   Interval::entire(),
+                            Interval::empty()};
+  for (const Interval& a : cases) {
+    const Interval q = s::sqr(a), p = s::pow(a, 2);
+    if (p.is_empty()) {
+      EXPECT_TRUE(q.is_empty());
+      continue;
+    }
+    EXPECT_EQ(q.lo, p.lo) << a.lo << " " << a.hi;
+    EXPECT_EQ(q.hi, p.hi) << a.lo << " " << a.hi;
+  }
+  for (int k = 0; k < 2000; ++k) {
+    const double lo = std::ldexp(static_cast<double>(k % 97) - 48.0, -(k % 13)) / 7.0;
+    const Interval a(lo, lo + static_cast<double>(k % 11) / 3.0);
+    EXPECT_EQ(s::sqr(a).lo, s::pow(a, 2).lo);
+    EXPECT_EQ(s::sqr(a).hi, s::pow(a, 2).hi);
+  }
+}
+
 TEST(IntervalTest, ExactOperationsStayPoints) {
   EXPECT_EQ(Interval::point(0.3) - Interval::point(0.3), Interval::point(0.0));
   EXPECT_EQ(Interval::point(1.5) * Interval::point(2.0), Interval::point(3.0));

@@ -237,7 +237,14 @@ PGCD_FMA_CLONES Interval operator/(const Interval& a, const Interval& b) {
   return {lo, hi};
 }
 
-Interval sqr(const Interval& a) { return pow(a, 2); }
+// pow(a, 2) without its loops: the same bounds (pow_down_nonneg(m, 2) is mul_down(m, m), 1 * m being
+// exact); the ball and ring tests square thousands of intervals per box.
+Interval sqr(const Interval& a) {
+  if (a.is_empty()) return a;
+  const double m = a.contains(0.0) ? 0.0 : std::min(std::fabs(a.lo), std::fabs(a.hi));
+  const double M = std::max(std::fabs(a.lo), std::fabs(a.hi));
+  return {mul_down(m, m), mul_up(M, M)};
+}
 
 Interval pow(const Interval& a, int n) {
   if (a.is_empty()) return a;
