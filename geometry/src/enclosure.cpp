@@ -176,12 +176,17 @@ const UnitPolygon& unit_polygon(int n) {
   return cache.emplace(n, std::move(u)).first->second;
 }
 
+// The vertices are doubles (points, which halve the interval products of every placement of them): the
+// n-gon of vertex radius rho' = rho (1 + 1e-12), rho = radius / cos(pi / n), has inradius radius (1 +
+// 1e-12), and rounding its vertices moves each by less than 1e-15 rho'. A convex polygon whose vertices
+// move by at most d holds the old one shrunk by any d' > d (a point outside it would have a point of
+// that ball farther than d from the new one), so the rounded polygon still holds the circle.
 void circumscribed_polygon(double radius, Interval z, int n, LocalPiece& out) {
   const UnitPolygon& u = unit_polygon(n);
-  const Interval rho = P(radius) / u.cos_half_step;
+  const double rho = (P(radius) / u.cos_half_step * P(1 + 1e-12)).hi;
   for (int k = 0; k < n; ++k) {
     const auto& [c, s] = u.cos_sin[static_cast<std::size_t>(k)];
-    out.push_back({rho * c, rho * s, z});
+    out.push_back({P(rho * c.mid()), P(rho * s.mid()), z});
   }
 }
 

@@ -525,6 +525,31 @@ TEST(RingAxis, PiecesKeepTheirDistanceFromTheRingsAxis) {
 // shape_bounds holds every point of a cylinder at every state of random boxes (the frame rotz(theta) *
 // rotx(phi) of the fixture), and is no larger than outer_bounds, whose circumscribed polygon's corners
 // stick out; on degenerate boxes it is the cylinder's own bounding box up to rounding.
+// The circumscribed polygon of a cylinder has double vertices (enclosure.cpp): the circle still lies in
+// it where it touches the edges (the angles pi (2k + 1) / n), for radii from tiny to large, checked by
+// the exact separation test; and its vertices are no farther than 1e-11 beyond the exact ones.
+TEST(Enclosure, TheRoundedPolygonHoldsTheCircleWhereItTouches) {
+  for (const double radius : {1e-9, 0.04, 0.13, 0.3050000000000001, 1.0, 7.25, 1e6}) {
+    solver::Context ctx;
+    SymShape s;
+    s.kind = ShapeKind::Cylinder;
+    s.frame = world_frame(ctx);
+    s.scalars = {ctx.constant(radius), ctx.constant(1.0), ctx.constant(0.0)};
+    std::string error;
+    const auto pieces = outer_enclosure(ctx, s, ctx.domain(), EnclosureOptions{}, &error);
+    ASSERT_TRUE(pieces && pieces->size() == 1) << error;
+    const int n = EnclosureOptions{}.circle_segments;
+    for (int k = 0; k < 4 * n; ++k) {
+      const double a = M_PI * k / (2.0 * n);  // every tangent point and vertex direction, and between
+      const Point3 p{radius * std::cos(a), radius * std::sin(a), 0.5};
+      EXPECT_NE(separate((*pieces)[0].points, {p}, 0).verdict, Separation::Disjoint) << radius << " at " << a;
+    }
+    for (const Point3& v : (*pieces)[0].points) {
+      EXPECT_LE(std::hypot(v[0], v[1]), radius / std::cos(M_PI / n) * (1 + 1e-11));
+    }
+  }
+}
+
 TEST(ShapeBounds, HoldTheCylinderAndAreNoLargerThanItsEnclosure) {
   Fixture f;
   const SymShape s = f.shape(ShapeKind::Cylinder, {f.r, f.ctx.add(f.c(1), f.u), f.c(0.05)});
