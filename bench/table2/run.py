@@ -5,6 +5,7 @@ Usage: bench/table2/run.py [PGCD_MC] [--runs N] [--before OLD_TABLE2_MD] [--befo
 Each experiment and version is checked N times (default 5); the table shows the median wall time of the
 whole command (process start to exit, so parsing, the communication check and every VC are included).
 """
+import argparse
 import json
 import os
 import statistics
@@ -62,23 +63,21 @@ def read_before(path):
 
 
 def main():
-    args = sys.argv[1:]
-    runs = 5
-    if "--runs" in args:
-        i = args.index("--runs")
-        runs = int(args[i + 1])
-        del args[i:i + 2]
-    before_path = os.path.join(ROOT, "bench", "results", "table2.md")
-    if "--before" in args:
-        i = args.index("--before")
-        before_path = args[i + 1]
-        del args[i:i + 2]
-    before_label = os.path.relpath(before_path, ROOT)
-    if "--before-label" in args:
-        i = args.index("--before-label")
-        before_label = args[i + 1]
-        del args[i:i + 2]
-    pgcd = args[0] if args else os.path.join(ROOT, "build", "cli", "pgcd-mc")
+    ap = argparse.ArgumentParser(description="Reproduces the paper's Table 2 with pgcd-mc --collisions and "
+                                             "writes bench/results/table2.md.")
+    ap.add_argument("pgcd_mc", nargs="?", default=os.path.join(ROOT, "build", "cli", "pgcd-mc"),
+                    help="the pgcd-mc binary (default: build/cli/pgcd-mc)")
+    ap.add_argument("--runs", type=int, default=5, help="runs per model; the table shows the median (default 5)")
+    ap.add_argument("--before", default=os.path.join(ROOT, "bench", "results", "table2.md"),
+                    help="the table to compare with (default: the committed bench/results/table2.md)")
+    ap.add_argument("--before-label", default=None, help="how the table names the 'before' columns")
+    opts = ap.parse_args()
+    runs = opts.runs
+    before_path = opts.before
+    before_label = opts.before_label if opts.before_label is not None else os.path.relpath(before_path, ROOT)
+    pgcd = opts.pgcd_mc
+    if not os.access(pgcd, os.X_OK):
+        ap.error("no pgcd-mc at %s (build it first, or pass its path)" % pgcd)
     load = os.getloadavg()[0]
     rows = []
     slowest = []
