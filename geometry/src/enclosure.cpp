@@ -568,6 +568,7 @@ class Inner {
       case ShapeKind::HexPrism: break;
       default: return inside(boxes, s) || inside(corners_of(boxes), s);
     }
+    if (inside(boxes, s)) return true;  // all of them whole at once: one pass where the piece is well inside
     std::vector<IV> one(1);
     for (const IV& b : boxes) {
       one[0] = b;
