@@ -475,6 +475,18 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
     const double gap = gap_along(a, b, n);
     if (gap > 0) return {Separation::Disjoint, gap};
   }
+  // GJK next (a few iterations where Frank-Wolfe takes all of its 24): a certified gap, or, without slack,
+  // a certified tetrahedron about the origin (the hulls meet: Overlapping, the exact distance being 0).
+  // Otherwise, and for the slack's planes, Frank-Wolfe and the exact phase below as before.
+  const GjkResult early = gjk(a, b, directions[0]);
+  if (early.kind == GjkResult::Apart) {
+    const double gap = gap_along(a, b, early.direction);
+    if (gap > 0) return {Separation::Disjoint, gap};
+  } else if (early.kind == GjkResult::Surrounds && any_plane && !(slack > 0) &&
+             origin_inside(early.tetrahedron[0], early.tetrahedron[1], early.tetrahedron[2], early.tetrahedron[3])) {
+    result.verdict = Separation::Overlapping;
+    return result;
+  }
   // Frank-Wolfe on the Minkowski difference a - b: v approaches its point closest to the origin, and
   // -v is then the best separating direction.
   Point3 v{ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
@@ -517,17 +529,11 @@ SeparationResult separate_impl(const std::vector<Point3>& a, const std::vector<P
   const std::vector<CPoint> pb = to_cgal(b);
   std::array<MinkowskiPoint, 4> around{};
   bool meet = any_plane && certainly_intersect(a, b, visited, &around);
-  if (!meet) {
-    // GJK's candidates, each certified: a tetrahedron of support points about the origin (the hulls
-    // meet), or a direction with a certified gap (they are apart). Either spares the exact distance.
-    const GjkResult g = gjk(a, b, {cb[0] - ca[0], cb[1] - ca[1], cb[2] - ca[2]});
-    if (g.kind == GjkResult::Surrounds && origin_inside(g.tetrahedron[0], g.tetrahedron[1], g.tetrahedron[2], g.tetrahedron[3])) {
-      meet = any_plane;
-      around = g.tetrahedron;
-    } else if (g.kind == GjkResult::Apart) {
-      const double gap = gap_along(a, b, g.direction);
-      if (gap > 0) return {Separation::Disjoint, gap};
-    }
+  if (!meet && early.kind == GjkResult::Surrounds &&
+      origin_inside(early.tetrahedron[0], early.tetrahedron[1], early.tetrahedron[2], early.tetrahedron[3])) {
+    // GJK's tetrahedron of support points about the origin: the hulls meet, no exact distance needed.
+    meet = any_plane;
+    around = early.tetrahedron;
   }
   std::pair<CGAL::Gmpzf, CGAL::Gmpzf> exact{CGAL::Gmpzf(0), CGAL::Gmpzf(1)};
   if (!meet) exact = exact_squared_distance(a, b, pa, pb);
