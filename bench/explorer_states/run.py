@@ -12,10 +12,10 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-GEN = os.path.join(ROOT, "bench", "families", "generate_family.py")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cases as cases_lib  # noqa: E402
+
 DEFAULT = ["relay:10", "turntable:10", "fetch:8", "docking:8", "docking-repaired:5", "patrol:3", "patrol:4",
            "patrol-deadlock:4", "collect:4", "collect:5", "collect-deadlock:4", "pipeline:8", "pipeline:12",
            "pipeline-deadlock:8"]
@@ -23,7 +23,6 @@ DEFAULT = ["relay:10", "turntable:10", "fetch:8", "docking:8", "docking-repaired
 
 CONFIGS = (("POR", []), ("POR without merging", ["--no-merge"]), ("POR + BFS proviso", ["--proviso"]),
            ("no POR", ["--no-por"]))
-SELECT = [x for x in os.environ.get("CONFIGS", "").split(",") if x]
 
 
 def pct(a, b):
@@ -39,31 +38,23 @@ def main(argv):
           "loop head (tracked / untracked) | exit/end | terminal | full (mixed) | stable | "
           "local with others at local steps | proviso full | merged transitions (their steps) | s |")
     print("|" + "---|" * 17)
-    with tempfile.TemporaryDirectory() as tmp:
-        for case in cases:
-            fam, n = case.rsplit(":", 1)
-            d = os.path.join(tmp, "%s-%s" % (fam, n))
-            subprocess.run([sys.executable, GEN, fam, n, d], check=True)
-            args = open(os.path.join(d, "args.txt")).read().split()
-            for label, flags in CONFIGS:
-                if SELECT and label not in SELECT:
-                    continue
-                r = subprocess.run([tool] + flags + args, capture_output=True, text=True, timeout=600)
-                if r.returncode != 0:
-                    print("| %s | %s | %s | failed: %s |" % (fam, n, label, r.stderr.strip()[:80]))
-                    continue
-                o = json.loads(r.stdout)
-                st = o["expanded"]
-                print("| %s | %s | %s | %s%s | %d | %d | %d (%s) | %d / %d | %d / %d | %d | %d | %d (%d steps) | "
-                      "%d (%s) | %d (%s) | %d | %d (%d) | %.2f |" % (
-                          fam, n, label, "{:,}".format(o["states"]), "" if o["complete"] else " (limit)",
-                          o["round"], o["rendezvous"], o["local"], pct(o["local"], st),
-                          o["branch_if"], o["branch_if_nondet"], o["branch_loop"], o["branch_loop_nondet"],
-                          o["exit_end"], o["terminal"], o["full_mixed"], o["full_mixed_steps"],
-                          o["stable"], pct(o["stable"], st), o["local_while_others"],
-                          pct(o["local_while_others"], st), o["proviso_full"], o.get("merged_edges", 0),
-                          o.get("merged_steps", 0), o["seconds"]))
-            sys.stdout.flush()
+    for fam, n, args, label, flags in cases_lib.generated(cases, CONFIGS):
+        r = subprocess.run([tool] + flags + args, capture_output=True, text=True, timeout=600)
+        if r.returncode != 0:
+            print("| %s | %s | %s | failed: %s |" % (fam, n, label, r.stderr.strip()[:80]))
+            continue
+        o = json.loads(r.stdout)
+        st = o["expanded"]
+        print("| %s | %s | %s | %s%s | %d | %d | %d (%s) | %d / %d | %d / %d | %d | %d | %d (%d steps) | "
+              "%d (%s) | %d (%s) | %d | %d (%d) | %.2f |" % (
+                  fam, n, label, "{:,}".format(o["states"]), "" if o["complete"] else " (limit)",
+                  o["round"], o["rendezvous"], o["local"], pct(o["local"], st),
+                  o["branch_if"], o["branch_if_nondet"], o["branch_loop"], o["branch_loop_nondet"],
+                  o["exit_end"], o["terminal"], o["full_mixed"], o["full_mixed_steps"],
+                  o["stable"], pct(o["stable"], st), o["local_while_others"],
+                  pct(o["local_while_others"], st), o["proviso_full"], o.get("merged_edges", 0),
+                  o.get("merged_steps", 0), o["seconds"]))
+        sys.stdout.flush()
     return 0
 
 

@@ -17,15 +17,14 @@ import os
 import resource
 import subprocess
 import sys
-import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-GEN = os.path.join(ROOT, "bench", "families", "generate_family.py")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cases as cases_lib  # noqa: E402
+
 DEFAULT = ["relay:10", "turntable:10", "fetch:8", "docking:8", "docking-repaired:5", "patrol:4",
            "patrol-deadlock:4", "collect:4", "collect:5", "collect-deadlock:4", "collect-deadlock:5",
            "pipeline:8", "pipeline-deadlock:8"]
 CONFIGS = (("no POR", ["--no-por"]), ("POR", []))
-SELECT = [x for x in os.environ.get("CONFIGS", "").split(",") if x]
 JOBS = [int(x) for x in os.environ.get("JOBS", "1,2").split(",") if x]
 REPEAT = int(os.environ.get("REPEAT", "1"))
 
@@ -52,30 +51,22 @@ def main(argv):
     print("| family | N | config | -j | verdict | states | bytes/state | search s | states/s | CPU s | "
           "load before / after |")
     print("|" + "---|" * 11)
-    with tempfile.TemporaryDirectory() as tmp:
-        for case in cases:
-            fam, n = case.rsplit(":", 1)
-            d = os.path.join(tmp, "%s-%s" % (fam, n))
-            subprocess.run([sys.executable, GEN, fam, n, d], check=True)
-            args = open(os.path.join(d, "args.txt")).read().split()
-            for label, flags in CONFIGS:
-                if SELECT and label not in SELECT:
+    for fam, n, args, label, flags in cases_lib.generated(cases, CONFIGS):
+        for jobs in JOBS:
+            for _ in range(REPEAT):
+                l0 = load1()
+                out, rc, cpu = run([tool, "--deadlock", "--json", "-j", str(jobs), "--max-states",
+                                    "50000000"] + flags + args)
+                l1 = load1()
+                if rc not in (0, 1):
+                    print("| %s | %s | %s | %d | exit %d |" % (fam, n, label, jobs, rc))
                     continue
-                for jobs in JOBS:
-                    for _ in range(REPEAT):
-                        l0 = load1()
-                        out, rc, cpu = run([tool, "--deadlock", "--json", "-j", str(jobs), "--max-states",
-                                            "50000000"] + flags + args)
-                        l1 = load1()
-                        if rc not in (0, 1):
-                            print("| %s | %s | %s | %d | exit %d |" % (fam, n, label, jobs, rc))
-                            continue
-                        o = json.loads(out)
-                        s = o["stats"]
-                        print("| %s | %s | %s | %d | %s | %s | %.2f | %.2f | %s | %.2f | %.2f / %.2f |" % (
-                            fam, n, label, jobs, o["verdict"], "{:,}".format(s["states"]), s["bytes_per_state"],
-                            s["seconds"], "{:,.0f}".format(s["states_per_second"]), cpu, l0, l1))
-                        sys.stdout.flush()
+                o = json.loads(out)
+                s = o["stats"]
+                print("| %s | %s | %s | %d | %s | %s | %.2f | %.2f | %s | %.2f | %.2f / %.2f |" % (
+                    fam, n, label, jobs, o["verdict"], "{:,}".format(s["states"]), s["bytes_per_state"],
+                    s["seconds"], "{:,.0f}".format(s["states_per_second"]), cpu, l0, l1))
+                sys.stdout.flush()
     return 0
 
 

@@ -19,7 +19,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <unordered_map>
 #include <unordered_set>
@@ -854,6 +853,20 @@ std::optional<IV> into_own_frame(Values& val, const std::vector<FrameFactor>& ch
   return q;
 }
 
+// The parts of a union (nested unions flattened), or the shape itself.
+void add_union_parts(const SymShape& s, std::vector<const SymShape*>& out) {
+  if (s.kind != ShapeKind::Union) {
+    out.push_back(&s);
+    return;
+  }
+  for (const SymShape& p : s.parts) add_union_parts(p, out);
+}
+std::vector<const SymShape*> union_parts(const SymShape& s) {
+  std::vector<const SymShape*> out;
+  add_union_parts(s, out);
+  return out;
+}
+
 bool turns_about_z_only(const std::shared_ptr<const std::vector<FrameFactor>>& chain) {
   return chain && std::all_of(chain->begin(), chain->end(), [](const FrameFactor& f) { return f.axis < 0 || f.axis == 2; });
 }
@@ -987,15 +1000,7 @@ std::optional<std::vector<RingFramePieces>> pieces_about_ring_axis(const solver:
                                                                   const SymShape& ring, const solver::Box& box,
                                                                   const EnclosureOptions& options) {
   if (ring.kind != ShapeKind::Ring || ring.scalars.size() < 3 || !turns_about_z_only(ring.frame.chain)) return std::nullopt;
-  std::vector<const SymShape*> parts;
-  std::function<void(const SymShape&)> flatten = [&](const SymShape& x) {
-    if (x.kind == ShapeKind::Union) {
-      for (const SymShape& p : x.parts) flatten(p);
-    } else {
-      parts.push_back(&x);
-    }
-  };
-  flatten(shape);
+  const std::vector<const SymShape*> parts = union_parts(shape);
   std::string ignored;
   Outer outer(ctx, box, options, &ignored);
   Values& val = outer.values();
@@ -1109,15 +1114,7 @@ std::optional<std::array<Point3, 2>> shape_bounds(const solver::Context& ctx, co
       b[1][i] = std::max(b[1][i], part[1][i]);
     }
   };
-  std::vector<const SymShape*> parts;
-  std::function<void(const SymShape&)> flatten = [&](const SymShape& x) {
-    if (x.kind == ShapeKind::Union) {
-      for (const SymShape& p : x.parts) flatten(p);
-    } else {
-      parts.push_back(&x);
-    }
-  };
-  flatten(shape);
+  const std::vector<const SymShape*> parts = union_parts(shape);
   Values val(ctx, box);
   for (const SymShape* part : parts) {
     if (part->kind != ShapeKind::Cylinder || part->scalars.size() < 3) {
