@@ -578,17 +578,10 @@ class Inner {
   }
 
  private:
-  static std::vector<IV> corners_of(const std::vector<IV>& boxes) {
-    std::vector<IV> out;
+  static std::vector<Point3> corners_of(const std::vector<IV>& boxes) {
+    std::vector<Point3> out;
     out.reserve(8 * boxes.size());
-    for (const IV& w : boxes) {
-      const int nx = w[0].is_point() ? 1 : 2, ny = w[1].is_point() ? 1 : 2, nz = w[2].is_point() ? 1 : 2;
-      for (int i = 0; i < nx; ++i) {
-        for (int j = 0; j < ny; ++j) {
-          for (int k = 0; k < nz; ++k) out.push_back({P(i ? w[0].hi : w[0].lo), P(j ? w[1].hi : w[1].lo), P(k ? w[2].hi : w[2].lo)});
-        }
-      }
-    }
+    for (const IV& w : boxes) box_corners(w, out);
     return out;
   }
 
