@@ -18,6 +18,7 @@
 #include "pgcd/geometry/enclosure.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -53,11 +54,22 @@ void box_corners(const IV& w, std::vector<Point3>& out) {
 Interval turn(double k, int n) { return solver::pi_interval() * P(2.0 * k) / P(n); }
 
 // Enclosure of both the real cos / sin of k pi / 3 and the doubles shape_membership computes for them.
+// Computed once (k = 0..5): every hexagonal prism of every box reads them.
 Interval hex_cos(int k) {
-  return solver::hull(solver::cos(solver::pi_interval() * P(k) / P(3)), P(std::cos(k * M_PI / 3)));
+  static const std::array<Interval, 6> table = [] {
+    std::array<Interval, 6> t;
+    for (int i = 0; i < 6; ++i) t[i] = solver::hull(solver::cos(solver::pi_interval() * P(i) / P(3)), P(std::cos(i * M_PI / 3)));
+    return t;
+  }();
+  return table[static_cast<std::size_t>(k)];
 }
 Interval hex_sin(int k) {
-  return solver::hull(solver::sin(solver::pi_interval() * P(k) / P(3)), P(std::sin(k * M_PI / 3)));
+  static const std::array<Interval, 6> table = [] {
+    std::array<Interval, 6> t;
+    for (int i = 0; i < 6; ++i) t[i] = solver::hull(solver::sin(solver::pi_interval() * P(i) / P(3)), P(std::sin(i * M_PI / 3)));
+    return t;
+  }();
+  return table[static_cast<std::size_t>(k)];
 }
 
 // The intervals of the shape's terms over a box, computed on demand: the context is shared by every VC

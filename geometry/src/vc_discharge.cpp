@@ -559,27 +559,72 @@ class Decider {
     static bool reads(const std::vector<int>& vars, int v) { return std::binary_search(vars.begin(), vars.end(), v); }
   };
 
+  // The candidates to measure and, after measuring, the order in which they helped: `prior` (the
+  // order found on the parent box) limits the measuring to its first kPriorTried candidates, the rest
+  // keeping their places behind them. A choice, not a proof step: any split variable is sound.
+  struct SplitOrder {
+    std::vector<int> eval;  // measured, in this order
+    std::vector<int> rest;  // not measured: after the measured ones in the ranking
+  };
+  static constexpr std::size_t kPriorTried = 3;
+
+  static SplitOrder split_order(const std::vector<int>& candidates, const std::vector<int>* prior) {
+    SplitOrder o;
+    if (prior == nullptr) {
+      o.eval = candidates;
+      return o;
+    }
+    auto is_candidate = [&](int v) { return std::find(candidates.begin(), candidates.end(), v) != candidates.end(); };
+    for (const int v : *prior) {
+      if (!is_candidate(v)) continue;
+      (o.eval.size() < kPriorTried ? o.eval : o.rest).push_back(v);
+    }
+    for (const int v : candidates) {
+      if (std::find(prior->begin(), prior->end(), v) == prior->end()) o.eval.push_back(v);  // new to the ranking
+    }
+    return o;
+  }
+
+  // Among o.eval, the candidate of least measure (ties: the widest); `ranking` (when not null) gets o.eval
+  // by increasing measure, then o.rest.
+  template <class Measure>
+  static std::optional<int> least_measure(const Box& box, const SplitOrder& o, Measure&& measure, std::vector<int>* ranking) {
+    std::vector<std::pair<double, int>> scored;
+    for (const int v : o.eval) scored.emplace_back(measure(v), v);
+    auto width = [&](int v) { return box[static_cast<std::size_t>(v)].width(); };
+    std::stable_sort(scored.begin(), scored.end(), [&](const auto& x, const auto& y) {
+      return x.first < y.first || (x.first == y.first && width(x.second) > width(y.second));
+    });
+    if (ranking != nullptr) {
+      ranking->clear();
+      for (const auto& [m, v] : scored) ranking->push_back(v);
+      ranking->insert(ranking->end(), o.rest.begin(), o.rest.end());
+    }
+    if (scored.empty() || !(scored[0].first < std::numeric_limits<double>::infinity())) return std::nullopt;
+    return scored[0].second;
+  }
+
   // `known`: the enclosures of a and b on `box` when decided_on computed them (else they are computed).
+  // `prior` / `ranking`: see SplitOrder.
   std::optional<int> split_variable(const Vc& vc, const Box& box, const std::vector<int>& vars,
-                                    const Enclosures* known = nullptr, const ShapeReads* reads = nullptr) const {
+                                    const Enclosures* known = nullptr, const ShapeReads* reads = nullptr,
+                                    const std::vector<int>* prior = nullptr, std::vector<int>* ranking = nullptr) const {
     std::vector<int> candidates;
     for (const int v : vars) {
       if (splittable(box[static_cast<std::size_t>(v)])) candidates.push_back(v);
     }
+    if (ranking != nullptr) ranking->clear();
     if (candidates.size() <= 1) return candidates.empty() ? std::nullopt : std::optional<int>(candidates[0]);
+    const SplitOrder order = split_order(candidates, prior);
+    auto fixed_at_mid = [&](int v) {
+      Box fixed = box;
+      fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
+      return fixed;
+    };
     if (!vc.touching && extent_about_ring_axis(vc, box)) {
-      std::optional<int> best;
-      double best_measure = std::numeric_limits<double>::infinity();
-      for (const int v : candidates) {
-        Box fixed = box;
-        fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
-        const double m = extent_about_ring_axis(vc, fixed).value_or(std::numeric_limits<double>::infinity());
-        if (m < best_measure || (m == best_measure && best &&
-                                 box[static_cast<std::size_t>(v)].width() > box[static_cast<std::size_t>(*best)].width())) {
-          best_measure = m;
-          best = v;
-        }
-      }
+      const auto best = least_measure(box, order, [&](int v) {
+        return extent_about_ring_axis(vc, fixed_at_mid(v)).value_or(std::numeric_limits<double>::infinity());
+      }, ranking);
       if (best) return best;
     }
     std::optional<Point3> direction;
@@ -612,29 +657,21 @@ class Decider {
     }
     // Containment measures a's enclosure only: a candidate a does not read leaves it as on the box.
     std::optional<double> unchanged_a;
-    std::optional<int> best;
-    double best_measure = std::numeric_limits<double>::infinity();
-    for (const int v : candidates) {
-      Box fixed = box;
-      fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
-      double m = 0;
+    const auto best = least_measure(box, order, [&](int v) {
       const bool a_same = reads != nullptr && !ShapeReads::reads(reads->a, v);
       const bool b_same = reads != nullptr && !ShapeReads::reads(reads->b, v);
       if (direction && box_a != nullptr && box_b != nullptr) {
-        m = undecidedness(vc, fixed, direction, a_same ? box_a : nullptr, b_same ? box_b : nullptr);
-      } else if (a_same && (vc_shape(vc.kind) == VcShape::Contained || !direction)) {
+        return undecidedness(vc, fixed_at_mid(v), direction, a_same ? box_a : nullptr, b_same ? box_b : nullptr);
+      }
+      if (a_same && (vc_shape(vc.kind) == VcShape::Contained || !direction)) {
         if (!unchanged_a) unchanged_a = undecidedness(vc, box, direction);
-        m = *unchanged_a;
-      } else {
-        m = undecidedness(vc, fixed, direction);
+        return *unchanged_a;
       }
-      if (m < best_measure || (m == best_measure && best &&
-                               box[static_cast<std::size_t>(v)].width() > box[static_cast<std::size_t>(*best)].width())) {
-        best_measure = m;
-        best = v;
-      }
-    }
-    return best ? best : widest(box, candidates);
+      return undecidedness(vc, fixed_at_mid(v), direction);
+    }, ranking);
+    if (best) return best;
+    if (ranking != nullptr) ranking->clear();
+    return widest(box, candidates);
   }
 
   // The point's domain: where both footprints (Disjoint) or the first (Contained) can be over `box`,
@@ -679,9 +716,11 @@ class Decider {
 
   // A witness near where the enclosures failed: a state in `box` that satisfies the hypothesis, then,
   // with the state fixed, a point (a search in three dimensions).
-  std::optional<VcWitness> witness_in(const Vc& vc, const Query& q, const Box& box, std::size_t& boxes) const {
+  // `scale`: the solver budgets are 2,000 boxes for the state and 20,000 for the point, divided by it.
+  std::optional<VcWitness> witness_in(const Vc& vc, const Query& q, const Box& box, std::size_t& boxes,
+                                      std::size_t scale = 1) const {
     solver::Options so = solver_options();
-    so.max_boxes = 2000;
+    so.max_boxes = 2000 / scale;
     const solver::Result state = solver::solve(ctx_, vc.hypothesis, box, so);
     boxes += state.stats.boxes;
     if (state.verdict != solver::Verdict::Sat) return std::nullopt;
@@ -689,7 +728,7 @@ class Decider {
     for (std::size_t i = 0; i < fixed.size(); ++i) fixed[i] = Interval::point(state.witness.point[i]);
     for (const int v : q.point_vars) fixed[static_cast<std::size_t>(v)] = ctx_.domain()[static_cast<std::size_t>(v)];
     if (!restrict_point(vc, q, fixed, fixed)) return std::nullopt;
-    so.max_boxes = 20000;
+    so.max_boxes = 20000 / scale;
     const solver::Result point = solver::solve(ctx_, q.formula, fixed, so);
     boxes += point.stats.boxes;
     if (point.verdict != solver::Verdict::Sat) return std::nullopt;
@@ -780,9 +819,13 @@ class Decider {
     bool examined = false;
     Outcome outcome = Gone;
     int split = -1;     // Split: the variable
+    std::shared_ptr<const std::vector<int>> ranking;  // Split, all candidates measured: their order
     std::string error;  // an enclosure's failure on the box (the search reports the last one)
     std::unique_ptr<Pending> lo, hi;  // Split: the two halves, when examined ahead as well
     std::shared_ptr<const Reduced> reduced;  // null: the VC's own footprints (see Reduced)
+    // The split order found on the parent when it measured every candidate (null: measure them all
+    // here), so that the levels alternate between measuring all candidates and the best few.
+    std::shared_ptr<const std::vector<int>> prior;
   };
 
   // The two halves of a box that splits.
@@ -793,6 +836,8 @@ class Decider {
     p.hi->box = std::move(p.contracted);
     p.lo->reduced = p.reduced;
     p.hi->reduced = p.reduced;
+    p.lo->prior = p.ranking;
+    p.hi->prior = p.ranking;
     const std::size_t v = static_cast<std::size_t>(p.split);
     const double m = p.hi->box[v].mid();
     p.lo->box[v].hi = m;
@@ -826,7 +871,10 @@ class Decider {
     }
     const Vc& vc = p.reduced ? p.reduced->vc : whole;
     const ShapeReads& reads = p.reduced ? p.reduced->reads : whole_reads;
-    const auto v = split_variable(vc, p.contracted, p.reduced ? p.reduced->shape_vars : q.shape_vars, &kept, &reads);
+    std::vector<int> ranking;
+    const auto v = split_variable(vc, p.contracted, p.reduced ? p.reduced->shape_vars : q.shape_vars, &kept, &reads,
+                                  p.prior.get(), &ranking);
+    if (!p.prior && !ranking.empty()) p.ranking = std::make_shared<const std::vector<int>>(std::move(ranking));
     p.outcome = v ? Pending::Split : Pending::Stuck;
     if (!v) return;
     p.split = *v;
@@ -839,6 +887,8 @@ class Decider {
   static constexpr int kAhead = 3;  // levels examined ahead per parallel task (up to 15 boxes)
   static constexpr std::size_t kSequentialFirst = 64;  // boxes examined one by one before that
   static constexpr std::size_t kAheadAnyway = 1024;     // ... and from here on even with stuck boxes
+  static constexpr std::size_t kProbeStreak = 16;       // see `streak` in footprint()
+  static constexpr std::size_t kProbeBudgetScale = 10;
 
   VcResult footprint(const Vc& vc, const Query& q) const {
     VcResult r;
@@ -872,6 +922,12 @@ class Decider {
     std::vector<Box> stuck;  // undecided boxes that cannot be split further (or left by the budget)
     std::size_t unsplittable = 0;  // stuck[0, unsplittable) could not be split; the rest were left unexamined
     std::size_t enclosure_boxes = 0;
+    // Boxes split one after the other with none decided between them: the search is heading down to a
+    // corner where the enclosures cannot decide, as it does towards a violation (Fetch's arm outside its
+    // half-ball at the joints' limits takes some 30 halvings per variable to get there). At kProbeStreak
+    // such boxes in a row, and at each doubling of that, the witness search looks in the box at hand
+    // on a small budget; a witness found there refutes the VC as the stuck boxes' would.
+    std::size_t streak = 0, probe_at = kProbeStreak, probe_boxes = 0;
     const std::size_t lookahead = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
     std::vector<Pending*> batch;
     while (!work.empty()) {
@@ -902,7 +958,11 @@ class Decider {
       work.pop_back();
       ++enclosure_boxes;
       if (!item.error.empty()) error = item.error;
-      if (item.outcome == Pending::Gone || item.outcome == Pending::Decided) continue;
+      if (item.outcome == Pending::Gone || item.outcome == Pending::Decided) {
+        streak = 0;
+        probe_at = kProbeStreak;
+        continue;
+      }
       if (item.outcome == Pending::Stuck) {
         stuck.push_back(std::move(item.contracted));
         unsplittable = stuck.size();
@@ -912,11 +972,27 @@ class Decider {
         }
         continue;
       }
+      if (++streak == probe_at && q.formula >= 0) {
+        probe_at *= 2;
+        Box at = item.contracted;  // halves() moved it when the box was examined ahead: their hull
+        if (item.lo) {
+          at = item.hi->box;
+          const auto v = static_cast<std::size_t>(item.split);
+          at[v].lo = item.lo->box[v].lo;
+        }
+        if (auto w = witness_in(vc, q, at, probe_boxes, kProbeBudgetScale)) {
+          r.boxes = enclosure_boxes + probe_boxes;
+          r.verdict = VcVerdict::Refuted;
+          r.how = witness_how(vc);
+          r.witness = std::move(*w);
+          return r;
+        }
+      }
       if (!item.lo) halves(item);
       work.push_back(std::move(*item.hi));
       work.push_back(std::move(*item.lo));
     }
-    r.boxes = enclosure_boxes;
+    r.boxes = enclosure_boxes + probe_boxes;
     if (stuck.empty()) {
       r.verdict = VcVerdict::Proved;
       r.how = vc_shape(vc.kind) == VcShape::Contained

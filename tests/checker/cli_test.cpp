@@ -243,9 +243,10 @@ TEST(Cli, NoPorAndJobsGiveTheSameResult) {
 // --time-limit bounds the VCs too: those not started by then are unknown, and so is the verdict.
 // The limit also stops a VC under way: Fetch's abstraction VC of the arm takes thousands of state boxes,
 // more than fit in 0.3 s, and it ends unknown where the limit found it (before, it ran to its budget).
-// Twist and Turn as intended: its Arm/Carrier VC needs seconds (Fetch, used before, now ends in 0.1 s).
+// Twist and Turn as intended, one VC at a time (-j 1): its VCs take some 0.3 s in all, most of it in the
+// Arm/Carrier VC (0.05 s to 0.25 s into the run), so that at 0.1 s a VC is under way.
 TEST(Cli, TimeLimitStopsAVcUnderWay) {
-  const auto r = pgcd_mc("--collisions models/twist-and-turn/as-intended.pgcdm --time-limit 0.3 --json --quiet");
+  const auto r = pgcd_mc("--collisions models/twist-and-turn/as-intended.pgcdm -j 1 --time-limit 0.1 --json --quiet");
   EXPECT_EQ(r.status, 3) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   std::size_t stopped = 0;

@@ -225,6 +225,17 @@ TEST_P(AsPublished, TheFactSheetViolationsAreRefuted) {
     EXPECT_EQ(r.summary.unknown, 0u) << not_proved(r);
     const std::string containment = GetParam() == "fetch" ? "c3/(inv|post)-containment/A|c4/(pre|inv)-containment/A" : "c13/inv-containment/Arm";
     EXPECT_EQ(refuted_matching(r, containment), GetParam() == "fetch" ? 4 : 1) << not_proved(r);
+    // Found on the way down to that corner, where the boxes split one after another with none decided
+    // (the witness probe of the footprint search): 29 boxes each in Fetch, where the search went on to
+    // the eighth stuck box and took 150.
+    if (GetParam() == "fetch") {
+      const std::regex re(containment);
+      for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+        if (std::regex_match(r.set.vcs[i].id, re)) {
+          EXPECT_LT(r.results[i].boxes, 64u) << r.set.vcs[i].id;
+        }
+      }
+    }
   }
   if (GetParam() == "handover") {
     // §6 item 3: the carts overlap (the Carrier's mount at (1, 0) puts its box into the Cart's cylinders).

@@ -251,3 +251,30 @@ TEST(LocalSearchTest, CeresPointsAreOnlyCandidates) {
 }
 
 }  // namespace
+
+// An atom that holds on the whole box is skipped (its backward pass could only send back what the
+// forward pass found); one that holds on part of it still narrows, and one that holds nowhere refutes.
+TEST(ContractTest, OnlyAtomsThatDoNotHoldOnTheWholeBoxNarrowIt) {
+  Context c;
+  const TermId x = c.var("x", {0, 1});
+  const TermId y = c.var("y", {0, 1});
+  const TermId s = c.add(x, y);
+  auto run = [&](FormulaId f, Box& box) { return contract(c, *prepare_formula(c, f), box); };
+  Box box{Interval(0, 1), Interval(0, 1)};
+  EXPECT_TRUE(run(c.conj(c.le(s, c.constant(2)), c.ne(x, c.constant(5))), box));
+  EXPECT_EQ(box[0], Interval(0, 1));
+  EXPECT_EQ(box[1], Interval(0, 1));
+  // x + y <= 0.5 holds on part of the box: both variables narrow to [0, 0.5].
+  EXPECT_TRUE(run(c.conj(c.le(s, c.constant(2)), c.le(s, c.constant(0.5))), box));
+  EXPECT_LE(box[0].hi, 0.5 + 1e-12);
+  EXPECT_LE(box[1].hi, 0.5 + 1e-12);
+  EXPECT_GE(box[0].hi, 0.5);
+  // x == y + 0.25 with x, y in [0, 0.5]: x narrows to [0.25, 0.5], y to [0, 0.25].
+  EXPECT_TRUE(run(c.eq(x, c.add(y, c.constant(0.25))), box));
+  EXPECT_GE(box[0].lo, 0.25 - 1e-12);
+  EXPECT_LE(box[1].hi, 0.25 + 1e-12);
+  Box fresh{Interval(0, 1), Interval(0, 1)};
+  EXPECT_FALSE(run(c.lt(s, c.constant(0)), fresh));
+  Box point{Interval(0.5, 0.5), Interval(0.5, 0.5)};
+  EXPECT_FALSE(run(c.ne(s, c.constant(1)), point));
+}

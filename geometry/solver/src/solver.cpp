@@ -194,6 +194,18 @@ class Contractor {
 
   Interval& v(std::int32_t l) { return v_[static_cast<std::size_t>(l)]; }
 
+  // z within the relation's set: narrowing z changes nothing, and the backward pass would only send
+  // back the values the forward pass computed (skipping it narrows less, never wrongly).
+  static bool entailed(const Interval& z, Rel rel) {
+    switch (rel) {
+      case Rel::Le: return z.hi <= 0;
+      case Rel::Lt: return z.hi < 0;
+      case Rel::Eq: return z.lo == 0 && z.hi == 0;
+      case Rel::Ne: return z.lo > 0 || z.hi < 0;
+    }
+    return false;
+  }
+
   // HC4-revise of one atom: forward evaluation, narrowing of the root, backward projection.
   bool revise(FormulaId f, Box& box) {
     ++revisions;
@@ -212,6 +224,7 @@ class Contractor {
       }
     }
     Interval& z = v(dag_.local(atom.term));
+    if (entailed(z, atom.rel)) return true;
     switch (atom.rel) {
       case Rel::Lt:
         if (!z.is_empty() && z.lo >= 0) return false;
