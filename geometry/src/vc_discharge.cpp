@@ -1,6 +1,7 @@
 #include "pgcd/geometry/vc_discharge.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -826,6 +827,7 @@ class Decider {
     // The split order found on the parent when it measured every candidate (null: measure them all
     // here), so that the levels alternate between measuring all candidates and the best few.
     std::shared_ptr<const std::vector<int>> prior;
+    int partial = 0;
   };
 
   // The two halves of a box that splits.
@@ -838,6 +840,8 @@ class Decider {
     p.hi->reduced = p.reduced;
     p.lo->prior = p.ranking;
     p.hi->prior = p.ranking;
+    p.lo->partial = p.partial;
+    p.hi->partial = p.partial;
     const std::size_t v = static_cast<std::size_t>(p.split);
     const double m = p.hi->box[v].mid();
     p.lo->box[v].hi = m;
@@ -874,7 +878,8 @@ class Decider {
     std::vector<int> ranking;
     const auto v = split_variable(vc, p.contracted, p.reduced ? p.reduced->shape_vars : q.shape_vars, &kept, &reads,
                                   p.prior.get(), &ranking);
-    if (!p.prior && !ranking.empty()) p.ranking = std::make_shared<const std::vector<int>>(std::move(ranking));
+    if (!p.prior) p.partial = 0; else ++p.partial;
+    if (!ranking.empty() && (!p.prior || p.partial < 1)) p.ranking = std::make_shared<const std::vector<int>>(std::move(ranking));
     p.outcome = v ? Pending::Split : Pending::Stuck;
     if (!v) return;
     p.split = *v;
@@ -1160,9 +1165,20 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
       options.on_done(set.vcs[i], results[i], ++done, set.vcs.size());
     }
   };
+  // The footprint VCs that read the most state variables first (a guess of the longest: their searches
+  // split in more dimensions), then the rest; each thread takes the next VC of that list when it is free,
+  // so a long VC does not start last, behind a share of small ones given to its thread in advance.
+  std::stable_sort(first.begin(), first.end(), [&](std::size_t x, std::size_t y) {
+    return queries[x].shape_vars.size() > queries[y].shape_vars.size();
+  });
   const auto run = [&] {
-    for (const std::vector<std::size_t>* group : {&first, &second})
-      tbb::parallel_for(std::size_t{0}, group->size(), [&](std::size_t k) { decide_one((*group)[k]); });
+    for (const std::vector<std::size_t>* group : {&first, &second}) {
+      std::atomic<std::size_t> next{0};
+      const auto workers = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+      tbb::parallel_for(std::size_t{0}, workers, [&](std::size_t) {
+        for (std::size_t k = next++; k < group->size(); k = next++) decide_one((*group)[k]);
+      }, tbb::simple_partitioner());
+    }
   };
   if (options.jobs > 0) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);
