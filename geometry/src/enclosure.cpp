@@ -858,20 +858,6 @@ std::optional<IV> into_own_frame(Values& val, const std::vector<FrameFactor>& ch
   return q;
 }
 
-// The parts of a union (nested unions flattened), or the shape itself.
-void add_union_parts(const SymShape& s, std::vector<const SymShape*>& out) {
-  if (s.kind != ShapeKind::Union) {
-    out.push_back(&s);
-    return;
-  }
-  for (const SymShape& p : s.parts) add_union_parts(p, out);
-}
-std::vector<const SymShape*> union_parts(const SymShape& s) {
-  std::vector<const SymShape*> out;
-  add_union_parts(s, out);
-  return out;
-}
-
 bool turns_about_z_only(const std::shared_ptr<const std::vector<FrameFactor>>& chain) {
   return chain && std::all_of(chain->begin(), chain->end(), [](const FrameFactor& f) { return f.axis < 0 || f.axis == 2; });
 }

@@ -823,6 +823,22 @@ solver::TermId SymbolicModel::variable(const std::string& process, const std::st
   return impl.variable(process, var, instant);
 }
 
+namespace {
+void add_union_parts(const SymShape& s, std::vector<const SymShape*>& out) {
+  if (s.kind != frontend::ShapeKind::Union) {
+    out.push_back(&s);
+    return;
+  }
+  for (const SymShape& p : s.parts) add_union_parts(p, out);
+}
+}  // namespace
+
+std::vector<const SymShape*> union_parts(const SymShape& s) {
+  std::vector<const SymShape*> out;
+  add_union_parts(s, out);
+  return out;
+}
+
 SymFrame world_frame(solver::Context& ctx) {
   SymFrame f;
   for (std::size_t i = 0; i < 9; ++i) f.r[i] = ctx.constant(i % 4 == 0 ? 1.0 : 0.0);

@@ -62,14 +62,6 @@ void merge(std::vector<int>& into, const std::vector<int>& more) {
   into.erase(std::unique(into.begin(), into.end()), into.end());
 }
 
-void flatten_union(const SymShape& s, std::vector<const SymShape*>& out) {
-  if (s.kind == frontend::ShapeKind::Union) {
-    for (const SymShape& part : s.parts) flatten_union(part, out);
-  } else {
-    out.push_back(&s);
-  }
-}
-
 // "The closed cube of half-side s > eps around p lies inside one convex piece of `shape`" (so p lies
 // deeper than eps in it): the eight corners inside one piece of the union, which holds their hull where
 // the piece is convex. A ring is convex but for its hole: the cube (circumradius s sqrt 3 < 1.75 s) also
@@ -77,8 +69,7 @@ void flatten_union(const SymShape& s, std::vector<const SymShape*>& out) {
 std::optional<FormulaId> deep_inside(VcSet& set, const SymPoint& p, const SymShape& shape, double eps) {
   solver::Context& ctx = *set.ctx;
   const double s = eps + std::max(eps * 0x1p-20, 1e-300);  // > eps as doubles
-  std::vector<const SymShape*> pieces;
-  flatten_union(shape, pieces);
+  const std::vector<const SymShape*> pieces = union_parts(shape);
   std::vector<FormulaId> any;
   for (const SymShape* piece : pieces) {
     if (piece->kind == frontend::ShapeKind::Sector || piece->kind == frontend::ShapeKind::Hull) continue;
@@ -387,23 +378,13 @@ class Decider {
     return total;
   }
 
-  static void flatten(const SymShape& s, std::vector<const SymShape*>& out) {
-    if (s.kind == frontend::ShapeKind::Union) {
-      for (const SymShape& part : s.parts) flatten(part, out);
-    } else {
-      out.push_back(&s);
-    }
-  }
-
   static bool same_frame(const SymFrame& a, const SymFrame& b) { return a.r == b.r && a.t == b.t; }
 
   // a inside b, part by part. A part of a written in the same frame as a part of b (the same terms) is
   // compared in that frame, where neither moves: containment there is containment in the world at every
   // state, and the enclosure loses nothing to the motion. Other parts are compared in the world.
   std::optional<bool> contained_on(const SymShape& a, const SymShape& b, const Box& box, std::string* error) const {
-    std::vector<const SymShape*> a_parts, b_parts;
-    flatten(a, a_parts);
-    flatten(b, b_parts);
+    const std::vector<const SymShape*> a_parts = union_parts(a), b_parts = union_parts(b);
     for (const SymShape* ap : a_parts) {
       bool inside = false;
       // A ball or ring of b first, in ap's own frame (enclosure.h): the rotations of ap's frame do not
@@ -516,9 +497,7 @@ class Decider {
   // excess over a's parts, each measured against its best ball or ring of b; nullopt when some part of a
   // has none (the world extent measures it then). A part that is inside counts -inf.
   std::optional<double> ball_excess(const SymShape& a, const SymShape& b, const Box& box) const {
-    std::vector<const SymShape*> a_parts, b_parts;
-    flatten(a, a_parts);
-    flatten(b, b_parts);
+    const std::vector<const SymShape*> a_parts = union_parts(a), b_parts = union_parts(b);
     double worst = -std::numeric_limits<double>::infinity();
     for (const SymShape* ap : a_parts) {
       std::optional<double> best;
@@ -622,7 +601,9 @@ class Decider {
       fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
       return fixed;
     };
-    if (!vc.touching && extent_about_ring_axis(vc, box)) {
+    // Against a ring, about its axis (no candidate measured there: not applicable, the general measure).
+    if (!vc.touching && vc_shape(vc.kind) == VcShape::Disjoint &&
+        (vc.a->kind == frontend::ShapeKind::Ring || vc.b->kind == frontend::ShapeKind::Ring)) {
       const auto best = least_measure(box, order, [&](int v) {
         return extent_about_ring_axis(vc, fixed_at_mid(v)).value_or(std::numeric_limits<double>::infinity());
       }, ranking);
@@ -750,21 +731,18 @@ class Decider {
   };
 
   static bool one_piece_each(const SymShape& s) {
-    std::vector<const SymShape*> parts;
-    flatten(s, parts);
+    const std::vector<const SymShape*> parts = union_parts(s);
     return std::none_of(parts.begin(), parts.end(), [](const SymShape* p) {
       return p->kind == frontend::ShapeKind::Ring || p->kind == frontend::ShapeKind::Sector;
     });
   }
 
   // The parts separated from everything on `box` dropped, from the enclosures decided_on kept there
-  // (one piece per part, in flatten's order; the pieces of the parts left stay in `kept`); null when no
+  // (one piece per part, in union_parts' order; the pieces of the parts left stay in `kept`); null when no
   // part can be dropped.
   std::shared_ptr<const Reduced> reduce(const Vc& vc, Enclosures& kept) const {
     if (vc_shape(vc.kind) != VcShape::Disjoint || vc.touching || !kept.a || !kept.b) return nullptr;
-    std::vector<const SymShape*> pa, pb;
-    flatten(*vc.a, pa);
-    flatten(*vc.b, pb);
+    const std::vector<const SymShape*> pa = union_parts(*vc.a), pb = union_parts(*vc.b);
     // A side's parts can be dropped when each is one piece (piece i is part i); the pieces of the
     // other side are tested as they come, whatever parts they belong to.
     const bool a_parts = pa.size() > 1 && kept.a->size() == pa.size() && one_piece_each(*vc.a);

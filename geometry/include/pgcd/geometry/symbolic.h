@@ -66,6 +66,10 @@ struct SymShape {
 
 using SymValue = std::variant<SymBool, SymScalar, SymPoint, SymVector, SymFrame, SymShape>;
 
+// The parts of a union, nested unions flattened, in order; a shape that is not a union is its own one
+// part. The pointers point into `s`.
+std::vector<const SymShape*> union_parts(const SymShape& s);
+
 // The world frame (identity rotation, zero translation) as constant terms of `ctx`.
 SymFrame world_frame(solver::Context& ctx);
 
