@@ -1,6 +1,7 @@
 #include "substitution.h"
 
 #include <algorithm>
+#include <iterator>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -124,11 +125,31 @@ void term_variables(const solver::Context& ctx, TermId t, std::vector<int>& out)
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
+const std::vector<int>& FormulaVariables::term(TermId t) {
+  if (const auto it = term_memo_.find(t); it != term_memo_.end()) return it->second;
+  const solver::TermNode& n = ctx_.term(t);
+  std::vector<int> vars;
+  if (n.op == Op::Var) {
+    vars.push_back(n.n);
+  } else {
+    // Copies before the second call: it may rehash term_memo_.
+    if (n.a >= 0) vars = term(n.a);
+    if (n.b >= 0) {
+      const std::vector<int>& b = term(n.b);
+      std::vector<int> merged;
+      merged.reserve(vars.size() + b.size());
+      std::set_union(vars.begin(), vars.end(), b.begin(), b.end(), std::back_inserter(merged));
+      vars = std::move(merged);
+    }
+  }
+  return term_memo_.emplace(t, std::move(vars)).first->second;
+}
+
 const std::vector<int>& FormulaVariables::operator()(solver::FormulaId f) {
   if (const auto it = memo_.find(f); it != memo_.end()) return it->second;
   const solver::FormulaNode& n = ctx_.formula(f);
   std::vector<int> vars;
-  if (n.kind == FKind::Atom) term_variables(ctx_, n.term, vars);
+  if (n.kind == FKind::Atom) vars = term(n.term);
   // A conjunction of many conjuncts (conj() flattens the hypothesis into every VC's query): all of
   // their variables, then sorted once.
   for (const solver::FormulaId c : n.children) {

@@ -30,8 +30,14 @@ class FormulaVariables {
   const std::vector<int>& operator()(solver::FormulaId f);
 
  private:
+  // The variables of a term, with a memo per term too: the membership atoms of the VCs of a combination
+  // are new atoms over the same frames, and walking each one's whole DAG again was most of a fleet's
+  // VC preparation.
+  const std::vector<int>& term(solver::TermId t);
+
   const solver::Context& ctx_;
   std::unordered_map<solver::FormulaId, std::vector<int>> memo_;
+  std::unordered_map<solver::TermId, std::vector<int>> term_memo_;
 };
 
 // The top-level conjuncts of a formula linked to `seed` (variables) through shared variables: a cone of

@@ -96,11 +96,29 @@ std::optional<FormulaId> deep_inside(VcSet& set, const SymPoint& p, const SymSha
   return ctx.disj(any);
 }
 
-Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, BroadPhase& broad, const Vc& vc,
-              double eps) {
+// What the broad phase reads of a VC's query: a footprint VC's point and shape variables, its box
+// hypothesis and its broad-phase requests (nothing for other VCs). Serial: it builds formulas.
+Query prepare_shapes(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, BroadPhase& broad, const Vc& vc) {
   solver::Context& ctx = *set.ctx;
   Query q;
   if (!vc.error.empty()) return q;  // not built: unknown (discharge)
+  if (vc_shape(vc.kind) != VcShape::Disjoint && vc_shape(vc.kind) != VcShape::Contained) return q;
+  for (const solver::TermId t : vc.point.c) q.point_vars.push_back(ctx.term(t).n);
+  const std::vector<int> a_vars = shape_variables(ctx, *vc.a), b_vars = shape_variables(ctx, *vc.b);
+  merge(q.shape_vars, a_vars);
+  merge(q.shape_vars, b_vars);
+  q.box_hypothesis = cone.formula(ctx, vc.hypothesis, q.shape_vars);
+  if (vc_shape(vc.kind) == VcShape::Disjoint) {
+    q.broad_a = broad.request(ctx, cone, variables, vc.hypothesis, *vc.a, a_vars);
+    q.broad_b = broad.request(ctx, cone, variables, vc.hypothesis, *vc.b, b_vars);
+  }
+  return q;
+}
+
+// The rest of the query (prepare_shapes' first): the formulas and the variables they read. Serial.
+void prepare_formulas(VcSet& set, FormulaVariables& variables, const Vc& vc, double eps, Query& q) {
+  solver::Context& ctx = *set.ctx;
+  if (!vc.error.empty()) return;
   const bool footprint = vc_shape(vc.kind) == VcShape::Disjoint || vc_shape(vc.kind) == VcShape::Contained;
   std::vector<FormulaId> parts;  // footprint VCs: what formula and proof conjoin besides the hypothesis
   switch (vc_shape(vc.kind)) {
@@ -108,15 +126,6 @@ Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, Br
     case VcShape::Satisfiable: q.formula = ctx.loosen(vc.hypothesis, eps); break;  // within eps (SEMANTICS §5)
     case VcShape::Disjoint:
     case VcShape::Contained: {
-      for (const solver::TermId t : vc.point.c) q.point_vars.push_back(ctx.term(t).n);
-      const std::vector<int> a_vars = shape_variables(ctx, *vc.a), b_vars = shape_variables(ctx, *vc.b);
-      merge(q.shape_vars, a_vars);
-      merge(q.shape_vars, b_vars);
-      q.box_hypothesis = cone.formula(ctx, vc.hypothesis, q.shape_vars);
-      if (vc_shape(vc.kind) == VcShape::Disjoint) {
-        q.broad_a = broad.request(ctx, cone, variables, vc.hypothesis, *vc.a, a_vars);
-        q.broad_b = broad.request(ctx, cone, variables, vc.hypothesis, *vc.b, b_vars);
-      }
       if (vc.in_a < 0 || vc.in_b < 0) break;
       parts = {vc.in_a, vc.in_b};
       if (vc_shape(vc.kind) == VcShape::Contained) {
@@ -169,9 +178,7 @@ Query prepare(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, Br
   }
   merge(q.variables, variables(vc.hypothesis));
   merge(q.variables, q.shape_vars);
-  return q;
 }
-
 
 VcWitness witness_of(const solver::Context& ctx, const Query& q, const std::vector<double>& point) {
   VcWitness w;
@@ -225,6 +232,15 @@ class Decider {
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
+  }
+
+  // Whether the broad phase proves the collision VC: its footprints' bounds apart (BroadPhase).
+  bool apart_broadly(const Vc& vc, const Query& q) const {
+    if (!q.broad_a || !q.broad_b) return false;
+    const solver::Options so = solver_options();
+    const auto a = broad_.bounds(ctx_, *q.broad_a, *vc.a, options_.enclosure, so);
+    const auto b = a ? broad_.bounds(ctx_, *q.broad_b, *vc.b, options_.enclosure, so) : std::nullopt;
+    return a && b && apart(*a, *b);
   }
 
   // The time limit has passed (never without one).
@@ -876,14 +892,10 @@ class Decider {
   VcResult footprint(const Vc& vc, const Query& q) const {
     VcResult r;
     const solver::Options so = solver_options();
-    if (q.broad_a && q.broad_b) {
-      const auto a = broad_.bounds(ctx_, *q.broad_a, *vc.a, options_.enclosure, so);
-      const auto b = a ? broad_.bounds(ctx_, *q.broad_b, *vc.b, options_.enclosure, so) : std::nullopt;
-      if (a && b && apart(*a, *b)) {
-        r.verdict = VcVerdict::Proved;
-        r.how = "broad phase: the footprints' bounding boxes over every state of their hypotheses are apart";
-        return r;
-      }
+    if (apart_broadly(vc, q)) {
+      r.verdict = VcVerdict::Proved;
+      r.how = "broad phase: the footprints' bounding boxes over every state of their hypotheses are apart";
+      return r;
     }
     Box root = domain_of_variables(ctx_, q.variables);
     if (!solver::contract(ctx_, q.box_hypothesis, root, so)) {
@@ -1106,15 +1118,34 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   FormulaVariables variables(*set.ctx);
   ConeOfInfluence cone(*set.ctx, variables);
   BroadPhase broad;
-  for (const Vc& vc : set.vcs) queries.push_back(prepare(set, variables, cone, broad, vc, options.eps));
-  std::vector<VcResult> results(set.vcs.size());
-  std::mutex progress;
-  std::size_t done = 0;
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (options.time_limit_seconds > 0)
     deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(options.time_limit_seconds));
+  for (const Vc& vc : set.vcs) queries.push_back(prepare_shapes(set, variables, cone, broad, vc));
   const Decider decider(set, options, world_frame(*set.ctx), deadline, broad);
+  // The broad phase of every collision VC first (in parallel; the bounds are shared per request): a VC
+  // it decides needs no formulas, and building them (every process's invariants conjoined anew for each
+  // pair of each combination) was most of a fleet's run. Those VCs are decided again, from the bounds'
+  // cache, with the same answer.
+  std::vector<char> decided_broadly(set.vcs.size(), 0);
+  const auto run_broad = [&] {
+    tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
+      decided_broadly[i] = set.vcs[i].error.empty() && decider.apart_broadly(set.vcs[i], queries[i]);
+    });
+  };
+  if (options.jobs > 0) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);
+    run_broad();
+  } else {
+    run_broad();
+  }
+  for (std::size_t i = 0; i < set.vcs.size(); ++i) {
+    if (!decided_broadly[i]) prepare_formulas(set, variables, set.vcs[i], options.eps, queries[i]);
+  }
+  std::vector<VcResult> results(set.vcs.size());
+  std::mutex progress;
+  std::size_t done = 0;
   // The VCs that are another's up to renaming (Vc::same_as) go second: a proof is copied.
   std::vector<std::size_t> first, second;
   for (std::size_t i = 0; i < set.vcs.size(); ++i) (set.vcs[i].same_as ? second : first).push_back(i);
