@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <unordered_map>
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -27,16 +28,38 @@ void shape_terms(const SymShape& s, std::vector<TermId>& out) {
   for (const SymShape& part : s.parts) shape_terms(part, out);
 }
 
-// The conditions under which every term a VC reads is defined (all of them).
-std::vector<FormulaId> vc_definedness(solver::Context& ctx, const Vc& vc) {
-  std::vector<FormulaId> fs{ctx.defined(vc.hypothesis)};
-  if (vc_shape(vc.kind) == VcShape::Implication) fs.push_back(ctx.defined(vc.goal));
-  std::vector<TermId> terms;
-  if (vc.a) shape_terms(*vc.a, terms);
-  if (vc.b) shape_terms(*vc.b, terms);
-  for (const TermId t : terms) fs.push_back(ctx.defined_term(t));
-  return fs;
-}
+// The conditions under which every term a VC reads is defined (all of them), with a memo per formula and
+// per term: the VCs of a combination share their hypothesis and their processes' shapes, and building
+// the same conditions again for every pair was most of the audit of a fleet.
+class Definedness {
+ public:
+  explicit Definedness(solver::Context& ctx) : ctx_(ctx) {}
+  std::vector<FormulaId> of(const Vc& vc) {
+    std::vector<FormulaId> fs{formula(vc.hypothesis)};
+    if (vc_shape(vc.kind) == VcShape::Implication) fs.push_back(formula(vc.goal));
+    std::vector<TermId> terms;
+    if (vc.a) shape_terms(*vc.a, terms);
+    if (vc.b) shape_terms(*vc.b, terms);
+    std::sort(terms.begin(), terms.end());
+    terms.erase(std::unique(terms.begin(), terms.end()), terms.end());
+    for (const TermId t : terms) {
+      const auto [it, fresh] = terms_.emplace(t, -1);
+      if (fresh) it->second = ctx_.defined_term(t);
+      fs.push_back(it->second);
+    }
+    return fs;
+  }
+
+ private:
+  FormulaId formula(FormulaId f) {
+    const auto [it, fresh] = formulas_.emplace(f, -1);
+    if (fresh) it->second = ctx_.defined(f);
+    return it->second;
+  }
+  solver::Context& ctx_;
+  std::unordered_map<FormulaId, FormulaId> formulas_;
+  std::unordered_map<TermId, FormulaId> terms_;
+};
 
 // The top-level conjuncts of f, appended (none for true).
 void top_conjuncts(const solver::Context& ctx, FormulaId f, std::vector<FormulaId>& out) {
@@ -100,6 +123,7 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
   // satisfiable and the hypothesis is not, i.e. for a vacuous VC).
   FormulaVariables variables(ctx);
   ConeOfInfluence cone(ctx, variables);
+  Definedness conditions(ctx);
   std::map<std::pair<FormulaId, FormulaId>, std::size_t> part_of;                  // (hypothesis, fact)
   std::map<std::pair<FormulaId, std::vector<FormulaId>>, std::size_t> part_query;  // (fact, linked conjuncts)
   std::vector<std::vector<std::size_t>> definedness_parts(set.vcs.size());
@@ -115,7 +139,7 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
                                                                        : r.verdict == VcVerdict::Refuted;
     if (r.verdict != VcVerdict::Unknown && !by_witness) {
       std::vector<FormulaId> facts;
-      for (const FormulaId d : vc_definedness(ctx, vc)) top_conjuncts(ctx, d, facts);
+      for (const FormulaId d : conditions.of(vc)) top_conjuncts(ctx, d, facts);
       std::sort(facts.begin(), facts.end());
       facts.erase(std::unique(facts.begin(), facts.end()), facts.end());
       needs_definedness[i] = !facts.empty();
@@ -174,7 +198,7 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
                                    [&](std::size_t q) { return answers[q].verdict == solver::Verdict::Unsat; });
     if (shown) continue;
     const Vc& vc = set.vcs[i];
-    definedness[i] = query(ctx.conj(ctx.lax(vc.hypothesis), ctx.negate(ctx.conj(vc_definedness(ctx, vc)))), false);
+    definedness[i] = query(ctx.conj(ctx.lax(vc.hypothesis), ctx.negate(ctx.conj(conditions.of(vc)))), false);
   }
   if (queries.size() > second) solve_from(second);
   auto unsat = [&](const std::optional<std::size_t>& q, FormulaId h) -> std::optional<bool> {
