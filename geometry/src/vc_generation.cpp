@@ -438,6 +438,11 @@ class Generator {
   void add_footprint_vc(Vc vc, SymShape a, SymShape b) {
     const auto in_a = inside(a, point_, vc);
     const auto in_b = inside(b, point_, vc);
+    add_footprint_vc(std::move(vc), std::move(a), std::move(b), in_a, in_b);
+  }
+  // With the membership formulas built already (nullopt: a hull).
+  void add_footprint_vc(Vc vc, SymShape a, SymShape b, std::optional<FormulaId> in_a, std::optional<FormulaId> in_b) {
+    if (!in_a || !in_b) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
     vc.point = point_;
     vc.in_a = in_a ? *in_a : -1;
     vc.in_b = in_b ? *in_b : -1;
@@ -696,12 +701,17 @@ class Generator {
                      const std::map<int, TermId>& frame) {
     std::vector<std::optional<SymShape>> fps;
     std::vector<std::string> fp_errors;
+    // Each footprint's membership formula once: every pair it is in has the same one (nullopt: a hull).
+    std::vector<std::optional<FormulaId>> members;
     for (const Part& part : parts) {
       const std::size_t mark = error_count_;
       fps.push_back(footprint_of(part, role));
       if (fps.back()) fps.back() = substituted(std::move(*fps.back()), frame);
       fp_errors.push_back(errors_since(mark));
+      members.push_back(fps.back() ? model_->inside(point_, *fps.back()) : std::nullopt);
     }
+    std::vector<std::optional<FormulaId>> obstacle_members;
+    for (const auto& o : obstacles_) obstacle_members.push_back(o ? model_->inside(point_, *o) : std::nullopt);
     for (std::size_t i = 0; i < parts.size(); ++i) {
       for (std::size_t j = i + 1; j < parts.size(); ++j) {
         Vc vc;
@@ -720,7 +730,7 @@ class Generator {
           add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
           continue;
         }
-        add_footprint_vc(std::move(vc), *fps[i], *fps[j]);
+        add_footprint_vc(std::move(vc), *fps[i], *fps[j], members[i], members[j]);
       }
       for (std::size_t o = 0; o < obstacles_.size(); ++o) {
         const std::string& oname = info_.obstacles[o]->name.text;
@@ -740,7 +750,7 @@ class Generator {
           add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
           continue;
         }
-        add_footprint_vc(std::move(vc), *fps[i], *obstacles_[o]);
+        add_footprint_vc(std::move(vc), *fps[i], *obstacles_[o], members[i], obstacle_members[o]);
       }
     }
   }
