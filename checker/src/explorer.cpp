@@ -1,6 +1,7 @@
 #include "explorer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -57,6 +58,7 @@ struct Expansion {
   std::string key;     // for a round: its combination key
   std::string round_error;  // a round is due but a duration could not be computed
   std::uint32_t children = 0;  // new states among the successors
+  std::size_t mem = 0;         // memory_bytes() when last expanded in parallel
 
   void push(const Model& m, const Step& step, const State& t) {
     if (count == succ.size()) succ.emplace_back();
@@ -260,8 +262,16 @@ class Search {
                             std::vector<Successor> scratch;
                             SuccessorBuffer buffer;
                             std::vector<ChainSuccessor> chains;
-                            for (std::size_t i = r.begin(); i != r.end(); ++i)
-                              expand(m_, po, merge_, stored(begin, i), chunk_[i], scratch, buffer, chains);
+                            // The buffers' bytes kept up to date here, where the expansions are in cache.
+                            std::size_t delta = 0;  // modulo 2^64: may be negative
+                            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              Expansion& e = chunk_[i];
+                              expand(m_, po, merge_, stored(begin, i), e, scratch, buffer, chains);
+                              const std::size_t b = e.memory_bytes();
+                              delta += b - e.mem;
+                              e.mem = b;
+                            }
+                            chunk_bytes_.fetch_add(delta, std::memory_order_relaxed);
                           });
       });
     } else {
@@ -298,52 +308,81 @@ class Search {
   // (one thread, or the batch could pass the state limit).
   bool claim_chunk(StateId begin, std::size_t count) {
     if (jobs_ <= 1 || count <= 1) return false;
-    cands_.clear();
-    owner_.clear();
-    for (std::size_t i = 0; i < count; ++i)
-      for (std::size_t k = 0; k < chunk_[i].count; ++k) {
-        cands_.push_back(&chunk_[i].succ[k]);
-        owner_.push_back(static_cast<std::uint32_t>(i));
-      }
-    std::size_t buf = cands_.capacity() * (sizeof(void*) + sizeof(std::uint32_t) + sizeof(StateStore::Claim));
-    for (const auto& e : chunk_) buf += e.memory_bytes();
-    x_.buffer_bytes = std::max(x_.buffer_bytes, buf);
-    const StateStore::ParallelFor par = [&](std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+    // Candidates are numbered state by state: those of state i are first_[i], ..., first_[i + 1] - 1.
+    first_.resize(count + 1);
+    first_[0] = 0;
+    for (std::size_t i = 0; i < count; ++i) first_[i + 1] = first_[i] + static_cast<std::uint32_t>(chunk_[i].count);
+    const std::size_t n = first_[count];
+    cands_.resize(n);
+    claims_.resize(n);
+    x_.buffer_bytes = std::max(x_.buffer_bytes, chunk_bytes_.load(std::memory_order_relaxed) +
+                                                    cands_.capacity() * (sizeof(void*) + sizeof(StateStore::Claim)) +
+                                                    first_.capacity() * sizeof(std::uint32_t));
+    const StateStore::ParallelFor par = [&](std::size_t c, const std::function<void(std::size_t, std::size_t)>& body) {
       arena_->execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, c, 1),
                           [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
       });
     };
-    if (x_.store.size() + cands_.size() > max_states_ || !x_.store.prepare_batch(cands_.size(), &par)) return false;
-    claims_.resize(cands_.size());
+    if (x_.store.size() + n > max_states_ || !x_.store.prepare_batch(n, &par)) return false;
     const std::function<std::string_view(std::uint32_t)> cand_bytes = [&](std::uint32_t k) {
       return std::string_view(cands_[k]->bytes);
     };
     const std::function<std::uint64_t(std::uint32_t)> cand_hash = [&](std::uint32_t k) { return cands_[k]->hash; };
     arena_->execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cands_.size(), 256),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          // The slots a few candidates ahead are prefetched (as in judge_chunk).
-                          for (std::size_t k = r.begin(); k != r.end() && k < r.begin() + kPrefetchCands; ++k)
-                            x_.store.prefetch(cands_[k]->hash);
-                          for (std::size_t k = r.begin(); k != r.end(); ++k) {
-                            if (k + kPrefetchCands < r.end()) x_.store.prefetch(cands_[k + kPrefetchCands]->hash);
-                            claims_[k] = x_.store.claim(cands_[k]->bytes, cands_[k]->hash,
-                                                        static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
-                          }
-                        });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        // A candidate's pointer is written before its claim can make it visible to others.
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+          for (std::size_t j = 0; j < chunk_[i].count; ++j) cands_[first_[i] + j] = &chunk_[i].succ[j];
+        const std::size_t kb = first_[r.begin()], ke = first_[r.end()];
+        // The slots a few candidates ahead are prefetched (as in judge_chunk).
+        for (std::size_t k = kb; k != ke && k < kb + kPrefetchCands; ++k) x_.store.prefetch(cands_[k]->hash);
+        for (std::size_t k = kb; k != ke; ++k) {
+          if (k + kPrefetchCands < ke) x_.store.prefetch(cands_[k + kPrefetchCands]->hash);
+          claims_[k] =
+              x_.store.claim(cands_[k]->bytes, cands_[k]->hash, static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
+        }
+      });
     });
-    for (std::size_t k = 0; k < cands_.size(); ++k) {
+    if (!lossless_ || limits_.record_zero_edges) {
+      // The frontier and the zero-time edges are appended in candidate order: all in one pass.
+      for (std::size_t i = 0; i < count; ++i)
+        for (std::size_t k = first_[i]; k < first_[i + 1]; ++k) {
+          if (k + kPrefetchCands < n && claims_[k + kPrefetchCands].kind == StateStore::Claim::Marked)
+            x_.store.prefetch_slot(claims_[k + kPrefetchCands].value);
+          const Candidate& c = *cands_[k];
+          if (claims_[k].kind == StateStore::Claim::Found) {
+            stored_successor(begin, i, claims_[k].value, false, c);
+          } else {
+            const auto [id, fresh] = x_.store.commit(claims_[k].value, static_cast<std::uint32_t>(k), c.bytes, c.hash);
+            stored_successor(begin, i, id, fresh, c);
+          }
+        }
+      return true;
+    }
+    // Only the new states need the one thread: which candidates still own their mark is settled in
+    // parallel (the beaten ones become Lost), and so are the new children of each state.
+    arena_->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          std::uint32_t children = 0;
+          for (std::size_t k = first_[i]; k < first_[i + 1]; ++k) {
+            StateStore::Claim& cl = claims_[k];
+            if (cl.kind != StateStore::Claim::Marked) continue;
+            if (x_.store.owns(cl.value, static_cast<std::uint32_t>(k), cands_[k]->hash)) ++children;
+            else cl.kind = StateStore::Claim::Lost;
+          }
+          chunk_[i].children = children;
+        }
+      });
+    });
+    for (std::size_t k = 0; k < n; ++k) {
       // The slot a commit reads, a few candidates ahead (the claims wrote it, perhaps on another core).
-      if (k + kPrefetchCands < cands_.size() && claims_[k + kPrefetchCands].kind == StateStore::Claim::Marked)
+      if (k + kPrefetchCands < n && claims_[k + kPrefetchCands].kind == StateStore::Claim::Marked)
         x_.store.prefetch_slot(claims_[k + kPrefetchCands].value);
+      if (claims_[k].kind != StateStore::Claim::Marked) continue;
       const Candidate& c = *cands_[k];
-      if (claims_[k].kind == StateStore::Claim::Found) {
-        stored_successor(begin, owner_[k], claims_[k].value, false, c);
-      } else {
-        const auto [id, fresh] = x_.store.commit(claims_[k].value, static_cast<std::uint32_t>(k), c.bytes, c.hash);
-        stored_successor(begin, owner_[k], id, fresh, c);
-      }
+      x_.store.commit(claims_[k].value, static_cast<std::uint32_t>(k), c.bytes, c.hash);
     }
     return true;
   }
@@ -502,7 +541,8 @@ class Search {
   std::vector<Expansion> chunk_;
   std::optional<tbb::task_arena> arena_;
   std::vector<const Candidate*> cands_;  // a chunk's successors in sequential insertion order
-  std::vector<std::uint32_t> owner_;     // the chunk index of each candidate's source state
+  std::vector<std::uint32_t> first_;     // the number of the first candidate of each chunk state
+  std::atomic<std::size_t> chunk_bytes_{0};  // the sum of the chunk's Expansion::mem
   std::vector<StateStore::Claim> claims_;
 };
 

@@ -18,8 +18,9 @@
 // Parallel search (ExploreLimits::jobs > 1, oneTBB): chunks of up to 4096 consecutive frontier states
 // are expanded (decode, successors, encode, hash) by a work-stealing parallel_for; then their
 // successors are claimed in the concurrent visited set by all threads at once (state_store.h: lock-free
-// compare-and-swap on the table slots, the smallest candidate number winning among equal states), and
-// one thread gives the winners their ids in candidate order and judges the chunk's states. So ids,
+// compare-and-swap on the table slots, the smallest candidate number winning among equal states); all
+// threads then settle which candidates won (the new states, and so each state's new children), and one
+// thread gives only the winners their ids in candidate order and judges the chunk's states. So ids,
 // parent links, counts, traces and combinations are exactly those of the sequential search for every
 // number of jobs; only the order in which the work is done differs. A chunk that would cross the state
 // limit, or a search with the cycle proviso (which reads the store between two expansions), runs the

@@ -16,7 +16,8 @@
 //   claim   (any number of threads, no other writer): each candidate finds its stored state, or marks
 //           the table slot of its bytes with its own number; among equal candidates the smallest
 //           number wins, by compare-and-swap, so the outcome does not depend on the schedule;
-//   commit  (one thread, in candidate order): every candidate still owning its mark gets the next id.
+//   commit  (one thread, in candidate order): every candidate still owning its mark gets the next id
+//           (which ones do may be asked first, by any number of threads: owns).
 // Ids are therefore exactly those of a sequential insertion, for any number of threads.
 #pragma once
 
@@ -80,6 +81,11 @@ class StateStore {
   Claim claim(std::string_view bytes, std::uint64_t h, std::uint32_t k,
               const std::function<std::string_view(std::uint32_t)>& cand_bytes,
               const std::function<std::uint64_t(std::uint32_t)>& cand_hash);
+  // After all claims, before any commit (thread-safe): whether candidate k (hash `h`) still owns its
+  // mark at `slot`, i.e. will be a new state.
+  bool owns(std::uint32_t slot, std::uint32_t k, std::uint64_t h) const {
+    return table_[slot].load(std::memory_order_relaxed) == (kMarker | tag_of(h) | k);
+  }
   // Single thread, candidate order: the id of candidate k at `slot` if it still owns its mark (a new
   // state, now stored), else the id its equal, smaller candidate got.
   std::pair<StateId, bool> commit(std::uint32_t slot, std::uint32_t k, std::string_view bytes, std::uint64_t h);

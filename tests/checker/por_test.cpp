@@ -275,6 +275,37 @@ void expect_same_for_jobs(const SystemSpec& system, DataSemantics data, bool por
   }
 }
 
+// The collect-deadlock family of bench/families/generate_family.py: workers W1..Wn and a collector C
+// taking results and failures from any worker; a failed worker also sends `retry`, which C never
+// takes: a deadlock. n = 4 has 533,596 states without POR: chunks of 4096, many states reached from
+// several of a chunk (duplicate candidates), and a trace to the first deadlock.
+std::vector<differential::GeneratedProgram> collect_deadlock(int n) {
+  std::ostringstream acks;
+  for (int i = 1; i < n; ++i) acks << (i > 1 ? "        else " : "        ") << "if (k == " << i << ") send(W" << i << ", ack, 0);\n";
+  acks << "        else send(W" << n << ", ack, 0);\n";
+  auto receive = [&](const char* label, const char* motion, const char* on_result) {
+    std::ostringstream r;
+    r << "    " << label << ": receive(" << motion << ") {\n"
+      << "      case result(k) => {\n        " << on_result << "\n" << acks.str() << "      }\n"
+      << "      case fail(k) => {\n" << acks.str() << "      }\n    }\n";
+    return r.str();
+  };
+  std::ostringstream c;
+  c << "got = 0;\nwhile (true) {\n  if (got == 0) {\n" << receive("CW", "Idle", "got = 1;") << "  } else {\n"
+    << receive("CS", "Store", "got = 0;") << "  }\n}\n";
+  std::vector<differential::GeneratedProgram> out{{"C", "C.pgcd", c.str()}};
+  for (int i = 1; i <= n; ++i) {
+    std::ostringstream w, name;
+    name << "W" << i;
+    w << "while (true) {\n  W" << i << "J: Work(" << i << ");\n  while (more) {\n    W" << i << "M: Work(" << i
+      << ");\n  }\n  if (broken) {\n    send(C, fail, " << i << ");\n    send(C, retry, " << i
+      << ");\n  } else {\n    send(C, result, " << i << ");\n  }\n  W" << i
+      << "A: receive(C, Idle) {\n    case ack() => skip;\n  }\n}\n";
+    out.push_back({name.str(), name.str() + ".pgcd", w.str()});
+  }
+  return out;
+}
+
 TEST(ParallelSearch, JobsGiveIdenticalResults) {
   int compared = 0;
   for (std::uint64_t seed = 2000; seed < 2200; ++seed) {
@@ -292,6 +323,18 @@ TEST(ParallelSearch, JobsGiveIdenticalResults) {
   ASSERT_TRUE(load_text(ping_pong_pairs(4), pairs));
   expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 2'000'000, "pairs 4");
   expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 5'000, "pairs 4, limit");
+}
+
+// A family of half a million states with a deadlock (the parallel commit: which candidates are new,
+// their ids, the children of each state and so the trace), and a limit inside a chunk of 4096.
+TEST(ParallelSearch, JobsGiveIdenticalResultsOnAGeneratedFamily) {
+  TextSystem t;
+  ASSERT_TRUE(load_text(collect_deadlock(4), t));
+  const CheckResult r = run(t.system, DataSemantics::Tracked, false, 2'000'000);
+  EXPECT_EQ(r.verdict, Verdict::Deadlock);
+  EXPECT_EQ(r.stats.states, 533'596u);
+  expect_same_for_jobs(t.system, DataSemantics::Tracked, false, 2'000'000, "collect-deadlock 4");
+  expect_same_for_jobs(t.system, DataSemantics::Tracked, false, 300'001, "collect-deadlock 4, limit");
 }
 
 }  // namespace

@@ -59,8 +59,16 @@ TEST(ConcurrentStore, ClaimAndCommitNumberLikeSequentialInsertion) {
         }
       });
     for (auto& th : threads) th.join();
+    // Before any commit, owns() tells the new states (the parallel explorer commits only those).
+    std::vector<std::pair<StateId, bool>> wants;
+    for (const auto& c : cands) wants.push_back(seq.insert(c));
+    for (std::size_t k = 0; k < cands.size(); ++k)
+      ASSERT_EQ(claims[k].kind == StateStore::Claim::Marked &&
+                    par.owns(claims[k].value, static_cast<std::uint32_t>(k), hashes[k]),
+                wants[k].second)
+          << k;
     for (std::size_t k = 0; k < cands.size(); ++k) {
-      const auto want = seq.insert(cands[k]);
+      const auto want = wants[k];
       std::pair<StateId, bool> got;
       if (claims[k].kind == StateStore::Claim::Found) got = {claims[k].value, false};
       else got = par.commit(claims[k].value, static_cast<std::uint32_t>(k), cands[k], hashes[k]);
