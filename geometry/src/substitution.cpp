@@ -190,20 +190,33 @@ const ConeOfInfluence::Split& ConeOfInfluence::split(solver::FormulaId f) {
   sp.component.resize(sp.conjuncts.size());
   for (std::size_t i = 0; i < sp.conjuncts.size(); ++i) sp.component[i] = root(static_cast<int>(i));
   for (const auto& [v, i] : first_with) sp.component_of.emplace(v, sp.component[static_cast<std::size_t>(i)]);
+  for (std::size_t i = 0; i < sp.conjuncts.size(); ++i) {
+    if (variables_(sp.conjuncts[i]).empty()) sp.always.push_back(static_cast<int>(i));
+    else sp.members[sp.component[i]].push_back(static_cast<int>(i));
+  }
   return memo_.emplace(f, std::move(sp)).first->second;
 }
 
 std::vector<solver::FormulaId> ConeOfInfluence::conjuncts(solver::FormulaId f, const std::vector<int>& seed) {
   const Split& sp = split(f);
-  std::unordered_set<int> wanted;
+  std::vector<int> wanted;
   for (const int v : seed) {
-    if (const auto it = sp.component_of.find(v); it != sp.component_of.end()) wanted.insert(it->second);
+    if (const auto it = sp.component_of.find(v); it != sp.component_of.end()) wanted.push_back(it->second);
   }
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  // The conjuncts of the wanted components, and those without variables (false: the formula is then
+  // unsatisfiable), which always stay; in the order of f. Only these are visited: a combination's
+  // hypothesis has every process's conjuncts, and a pair's VC reads two processes' components.
+  std::vector<int> picked = sp.always;
+  for (const int c : wanted) {
+    const auto it = sp.members.find(c);
+    if (it != sp.members.end()) picked.insert(picked.end(), it->second.begin(), it->second.end());
+  }
+  std::sort(picked.begin(), picked.end());
   std::vector<solver::FormulaId> out;
-  for (std::size_t i = 0; i < sp.conjuncts.size(); ++i) {
-    // A conjunct without variables (false: the formula is then unsatisfiable) always stays.
-    if (wanted.count(sp.component[i]) > 0 || variables_(sp.conjuncts[i]).empty()) out.push_back(sp.conjuncts[i]);
-  }
+  out.reserve(picked.size());
+  for (const int i : picked) out.push_back(sp.conjuncts[static_cast<std::size_t>(i)]);
   return out;
 }
 

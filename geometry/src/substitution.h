@@ -58,6 +58,8 @@ class ConeOfInfluence {
     std::vector<solver::FormulaId> conjuncts;
     std::vector<int> component;                // per conjunct
     std::unordered_map<int, int> component_of;  // per variable read
+    std::unordered_map<int, std::vector<int>> members;  // per component: its conjuncts (indices, ascending)
+    std::vector<int> always;                             // the conjuncts without variables
   };
   const Split& split(solver::FormulaId f);
   const solver::Context& ctx_;

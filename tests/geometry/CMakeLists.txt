@@ -16,6 +16,7 @@ function(pgcd_geometry_suite name)
 endfunction()
 
 pgcd_geometry_suite(geometry_tests ${PGCD_GEOMETRY_TESTS})
+target_include_directories(geometry_tests PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)  # cone_of_influence_test
 target_link_libraries(geometry_tests PRIVATE nlohmann_json::nlohmann_json)  # error_location_test reads the JSON
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
