@@ -85,9 +85,11 @@ def main():
     gccs = [num(r["gcc_s"]) for r in rows if num(r.get("gcc_s")) is not None]
     if gccs:
         out.append("")
-        out.append("Load: `gcc` on pan.c took %.1f–%.1f s in this run (toolchain.md measured 1.2–2.2 s on an idle "
-                   "machine of this kind); other jobs were compiling on the 2 vCPUs at the same time, so every "
-                   "wall time here (both tools) is inflated by that load." % (min(gccs), max(gccs)))
+        slowest = max(rows, key=lambda r: num(r.get("gcc_s")) or 0)
+        out.append("Compile: `gcc` on pan.c took %.1f–%.1f s in this run, the longest on %s N=%s (toolchain.md "
+                   "measured 1.2–2.2 s on an idle machine of this kind for small models). A large model's pan.c "
+                   "takes longer; so does any run while other jobs share the 2 vCPUs, and then every wall time "
+                   "here (both tools) is inflated too." % (min(gccs), max(gccs), slowest["family"], slowest["n"]))
     out.append("")
 
     disagreements = []
@@ -166,7 +168,7 @@ def main():
 
     summary("Same verdict as SPIN everywhere", targets["verdict"], "")
     summary("pgcd-mc end to end <= 0.1x SPIN wherever SPIN needs >= 1 s", targets["time"],
-            "SPIN's end-to-end time includes `spin -a` and `gcc` (see the load note above), so this "
+            "SPIN's end-to-end time includes `spin -a` and `gcc` (see the compile note above), so this "
             "target is helped by SPIN's compile step; the stricter comparison against pan's search alone "
             "follows.")
     pan_only = []
