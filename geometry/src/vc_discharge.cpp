@@ -115,7 +115,7 @@ Query prepare_shapes(VcSet& set, FormulaVariables& variables, ConeOfInfluence& c
   return q;
 }
 
-// The rest of the query (prepare_shapes' first): the formulas and the variables they read. Serial.
+// The rest of the query, after prepare_shapes: the formulas and the variables they read. Serial.
 void prepare_formulas(VcSet& set, FormulaVariables& variables, const Vc& vc, double eps, Query& q) {
   solver::Context& ctx = *set.ctx;
   if (!vc.error.empty()) return;
@@ -617,7 +617,8 @@ class Decider {
       fixed[static_cast<std::size_t>(v)] = Interval::point(box[static_cast<std::size_t>(v)].mid());
       return fixed;
     };
-    // Against a ring, about its axis (no candidate measured there: not applicable, the general measure).
+    // Against a ring, the candidates are measured about its axis; where that measure does not apply
+    // (infinite for every candidate), the general measure below chooses.
     if (!vc.touching && vc_shape(vc.kind) == VcShape::Disjoint &&
         (vc.a->kind == frontend::ShapeKind::Ring || vc.b->kind == frontend::ShapeKind::Ring)) {
       const auto best = least_measure(box, order, [&](int v) {
