@@ -55,22 +55,23 @@ Interval turn(double k, int n) { return solver::pi_interval() * P(2.0 * k) / P(n
 
 // Enclosure of both the real cos / sin of k pi / 3 and the doubles shape_membership computes for them.
 // Computed once (k = 0..5): every hexagonal prism of every box reads them.
-Interval hex_cos(int k) {
-  static const std::array<Interval, 6> table = [] {
-    std::array<Interval, 6> t;
-    for (int i = 0; i < 6; ++i) t[i] = solver::hull(solver::cos(solver::pi_interval() * P(i) / P(3)), P(std::cos(i * M_PI / 3)));
-    return t;
+struct HexTrig {
+  std::array<Interval, 6> cos, sin;
+};
+const HexTrig& hex_trig() {
+  static const HexTrig t = [] {
+    HexTrig h;
+    for (int i = 0; i < 6; ++i) {
+      const Interval a = solver::pi_interval() * P(i) / P(3);
+      h.cos[static_cast<std::size_t>(i)] = solver::hull(solver::cos(a), P(std::cos(i * M_PI / 3)));
+      h.sin[static_cast<std::size_t>(i)] = solver::hull(solver::sin(a), P(std::sin(i * M_PI / 3)));
+    }
+    return h;
   }();
-  return table[static_cast<std::size_t>(k)];
+  return t;
 }
-Interval hex_sin(int k) {
-  static const std::array<Interval, 6> table = [] {
-    std::array<Interval, 6> t;
-    for (int i = 0; i < 6; ++i) t[i] = solver::hull(solver::sin(solver::pi_interval() * P(i) / P(3)), P(std::sin(i * M_PI / 3)));
-    return t;
-  }();
-  return table[static_cast<std::size_t>(k)];
-}
+Interval hex_cos(int k) { return hex_trig().cos[static_cast<std::size_t>(k)]; }
+Interval hex_sin(int k) { return hex_trig().sin[static_cast<std::size_t>(k)]; }
 
 // The intervals of the shape's terms over a box, computed on demand: the context is shared by every VC
 // of a model (tens of thousands of terms), and a shape reads only a few hundred of them.

@@ -822,7 +822,6 @@ class Decider {
     // The split order found on the parent when it measured every candidate (null: measure them all
     // here), so that the levels alternate between measuring all candidates and the best few.
     std::shared_ptr<const std::vector<int>> prior;
-    int partial = 0;
   };
 
   // The two halves of a box that splits.
@@ -835,8 +834,6 @@ class Decider {
     p.hi->reduced = p.reduced;
     p.lo->prior = p.ranking;
     p.hi->prior = p.ranking;
-    p.lo->partial = p.partial;
-    p.hi->partial = p.partial;
     const std::size_t v = static_cast<std::size_t>(p.split);
     const double m = p.hi->box[v].mid();
     p.lo->box[v].hi = m;
@@ -870,11 +867,12 @@ class Decider {
     }
     const Vc& vc = p.reduced ? p.reduced->vc : whole;
     const ShapeReads& reads = p.reduced ? p.reduced->reads : whole_reads;
+    // A box that measured every candidate passes their order to its halves (SplitOrder); one that used
+    // its parent's order does not, so that its halves measure them all again.
     std::vector<int> ranking;
     const auto v = split_variable(vc, p.contracted, p.reduced ? p.reduced->shape_vars : q.shape_vars, &kept, &reads,
-                                  p.prior.get(), &ranking);
-    if (!p.prior) p.partial = 0; else ++p.partial;
-    if (!ranking.empty() && (!p.prior || p.partial < 1)) p.ranking = std::make_shared<const std::vector<int>>(std::move(ranking));
+                                  p.prior.get(), p.prior ? nullptr : &ranking);
+    if (!ranking.empty()) p.ranking = std::make_shared<const std::vector<int>>(std::move(ranking));
     p.outcome = v ? Pending::Split : Pending::Stuck;
     if (!v) return;
     p.split = *v;

@@ -425,22 +425,15 @@ class Generator {
   }
   const Expr* own_fp(const ResolvedProcess& p) const { return p.type->own ? p.type->own->shape.get() : nullptr; }
 
-  // Membership formulas of `s` at the footprint point; nullopt for a hull (its VCs are decided by
-  // enclosures only, and have no witness search).
-  std::optional<FormulaId> inside(const SymShape& s, const SymPoint& p, Vc& vc) {
-    const auto f = model_->inside(p, s);
-    if (!f) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
-    return f;
-  }
-
   // -------------------------------------------------------------- the VCs
 
   void add_footprint_vc(Vc vc, SymShape a, SymShape b) {
-    const auto in_a = inside(a, point_, vc);
-    const auto in_b = inside(b, point_, vc);
+    const auto in_a = model_->inside(point_, a);
+    const auto in_b = model_->inside(point_, b);
     add_footprint_vc(std::move(vc), std::move(a), std::move(b), in_a, in_b);
   }
-  // With the membership formulas built already (nullopt: a hull).
+  // With the membership formulas of a and b at the footprint point built already (nullopt for a hull:
+  // its VCs are decided by enclosures only, and have no witness search).
   void add_footprint_vc(Vc vc, SymShape a, SymShape b, std::optional<FormulaId> in_a, std::optional<FormulaId> in_b) {
     if (!in_a || !in_b) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
     vc.point = point_;
@@ -710,8 +703,6 @@ class Generator {
       fp_errors.push_back(errors_since(mark));
       members.push_back(fps.back() ? model_->inside(point_, *fps.back()) : std::nullopt);
     }
-    std::vector<std::optional<FormulaId>> obstacle_members;
-    for (const auto& o : obstacles_) obstacle_members.push_back(o ? model_->inside(point_, *o) : std::nullopt);
     for (std::size_t i = 0; i < parts.size(); ++i) {
       for (std::size_t j = i + 1; j < parts.size(); ++j) {
         Vc vc;
@@ -750,7 +741,7 @@ class Generator {
           add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
           continue;
         }
-        add_footprint_vc(std::move(vc), *fps[i], *obstacles_[o], members[i], obstacle_members[o]);
+        add_footprint_vc(std::move(vc), *fps[i], *obstacles_[o], members[i], obstacle_members_[o]);
       }
     }
   }
@@ -822,6 +813,7 @@ class Generator {
         error("obstacle " + o->name.text, std::move(err));
         obstacle_errors_.push_back(last_error_);
       }
+      obstacle_members_.push_back(s ? model_->inside(point_, *s) : std::nullopt);
       obstacles_.push_back(std::move(s));
     }
   }
@@ -1033,6 +1025,7 @@ class Generator {
   SymPoint point_;
   std::vector<std::optional<SymShape>> obstacles_;
   std::vector<std::string> obstacle_errors_;  // parallel to obstacles_: why it has no shape ("" if it has one)
+  std::vector<std::optional<FormulaId>> obstacle_members_;  // parallel to obstacles_: membership at point_
   double eps_;
   std::size_t error_count_ = 0;  // errors recorded so far (duplicates too)
   std::string last_error_;
