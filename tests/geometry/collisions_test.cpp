@@ -286,7 +286,7 @@ std::shared_ptr<Run> run_mutant(const std::string& experiment, const std::vector
   const fs::path dir = fs::temp_directory_path() / ("pgcd-mutant-" + std::to_string(::getpid()) + "-" + experiment + "-" +
                                                      std::to_string(std::hash<std::string>{}(key)));
   fs::remove_all(dir);
-  fs::create_directories(dir / "models");
+  fs::create_directories((dir / "models" / experiment).parent_path());  // "fleet/n4": its parent too
   fs::copy(source_root() / "models" / "robots", dir / "models" / "robots", fs::copy_options::recursive);
   fs::copy(source_root() / "models" / experiment, dir / "models" / experiment, fs::copy_options::recursive);
   for (const auto& [file, edit] : edits) {
@@ -321,6 +321,26 @@ TEST(Mutants, AnObstacleInTheCarriersPathIsHit) {
   ASSERT_TRUE(run->report);
   EXPECT_GE(refuted_matching(*run->report, ".*-collision/Carrier/crate"), 1) << not_proved(*run->report);
   EXPECT_GT(recheck_footprint_witnesses(*run->checked->info, *run->report), 0);
+}
+
+// A pillar moved into cart 1's lane of the fleet: every pair VC of cart 1 and that obstacle reads the
+// obstacle's membership formula, built once for the whole model (and the pillar's bounds once per phase),
+// and the broad phase must not take the pair as apart. Lifted 2 m above the floor, clear of the carts,
+// the same model is proved.
+TEST(Mutants, APillarInAFleetLaneIsHit) {
+  const auto pillar = [](const std::string& at) {
+    return [at](std::string t) {
+      const std::string from = "obstacle pillar4 = box(world, point(-4, -4, 0.5), vector(0.2, 0.2, 0.5));";
+      return replace_once(t, from, "obstacle pillar4 = box(world, point(1.5, -0.5, " + at + "), vector(0.05, 0.05, 0.05));");
+    };
+  };
+  const auto hit = run_mutant("fleet/n4", "fleet.pgcdm", pillar("0.1"), true, "fleet");
+  ASSERT_TRUE(hit->report);
+  EXPECT_GE(refuted_matching(*hit->report, "c[0-9]+/(pre|inv|post)-collision/C1/pillar4"), 1) << not_proved(*hit->report);
+  EXPECT_GT(recheck_footprint_witnesses(*hit->checked->info, *hit->report), 0);
+  const auto clear = run_mutant("fleet/n4", "fleet.pgcdm", pillar("2.0"), true, "fleet");
+  ASSERT_TRUE(clear->report);
+  EXPECT_EQ(clear->report->summary.proved, clear->report->summary.vcs) << not_proved(*clear->report);
 }
 
 TEST(Mutants, AnEnlargedFootprintCollides) {
