@@ -8,6 +8,7 @@ add_library(pgcd_checker
   src/model.cpp
   src/state.cpp
   src/state_store.cpp
+  src/state_tree.cpp
   src/parent_index.cpp
   src/transitions.cpp
   src/combinations.cpp

@@ -61,6 +61,9 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   limits.merge_local_chains = options.partial_order_reduction;
   limits.jobs = options.jobs;
   limits.hash_compact = options.hash_compact;
+  limits.store = options.store == CheckOptions::Store::Flat   ? ExploreLimits::Store::Flat
+                 : options.store == CheckOptions::Store::Tree ? ExploreLimits::Store::Tree
+                                                              : ExploreLimits::Store::Auto;
   limits.max_distinct_values = options.data == DataSemantics::Tracked ? options.max_distinct_values : 0;
   // Without decodable states find_zeno needs the zero-time edges; only worth keeping if a cycle may exist.
   limits.record_zero_edges =

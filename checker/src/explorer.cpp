@@ -16,6 +16,8 @@
 #include "combinations.h"
 #include "local_chains.h"
 #include "por.h"
+#include "state_tree.h"
+#include "pgcd/frontend/internal_error.h"
 
 namespace pgcd::checker {
 
@@ -37,7 +39,12 @@ double since(Clock::time_point t0) {
 struct Candidate {
   Step step;  // a merged transition: its first step
   std::string bytes;
-  std::uint64_t hash = 0;
+  std::uint64_t hash = 0;  // of the bytes; with the tree store, of the key (when keyed)
+  // The tree store (state_tree.h): where each process's part of the bytes ends, and the key when the
+  // lookups of expand found it (else the state is new, and its key is made when it is stored).
+  std::vector<std::uint32_t> ends;
+  std::uint64_t key = 0;
+  bool keyed = false;
   // A merged transition (local_chains.h): its branch steps, each with the location it was taken at.
   bool merged = false;
   std::size_t merged_length = 0;
@@ -59,8 +66,12 @@ struct Expansion {
   std::string round_error;  // a round is due but a duration could not be computed
   std::uint32_t children = 0;  // new states among the successors
   std::size_t mem = 0;         // memory_bytes() when last expanded in parallel
+  // The tree store: the expanded state unpacked (its bytes, and the reference of its successors' keys).
+  StateTree::Unpacked parent;
+  StateTree::Scratch scratch;
 
-  void push(const Model& m, const Step& step, const State& t) {
+  // `tree`: the tree store's tree, looked up (not written) for the successor's key.
+  void push(const Model& m, const Step& step, const State& t, const StateTree* tree) {
     if (count == succ.size()) succ.emplace_back();
     Candidate& c = succ[count++];
     c.step = step;
@@ -68,21 +79,34 @@ struct Expansion {
     c.merged_length = 0;
     c.branches.clear();
     c.bytes.clear();
-    encode_state(m, t, c.bytes);
-    c.hash = StateStore::hash(c.bytes);
+    if (!tree) {
+      encode_state(m, t, c.bytes);
+      c.hash = StateStore::hash(c.bytes);
+      return;
+    }
+    c.ends.resize(m.procs.size());
+    encode_state(m, t, c.bytes, c.ends.data());
+    const auto k = tree->find_key(c.bytes, c.ends.data(), &parent, scratch);
+    c.keyed = k.has_value();
+    c.key = k.value_or(0);
+    c.hash = c.keyed ? StateStore::key_hash(c.key) : 0;
   }
 
   std::size_t memory_bytes() const {
     std::size_t b = sizeof(*this) + succ.capacity() * sizeof(Candidate) + key.capacity() +
-                    s.slots.capacity() * sizeof(Value) + (s.loc.capacity() + s.last.capacity()) * 2;
-    for (const auto& c : succ) b += c.bytes.capacity() > 15 ? c.bytes.capacity() : 0;
+                    s.slots.capacity() * sizeof(Value) + (s.loc.capacity() + s.last.capacity()) * 2 +
+                    parent.bytes.capacity() + (parent.ends.capacity() + parent.ids.capacity()) * 4 +
+                    (scratch.ids.capacity() + 1) * 5 + scratch.leaf.capacity();
+    for (const auto& c : succ) b += (c.bytes.capacity() > 15 ? c.bytes.capacity() : 0) + c.ends.capacity() * 4;
     return b;
   }
 };
 
 // `scratch`, `buffer` and `chains` are the caller's reusable buffers (one set per thread).
+// `tree`: the tree store's tree (then `stored` is e.parent.bytes), or null.
 void expand(const Model& m, const PartialOrder* por, bool merge, std::string_view stored, Expansion& e,
-            std::vector<Successor>& scratch, SuccessorBuffer& buffer, std::vector<ChainSuccessor>& chains) {
+            std::vector<Successor>& scratch, SuccessorBuffer& buffer, std::vector<ChainSuccessor>& chains,
+            const StateTree* tree) {
   decode_state(m, stored, e.s);
   e.count = 0;
   e.reduced = false;
@@ -115,7 +139,7 @@ void expand(const Model& m, const PartialOrder* por, bool merge, std::string_vie
       }
     }
     for (const auto& ch : chains) {
-      e.push(m, ch.steps.front(), ch.state);
+      e.push(m, ch.steps.front(), ch.state, tree);
       Candidate& c = e.succ[e.count - 1];
       c.merged = true;
       c.merged_length = ch.steps.size();
@@ -126,11 +150,11 @@ void expand(const Model& m, const PartialOrder* por, bool merge, std::string_vie
   }
   if (por) {
     e.reduced = por->ample_steps(e.s, scratch);
-    for (const auto& sc : scratch) e.push(m, sc.step, sc.state);
+    for (const auto& sc : scratch) e.push(m, sc.step, sc.state, tree);
   } else {
     buffer.clear();
     zero_time_steps(m, e.s, buffer);
-    for (const auto& sc : buffer) e.push(m, sc.step, sc.state);
+    for (const auto& sc : buffer) e.push(m, sc.step, sc.state, tree);
   }
   if (e.count == 0 && round_ready(m, e.s)) {
     const RoundPlan plan = plan_round(m, e.s);
@@ -139,10 +163,29 @@ void expand(const Model& m, const PartialOrder* por, bool merge, std::string_vie
       return;
     }
     e.round = true;
-    e.push(m, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, e.s, plan));
+    e.push(m, Step{StepKind::Round, kNoProcess, kNoProcess, 0}, round_successor(m, e.s, plan), tree);
     e.key.clear();
     combination_key(m, e.s, plan, e.key);
   }
+}
+
+// The store the search starts with (explorer.h): with hash compaction the hashes; else the flat bytes,
+// or the tree when asked for. With Store::Auto the search may move to the tree later (Search::try_tree).
+StateStore::Mode store_mode(const ExploreLimits& limits) {
+  if (limits.hash_compact) return StateStore::Mode::HashCompact;
+  return limits.store == ExploreLimits::Store::Tree ? StateStore::Mode::Tree : StateStore::Mode::Lossless;
+}
+
+// The split of canonical state bytes into their process parts (state_tree.h), for the tree store's
+// callers that do not have the encoder's ends: decoded and encoded again.
+std::function<void(std::string_view, std::uint32_t*)> part_splitter(const Model& m) {
+  return [&m](std::string_view b, std::uint32_t* ends) {
+    State s;
+    decode_state(m, b, s);
+    std::string again;
+    encode_state(m, s, again, ends);
+    PGCD_CHECK(again == b, "a state encoding that is not canonical");
+  };
 }
 
 // The breadth-first search, one chunk of states at a time in three phases: expand (the successors of
@@ -155,8 +198,9 @@ class Search {
       : m_(m),
         limits_(limits),
         max_states_(std::min<std::uint64_t>(limits.max_states, 0x7FFFFFF0ull)),
-        x_(limits.hash_compact ? StateStore::Mode::HashCompact : StateStore::Mode::Lossless, max_states_),
+        x_(store_mode(limits), max_states_, m.procs.size(), part_splitter(m)),
         lossless_(x_.store.lossless()),
+        tree_(x_.store.tree()),
         t0_(Clock::now()),
         last_progress_(t0_) {
     x_.reduced = limits.partial_order_reduction;
@@ -192,6 +236,7 @@ class Search {
     StateId next = 0;
     bool stopped = false;
     while (next < x_.store.size() && !stopped) {
+      if (!tried_tree_ && x_.store.size() >= kTreeTrialStates) try_tree();
       // Limits: before every parallel chunk, else every 1024 states.
       if ((chunk_max_ > kSequentialChunk || next == 0 || (next >> 10) != (last_check_ >> 10)) && !within_limits(next))
         break;
@@ -217,8 +262,31 @@ class Search {
   }
 
  private:
-  std::string_view stored(StateId begin, std::size_t i) const {
+  // The bytes of chunk state i; with the tree store unpacked into e.parent (the reference of its
+  // successors' keys).
+  std::string_view stored(StateId begin, std::size_t i, Expansion& e) const {
+    if (tree_) {
+      tree_->unpack(x_.store.key(static_cast<StateId>(begin + i)), e.parent);
+      return e.parent.bytes;
+    }
     return lossless_ ? x_.store.bytes(static_cast<StateId>(begin + i)) : x_.frontier.at(i);
+  }
+
+  // Store::Auto, once kTreeTrialStates states are stored (between two chunks: no expansion refers to
+  // the store): a tree store is built from the flat one's states, inserted in id order so that every
+  // state keeps its id, and the search goes on with it when it takes at most 85% of the flat store's
+  // bytes (wide states, state_tree.h); else with the flat store (narrow states: their bytes cost less
+  // than a key and a share of the tree, and the flat store is faster). The choice changes the bytes
+  // held, never the search.
+  void try_tree() {
+    tried_tree_ = true;
+    if (limits_.store != ExploreLimits::Store::Auto || !lossless_ || tree_) return;
+    StateStore t(StateStore::Mode::Tree, max_states_, m_.procs.size(), part_splitter(m_));
+    for (StateId id = 0; id < x_.store.size(); ++id)
+      PGCD_CHECK(t.insert(x_.store.bytes(id)) == std::make_pair(id, true), "tree store: a state renumbered");
+    if (t.memory_bytes() * 100 > x_.store.memory_bytes() * 85) return;
+    x_.store = std::move(t);
+    tree_ = x_.store.tree();
   }
 
   void stop(std::string why, Limit limit = Limit::None) {
@@ -266,7 +334,7 @@ class Search {
                             std::size_t delta = 0;  // modulo 2^64: may be negative
                             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                               Expansion& e = chunk_[i];
-                              expand(m_, po, merge_, stored(begin, i), e, scratch, buffer, chains);
+                              expand(m_, po, merge_, stored(begin, i, e), e, scratch, buffer, chains, tree_);
                               const std::size_t b = e.memory_bytes();
                               delta += b - e.mem;
                               e.mem = b;
@@ -276,21 +344,35 @@ class Search {
       });
     } else {
       for (std::size_t i = 0; i < count; ++i)
-        expand(m_, po, merge_, stored(begin, i), chunk_[i], succs_, buffer_, chains_);
+        expand(m_, po, merge_, stored(begin, i, chunk_[i]), chunk_[i], succs_, buffer_, chains_, tree_);
     }
     if (limits_.cycle_proviso) {  // chunk_max_ == 1
       Expansion& e = chunk_[0];
       bool any_stored = false;
       for (std::size_t k = 0; k < e.count && !any_stored; ++k)
-        any_stored = x_.store.find(e.succ[k].bytes, e.succ[k].hash).has_value();
+        any_stored = find(e, e.succ[k]).has_value();
       if (e.reduced && any_stored) {
         succs_.clear();
         zero_time_steps(m_, e.s, succs_);
         e.count = 0;
-        for (const auto& sc : succs_) e.push(m_, sc.step, sc.state);
+        for (const auto& sc : succs_) e.push(m_, sc.step, sc.state, tree_);
         e.proviso = true;
       }
     }
+  }
+
+  // Candidate c of expansion e looked up, or inserted, in the store (with the tree store by its key:
+  // the one expand found, else one made now, by lookups or by interning its missing parts).
+  std::optional<StateId> find(Expansion& e, const Candidate& c) {
+    if (!tree_) return x_.store.find(c.bytes, c.hash);
+    if (c.keyed) return x_.store.find_key(c.key);
+    const auto k = tree_->find_key(c.bytes, c.ends.data(), &e.parent, e.scratch);
+    return k ? x_.store.find_key(*k) : std::nullopt;
+  }
+  std::pair<StateId, bool> insert(Expansion& e, const Candidate& c) {
+    if (!tree_) return x_.store.insert(c.bytes, c.hash);
+    if (c.keyed) return x_.store.insert_key(c.key);
+    return x_.store.insert_key(*tree_->key(c.bytes, c.ends.data(), &e.parent, true, e.scratch));
   }
 
   // A successor of chunk state i is stored (or was already, as `id`).
@@ -326,7 +408,7 @@ class Search {
     };
     if (x_.store.size() + n > max_states_ || !x_.store.prepare_batch(n, &par)) return false;
     const std::function<std::string_view(std::uint32_t)> cand_bytes = [&](std::uint32_t k) {
-      return std::string_view(cands_[k]->bytes);
+      return tree_ ? StateStore::key_bytes(cands_[k]->key) : std::string_view(cands_[k]->bytes);
     };
     const std::function<std::uint64_t(std::uint32_t)> cand_hash = [&](std::uint32_t k) { return cands_[k]->hash; };
     arena_->execute([&] {
@@ -339,13 +421,21 @@ class Search {
         for (std::size_t k = kb; k != ke && k < kb + kPrefetchCands; ++k) x_.store.prefetch(cands_[k]->hash);
         for (std::size_t k = kb; k != ke; ++k) {
           if (k + kPrefetchCands < ke) x_.store.prefetch(cands_[k + kPrefetchCands]->hash);
-          claims_[k] =
-              x_.store.claim(cands_[k]->bytes, cands_[k]->hash, static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
+          const Candidate& c = *cands_[k];
+          if (tree_ && !c.keyed) {
+            // A part or node of it is not interned: a new state, numbered in the commit below.
+            claims_[k] = {StateStore::Claim::Pending, 0};
+            continue;
+          }
+          claims_[k] = x_.store.claim(tree_ ? StateStore::key_bytes(c.key) : std::string_view(c.bytes), c.hash,
+                                      static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
         }
       });
     });
-    if (!lossless_ || limits_.record_zero_edges) {
-      // The frontier and the zero-time edges are appended in candidate order: all in one pass.
+    if (!lossless_ || limits_.record_zero_edges || tree_) {
+      // The frontier and the zero-time edges are appended in candidate order: all in one pass. With the
+      // tree store the pending candidates (new states whose keys are made now, interning their parts and
+      // nodes in candidate order) are inserted in the same pass, so their ids are the sequential ones.
       for (std::size_t i = 0; i < count; ++i)
         for (std::size_t k = first_[i]; k < first_[i + 1]; ++k) {
           if (k + kPrefetchCands < n && claims_[k + kPrefetchCands].kind == StateStore::Claim::Marked)
@@ -353,8 +443,13 @@ class Search {
           const Candidate& c = *cands_[k];
           if (claims_[k].kind == StateStore::Claim::Found) {
             stored_successor(begin, i, claims_[k].value, false, c);
+          } else if (claims_[k].kind == StateStore::Claim::Pending) {
+            const auto [id, fresh] = insert(chunk_[i], c);
+            stored_successor(begin, i, id, fresh, c);
           } else {
-            const auto [id, fresh] = x_.store.commit(claims_[k].value, static_cast<std::uint32_t>(k), c.bytes, c.hash);
+            const auto [id, fresh] =
+                x_.store.commit(claims_[k].value, static_cast<std::uint32_t>(k),
+                                tree_ ? StateStore::key_bytes(c.key) : std::string_view(c.bytes), c.hash);
             stored_successor(begin, i, id, fresh, c);
           }
         }
@@ -447,12 +542,12 @@ class Search {
         if (batched) return;
         if (x_.store.size() >= max_states_) {
           // At the limit new states are not stored; an already stored one still counts as an edge.
-          const auto found = x_.store.find(c.bytes, c.hash);
+          const auto found = find(e, c);
           if (!found) over = true;
           else stored_successor(begin, done, *found, false, c);
           return;
         }
-        const auto [to, fresh] = x_.store.insert(c.bytes, c.hash);
+        const auto [to, fresh] = insert(e, c);
         stored_successor(begin, done, to, fresh, c);
       };
 
@@ -487,7 +582,8 @@ class Search {
         ++x_.deadlock_count;
         if (!x_.first_deadlock) {
           x_.first_deadlock = id;
-          x_.first_deadlock_bytes = std::string(stored(begin, done));
+          x_.first_deadlock_bytes =
+              tree_ ? e.parent.bytes : std::string(lossless_ ? x_.store.bytes(id) : x_.frontier.at(done));
           if (limits_.stop_at_first_deadlock) {
             x_.parents.push(e.children);
             stop("stopped at the first deadlock");
@@ -519,6 +615,9 @@ class Search {
   const std::uint64_t max_states_;  // state ids are below 2^31 (the store keeps a bit for marks)
   Exploration x_;
   const bool lossless_;
+  StateTree* tree_ = nullptr;  // the tree store's tree, or null
+  bool tried_tree_ = false;
+  static constexpr std::size_t kTreeTrialStates = std::size_t{1} << 16;
   const Clock::time_point t0_;
   Clock::time_point last_progress_;
   std::uint64_t last_progress_states_ = 0;
@@ -559,9 +658,9 @@ std::optional<std::pair<std::string, std::size_t>> growing_variable(const Model&
   const std::size_t n = x.store.size();
   const std::size_t from = n > kSample ? n - kSample : 0;
   State s;
-  std::string enc;
+  std::string enc, buf;
   for (std::size_t id = from; id < n; ++id) {
-    decode_state(m, x.store.bytes(static_cast<StateId>(id)), s);
+    decode_state(m, x.store.bytes(static_cast<StateId>(id), buf), s);
     for (std::size_t i = 0; i < m.total_slots; ++i) {
       if (s.slots[i].is_unknown() || seen[i].size() >= kCap) continue;
       enc.clear();

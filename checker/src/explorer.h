@@ -28,13 +28,15 @@
 // phase), so that the table slots of the next states' successors can be prefetched while it inserts
 // those of the current one (the lookups are cache misses: a third of the time of a large search).
 //
-// Storage: the store keeps bit-packed state bytes (state.h) or, with hash compaction, only
-// a 64-bit hash per state plus the frontier's bytes; parent links cost about half a byte per state
+// Storage: the store keeps bit-packed state bytes (state.h), or for wide states their trees
+// (state_tree.h: each state an 8-byte key over shared, interned process parts), or, with hash
+// compaction, only a 64-bit hash per state plus the frontier's bytes; parent links cost about half a byte per state
 // (parent_index.h) and traces replay the steps (trace.cpp). Memory limits count the store, the
 // links, the combinations and the chunk buffers.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -72,6 +74,10 @@ struct ExploreLimits {
                                          // stored state (not needed for soundness, see por.h)
   unsigned jobs = 1;  // threads that expand chunks of the frontier; the result does not depend on it
   bool hash_compact = false;       // store 64-bit hashes only (state_store.h): not exhaustive
+  // Without hash compaction: the flat store of state bytes, or the tree store (state_tree.h), or (Auto)
+  // the flat store, moved to the tree once 65,536 states are stored if the tree then takes at most 85%
+  // of the flat store's bytes (wide states; explorer.cpp, try_tree). Each gives the same search.
+  enum class Store { Auto, Flat, Tree } store = Store::Auto;
   // Bounded variables (data_analysis.h): the search stops (Exploration::widen_slot) as soon as one of
   // them has taken more than this many distinct values in the states expanded; 0: no bound.
   std::size_t max_distinct_values = 0;
@@ -89,8 +95,9 @@ struct IdleForever {
 
 struct Exploration {
   explicit Exploration(StateStore::Mode mode = StateStore::Mode::Lossless,
-                       std::uint64_t max_states = 0xFFFFFFF0ull)
-      : store(mode, max_states) {}
+                       std::uint64_t max_states = 0xFFFFFFF0ull, std::size_t parts = 0,
+                       std::function<void(std::string_view, std::uint32_t*)> split = {})
+      : store(mode, max_states, parts, std::move(split)) {}
 
   StateStore store;
   ParentIndex parents;              // BFS parent of every stored state but the initial one

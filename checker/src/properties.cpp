@@ -178,6 +178,7 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   // so that the cache misses of the lookups overlap (the search does the same, explorer.h).
   std::vector<std::string> encs;
   std::vector<std::uint64_t> hashes;
+  std::string stored;  // a state's bytes rebuilt by the tree store
   auto encode = [&](std::size_t k, const State& t) {
     if (encs.size() <= k) {
       encs.resize(k + 1);
@@ -190,7 +191,7 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   };
   auto expand = [&](StateId id) {
     Frame f{id, {}, 0};
-    decode_state(m, x.store.bytes(id), s);
+    decode_state(m, x.store.bytes(id, stored), s);
     if (por) {
       chains.clear();
       merged_edges(m, *por, s, EdgeSet::AllZeroTime, chains);

@@ -88,6 +88,7 @@ class BitWriter {
     bits(v & 0xFFFFFFFFu, 32);
     bits(v >> 32, 32);
   }
+  std::size_t bit_position() const { return static_cast<std::size_t>(w_ - begin_) * 64 + bits_; }
   // Writes the last partial word (zero padded); returns the length of the stream in bytes.
   std::size_t finish() {
     const std::size_t n = static_cast<std::size_t>(w_ - begin_) * 8 + (bits_ + 7) / 8;
@@ -256,8 +257,9 @@ void get_value_bits(BitReader& r, Value& out) {
 }
 
 // Writes the encoding of `s` into `words`, which have room for max_encoded_bytes(m) plus a word;
-// returns its length in bytes (the stream is the words' bytes in memory order).
-std::size_t put_state(const Model& m, const State& s, std::uint64_t* words) {
+// returns its length in bytes (the stream is the words' bytes in memory order). With `ends`, ends[p] is
+// the bit where process p's part of the stream ends (the parts are contiguous, in process order).
+std::size_t put_state(const Model& m, const State& s, std::uint64_t* words, std::uint32_t* ends) {
   using Code = ProcessModel::LocCode;
   BitWriter w(words);
   for (std::size_t p = 0; p < m.procs.size(); ++p) {
@@ -265,31 +267,26 @@ std::size_t put_state(const Model& m, const State& s, std::uint64_t* words) {
     const unsigned lw = pm.loc_bits;
     const std::uint16_t loc = s.loc[p];
     w.put(loc, lw);
-    // Parked: the last motion is all that remains of the process.
     if (loc == kTerminated) {
+      // Parked: the last motion is all that remains of the process.
       w.put(s.last[p], lw);
-      continue;
+    } else {
+      const Code& c = pm.codes[loc];
+      const std::uint8_t f = c.flags;
+      if (f & Code::kLastLive) w.put(s.last[p], lw);
+      if (f & Code::kReceive) w.bits(s.waited[p] ? 1 : 0, 1);
+      if (m.timed && (f & Code::kMotion)) {
+        const bool running = !s.remaining[p].is_zero();
+        w.bits(running ? 1 : 0, 1);
+        if (running) {
+          w.bits64(static_cast<std::uint64_t>(s.remaining[p].num));
+          w.bits64(static_cast<std::uint64_t>(s.remaining[p].den));
+        }
+      }
+      const Value* slots = s.slots.data() + pm.slot_base;
+      for (std::uint32_t k = c.live_begin; k < c.live_end; ++k) put_value_bits(slots[pm.live_slots[k]], w);
     }
-    const std::uint8_t f = pm.codes[loc].flags;
-    if (f & Code::kLastLive) w.put(s.last[p], lw);
-    if (f & Code::kReceive) w.bits(s.waited[p] ? 1 : 0, 1);
-    if (m.timed && (f & Code::kMotion)) w.bits(s.remaining[p].is_zero() ? 0 : 1, 1);
-  }
-  if (m.timed) {
-    for (std::size_t p = 0; p < m.procs.size(); ++p) {
-      const std::uint16_t loc = s.loc[p];
-      if (loc == kTerminated || m.procs[p].locs[loc].kind != LocKind::Motion || s.remaining[p].is_zero()) continue;
-      w.bits64(static_cast<std::uint64_t>(s.remaining[p].num));
-      w.bits64(static_cast<std::uint64_t>(s.remaining[p].den));
-    }
-  }
-  for (std::size_t p = 0; p < m.procs.size(); ++p) {
-    const auto& pm = m.procs[p];
-    const std::uint16_t loc = s.loc[p];
-    if (loc == kTerminated) continue;
-    const Code& c = pm.codes[loc];
-    const Value* slots = s.slots.data() + pm.slot_base;
-    for (std::uint32_t k = c.live_begin; k < c.live_end; ++k) put_value_bits(slots[pm.live_slots[k]], w);
+    if (ends) ends[p] = static_cast<std::uint32_t>(w.bit_position());
   }
   return w.finish();
 }
@@ -362,15 +359,15 @@ State initial_state(const Model& m) {
   return s;
 }
 
-void encode_state(const Model& m, const State& s, std::string& out) {
+void encode_state(const Model& m, const State& s, std::string& out, std::uint32_t* ends) {
   const std::size_t words = max_encoded_bytes(m) / 8 + 2;
   constexpr std::size_t kStack = 128;
   if (words <= kStack) {
     std::uint64_t buf[kStack];
-    out.append(reinterpret_cast<const char*>(buf), put_state(m, s, buf));
+    out.append(reinterpret_cast<const char*>(buf), put_state(m, s, buf, ends));
   } else {
     std::vector<std::uint64_t> big(words);
-    out.append(reinterpret_cast<const char*>(big.data()), put_state(m, s, big.data()));
+    out.append(reinterpret_cast<const char*>(big.data()), put_state(m, s, big.data(), ends));
   }
 }
 
@@ -380,8 +377,6 @@ void decode_state(const Model& m, std::string_view b, State& out) {
   out.last.resize(n);
   out.waited.resize(n);
   out.remaining.assign(n, ExactTime::zero());
-  // Per process, whether its motion is in progress (timed models only: no allocation otherwise).
-  std::vector<std::uint8_t> in_progress(m.timed ? n : 0, 0);
   out.slots.resize(m.total_slots);  // every slot is written below: decoded, or Unknown when dead
   BitReader r(b);
   for (std::size_t p = 0; p < n; ++p) {
@@ -391,32 +386,22 @@ void decode_state(const Model& m, std::string_view b, State& out) {
     out.loc[p] = loc;
     out.last[p] = kNoMotion;
     out.waited[p] = 0;
+    Value* slots = out.slots.data() + pm.slot_base;
+    const std::size_t end = pm.data.slot_names.size();
+    for (std::size_t i = 0; i < end; ++i) slots[i] = Value::unknown();
     if (loc == kTerminated) {
       out.last[p] = r.get(w);
       continue;
     }
     PGCD_CHECK(loc < pm.codes.size(), "a corrupt state encoding (a location)");
-    const std::uint8_t f = pm.codes[loc].flags;
+    const ProcessModel::LocCode& c = pm.codes[loc];
+    const std::uint8_t f = c.flags;
     if (f & ProcessModel::LocCode::kLastLive) out.last[p] = r.get(w);
     if (f & ProcessModel::LocCode::kReceive) out.waited[p] = r.bits(1) != 0;
-    if (m.timed && (f & ProcessModel::LocCode::kMotion)) in_progress[p] = r.bits(1) != 0;
-  }
-  for (std::size_t p = 0; p < in_progress.size(); ++p) {
-    if (!in_progress[p]) continue;
-    out.remaining[p].num = static_cast<std::int64_t>(r.bits64());
-    out.remaining[p].den = static_cast<std::int64_t>(r.bits64());
-  }
-  for (std::size_t p = 0; p < n; ++p) {
-    const auto& pm = m.procs[p];
-    const std::uint16_t loc = out.loc[p];
-    Value* slots = out.slots.data() + pm.slot_base;
-    const std::size_t end = pm.data.slot_names.size();
-    if (loc == kTerminated) {
-      for (std::size_t i = 0; i < end; ++i) slots[i] = Value::unknown();
-      continue;
+    if (m.timed && (f & ProcessModel::LocCode::kMotion) && r.bits(1) != 0) {
+      out.remaining[p].num = static_cast<std::int64_t>(r.bits64());
+      out.remaining[p].den = static_cast<std::int64_t>(r.bits64());
     }
-    for (std::size_t i = 0; i < end; ++i) slots[i] = Value::unknown();
-    const ProcessModel::LocCode& c = pm.codes[loc];
     for (std::uint32_t k = c.live_begin; k < c.live_end; ++k) get_value_bits(r, slots[pm.live_slots[k]]);
   }
   PGCD_CHECK(r.byte_end() == b.size(), "a corrupt state encoding (its length)");

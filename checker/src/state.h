@@ -5,20 +5,24 @@
 // The encoding is the identity of a state in the visited set, so it is canonical: values that are
 // dead at a process's location, and a last motion that can no longer be reported, are not written
 // (data_analysis.h), and decoding restores them as Unknown / none. The encoding is one bit stream
-// (bits in order from the least significant bit of each byte), zero padded to a byte at the end:
-//   per process in system order: its location in w bits, w = bit_width(number of CFA locations) (all
-//     ones: kTerminated), then its last motion location (all ones: kNoMotion) in w bits when the process
-//     has terminated or the last motion is live at its location, then one bit `waited` when it stands
-//     at a receive, and in a timed model one bit "in progress" when it stands at a motion statement;
-//   then per process in progress, its remaining time (two 64-bit integers, num and den);
-//   then per running process, each live slot in slot order as a prefix code: 0 and 3 bits for a number
+// (bits in order from the least significant bit of each byte), zero padded to a byte at the end, and
+// made of one contiguous part per process, in system order (the tree store, state_tree.h, interns each
+// part on its own). A process's part:
+//   its location in w bits, w = bit_width(number of CFA locations) (all ones: kTerminated); then its last
+//     motion location (all ones: kNoMotion) in w bits when the process has terminated (and nothing
+//     else follows) or the last motion is live at its location; one bit `waited` when it stands at a
+//     receive; in a timed model one bit "in progress" when it stands at a motion statement, and when it
+//     is set the remaining time (two 64-bit integers, num and den);
+//   then each live slot of the process in slot order as a prefix code: 0 and 3 bits for a number
 //     that is exactly an integer in [0, 7]; 100 Unknown, 110 false, 101 true (in stream order); 111 and
 //     then, 8 bits each, the bytes of encode_value for anything else: a tag byte, then 8 bytes per known
 //     double (little-endian host order), where a number that is exactly an integer in [0, 31] is the tag
 //     byte alone and one that is exactly another integer in [-32768, 32767] the tag and 2 bytes. This is
 //     lossless (the double is restored bit for bit) and each value has one code (a short one is never
 //     written in the long form), so equal states encode alike and distinct ones differently.
-// (Values took whole bytes until issue 16: four lap counters were 4 bytes, now 2.)
+// (Values took whole bytes until issue 16: four lap counters were 4 bytes, now 2. Until the tree store
+// the headers of all processes came first, then the remaining times, then the values: the same bits in
+// another order.)
 #pragma once
 
 #include <cstdint>
@@ -54,8 +58,9 @@ struct State {
 
 State initial_state(const Model& m);
 
-// Appends the canonical encoding of `s` to `out`.
-void encode_state(const Model& m, const State& s, std::string& out);
+// Appends the canonical encoding of `s` to `out`. With `ends` (one entry per process), ends[p] is the
+// bit, counted from the start of this encoding, where process p's part ends.
+void encode_state(const Model& m, const State& s, std::string& out, std::uint32_t* ends = nullptr);
 
 // Decodes bytes produced by encode_state; `out` is overwritten.
 void decode_state(const Model& m, std::string_view bytes, State& out);

@@ -1,4 +1,5 @@
 #include "state_store.h"
+#include "state_tree.h"
 #include "pgcd/frontend/internal_error.h"
 
 #include <algorithm>
@@ -46,12 +47,23 @@ std::atomic<std::uint32_t>* allocate_table(std::size_t capacity, std::size_t& by
 
 void StateStore::FreeTable::operator()(std::atomic<std::uint32_t>* p) const { std::free(p); }
 
-StateStore::StateStore(Mode mode, std::uint64_t max_states) : mode_(mode) {
+StateStore::StateStore(Mode mode, std::uint64_t max_states, std::size_t parts,
+                       std::function<void(std::string_view, std::uint32_t*)> split)
+    : mode_(mode) {
   // Ids + 1 up to max_states + 1 (and batch candidate numbers) must fit; the rest of 31 bits is tag.
   id_bits_ = std::clamp<unsigned>(static_cast<unsigned>(std::bit_width(max_states + 1)), 20, 31);
   tag_bits_ = 31 - id_bits_;
+  if (mode_ == Mode::Tree) {
+    // Leaves and nodes: at most a few per state in any search seen; their ids have 31 bits at most.
+    const std::uint64_t entries = std::min<std::uint64_t>(0x7FFFFFF0ull, 8 * std::min<std::uint64_t>(max_states, 0x7FFFFFF0ull) + 4096);
+    tree_ = std::make_unique<StateTree>(parts, std::move(split), entries);
+  }
   grow_to(kMinCapacity);
 }
+
+StateStore::~StateStore() = default;
+StateStore::StateStore(StateStore&&) noexcept = default;
+StateStore& StateStore::operator=(StateStore&&) noexcept = default;
 
 std::uint64_t StateStore::hash(std::string_view b) {
   // 64-bit multiply-xorshift over 8-byte words; states are short, so this is cheap and mixes well.
@@ -72,6 +84,8 @@ std::uint64_t StateStore::hash(std::string_view b) {
 }
 
 std::string_view StateStore::bytes(StateId id) const {
+  PGCD_CHECK(mode_ == Mode::Lossless || mode_ == Mode::Keys, "state store: bytes(id) of a tree or of hashes");
+  if (keyed()) return key_bytes(keys_[id]);
   auto len = [&](StateId j) -> std::size_t {
     const std::uint8_t l = lengths_[j];
     return l == 255 ? long_lengths_.at(j) : l;
@@ -85,15 +99,34 @@ std::string_view StateStore::bytes(StateId id) const {
   return {p, len(id)};
 }
 
-bool StateStore::equal(StateId id, std::string_view b, std::uint64_t h) const {
-  return lossless() ? bytes(id) == b : hashes_[id] == h;
+std::string_view StateStore::bytes(StateId id, std::string& buf) const {
+  if (mode_ != Mode::Tree) return bytes(id);
+  StateTree::Unpacked u;
+  tree_->unpack(keys_[id], u);
+  buf = std::move(u.bytes);
+  return buf;
 }
 
-bool StateStore::matches(StateId id, std::string_view b) const { return equal(id, b, hash(b)); }
+bool StateStore::equal(StateId id, std::string_view b, std::uint64_t h) const {
+  if (keyed()) return std::memcmp(&keys_[id], b.data(), sizeof(std::uint64_t)) == 0;
+  return mode_ == Mode::Lossless ? bytes(id) == b : hashes_[id] == h;
+}
+
+bool StateStore::matches(StateId id, std::string_view b) const {
+  if (mode_ == Mode::Tree) {
+    std::string buf;
+    return bytes(id, buf) == b;
+  }
+  return equal(id, b, hash(b));
+}
 
 StateId StateStore::append(std::string_view b, std::uint64_t h) {
   const auto id = static_cast<StateId>(size_);
-  if (lossless()) {
+  if (keyed()) {
+    std::uint64_t k;
+    std::memcpy(&k, b.data(), sizeof k);
+    keys_.push_back(k);
+  } else if (mode_ == Mode::Lossless) {
     const bool group_start = (id & 15) == 0;
     const char* group = group_start ? nullptr : groups_[id >> 4];
     if (blocks_.empty() || block_used_ + b.size() > block_sizes_.back()) {
@@ -124,12 +157,26 @@ StateId StateStore::append(std::string_view b, std::uint64_t h) {
 }
 
 std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h) {
+  if (mode_ == Mode::Tree) return insert_key(*tree_->key(b, true));
+  return insert_entry(b, h);
+}
+
+std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) const {
+  if (mode_ == Mode::Tree) {
+    const auto k = tree_->key(b, false);
+    return k ? find_key(*k) : std::nullopt;
+  }
+  return find_entry(b, h);
+}
+
+std::pair<StateId, bool> StateStore::insert_entry(std::string_view b, std::uint64_t h) {
   const std::uint32_t tag = tag_of(h);
   std::size_t i = home(h, capacity_);
   for (;; i = i + 1 == capacity_ ? 0 : i + 1) {
     const std::uint32_t v = table_[i].load(std::memory_order_relaxed);
     if (v == 0) break;
-    if (tag_field(v) == tag && equal(id_field(v) - 1, b, h)) return {id_field(v) - 1, false};
+    // A mark (a parallel batch between its claims and its commits, Tree mode) is another candidate.
+    if (!(v & kMarker) && tag_field(v) == tag && equal(id_field(v) - 1, b, h)) return {id_field(v) - 1, false};
   }
   PGCD_CHECK(size_ + 2 < (std::size_t{1} << id_bits_), "state store: more states than its ids can number");
   const StateId id = append(b, h);
@@ -141,7 +188,7 @@ std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h)
 void StateStore::prefetch(std::uint64_t h) const { __builtin_prefetch(&table_[home(h, capacity_)]); }
 void StateStore::prefetch_slot(std::uint32_t slot) const { __builtin_prefetch(&table_[slot]); }
 
-std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) const {
+std::optional<StateId> StateStore::find_entry(std::string_view b, std::uint64_t h) const {
   const std::uint32_t tag = tag_of(h);
   for (std::size_t i = home(h, capacity_);; i = i + 1 == capacity_ ? 0 : i + 1) {
     const std::uint32_t v = table_[i].load(std::memory_order_relaxed);
@@ -165,7 +212,9 @@ void StateStore::grow_to(std::size_t capacity, const ParallelFor* par) {
       const std::size_t n = std::min<std::size_t>(kBatch, to - first);
       for (std::size_t k = 0; k < n; ++k) {
         const StateId id = first + static_cast<StateId>(k);
-        if (lossless()) {
+        if (keyed()) {
+          hs[k] = key_hash(keys_[id]);
+        } else if (mode_ == Mode::Lossless) {
           if ((id & 15) == 0) p = groups_[id >> 4];
           const std::uint8_t l = lengths_[id];
           const std::size_t len = l == 255 ? long_lengths_.at(id) : l;
@@ -230,7 +279,7 @@ StateStore::Claim StateStore::claim(std::string_view b, std::uint64_t h, std::ui
     }
     if (tag_field(v) == tag) {
       if (v & kMarker) {
-        const bool same = lossless() ? cand_bytes(id_field(v)) == b : cand_hash(id_field(v)) == h;
+        const bool same = lossless() ? cand_bytes(id_field(v)) == b : cand_hash(id_field(v)) == h;  // keys too
         if (same) {
           // Only candidates equal to this one ever write this slot now: the smallest number wins.
           for (;;) {
@@ -260,7 +309,8 @@ std::pair<StateId, bool> StateStore::commit(std::uint32_t slot, std::uint32_t k,
 }
 
 void StateStore::shrink_to_fit() {
-  if (!lossless() || blocks_.empty() || block_used_ == block_sizes_.back()) return;
+  if (tree_) tree_->shrink_to_fit();
+  if (mode_ != Mode::Lossless || blocks_.empty() || block_used_ == block_sizes_.back()) return;
   const char* old = blocks_.back().get();
   const std::size_t size = std::max<std::size_t>(block_used_, 1);
   auto fresh = std::make_unique_for_overwrite<char[]>(size);
@@ -280,7 +330,7 @@ std::size_t StateStore::memory_bytes() const {
   std::size_t blocks = 0;
   for (auto s : block_sizes_) blocks += s;
   return blocks + groups_.memory_bytes() + lengths_.memory_bytes() + long_lengths_.size() * 32 +
-         hashes_.memory_bytes() + table_bytes_;
+         hashes_.memory_bytes() + keys_.memory_bytes() + table_bytes_ + (tree_ ? tree_->memory_bytes() : 0);
 }
 
 double StateStore::omission_bound() const {

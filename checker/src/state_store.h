@@ -1,9 +1,16 @@
 // The visited set: every stored state, numbered densely in insertion order.
 //
-// Two modes:
+// Four modes:
 //   Lossless (default): each state's canonical bytes, back to back in blocks of up to 1 MiB; a group of 16
 //     consecutive states is contiguous, so one pointer per group plus a one-byte length per state
 //     locates any state (lengths of 255 and more go to a side table).
+//   Tree (lossless): each state is the 8-byte key of its tree (state_tree.h: the process parts of the
+//     state interned as leaves, pairs of subtrees as nodes), 8 bytes per state here plus the shared
+//     leaves and nodes. The bytes passed to insert, find and matches are canonical state bytes, as in
+//     Lossless mode; those passed to claim and commit are the 8-byte key (StateTree::key), and the hash
+//     with them key_hash(key). bytes(id, buf) rebuilds the canonical bytes from the tree.
+//   Keys: fixed 8-byte entries (a uint64 in host order, as 8 bytes) stored as they are; the tree's
+//     nodes live in such a store.
 //   HashCompact (--hash-compact): only a 64-bit hash per state. Two distinct states with equal hashes
 //     are taken for one, so the search is not exhaustive; for n states and a uniform hash the chance
 //     that any state is omitted is at most n^2 / 2^65 (omission_bound).
@@ -36,15 +43,27 @@
 namespace pgcd::checker {
 
 using StateId = std::uint32_t;
+class StateTree;
 
 class StateStore {
  public:
-  enum class Mode { Lossless, HashCompact };
+  enum class Mode { Lossless, HashCompact, Tree, Keys };
 
-  // `max_states` bounds the ids (it decides how many slot bits are left for the tag).
-  explicit StateStore(Mode mode = Mode::Lossless, std::uint64_t max_states = 0xFFFFFFF0ull);
+  // `max_states` bounds the ids (it decides how many slot bits are left for the tag). Mode::Tree needs
+  // the number of process parts of a state and a function that finds the end bit of each part of a
+  // state's canonical bytes (state_tree.h).
+  explicit StateStore(Mode mode = Mode::Lossless, std::uint64_t max_states = 0xFFFFFFF0ull, std::size_t parts = 0,
+                      std::function<void(std::string_view, std::uint32_t*)> split = {});
+  ~StateStore();
+  StateStore(StateStore&&) noexcept;
+  StateStore& operator=(StateStore&&) noexcept;
 
   static std::uint64_t hash(std::string_view bytes);
+  // The hash of an 8-byte key (Tree and Keys modes), and the key as the bytes the store compares.
+  static std::uint64_t key_hash(std::uint64_t key) { return hash(key_bytes(key)); }
+  static std::string_view key_bytes(const std::uint64_t& key) {
+    return {reinterpret_cast<const char*>(&key), sizeof key};
+  }
 
   // Inserts `bytes` unless an equal state is stored; returns its id and whether it was new.
   std::pair<StateId, bool> insert(std::string_view bytes) { return insert(bytes, hash(bytes)); }
@@ -57,9 +76,20 @@ class StateStore {
   void prefetch_slot(std::uint32_t slot) const;
   std::optional<StateId> find(std::string_view bytes, std::uint64_t h) const;
 
-  bool lossless() const { return mode_ == Mode::Lossless; }
-  // The stored bytes of `id` (lossless mode only).
+  bool lossless() const { return mode_ != Mode::HashCompact; }
+  Mode mode() const { return mode_; }
+  // The stored bytes of `id` (Lossless and Keys modes only: a view into the store).
   std::string_view bytes(StateId id) const;
+  // The canonical bytes of `id` in any lossless mode: a view into the store, or (Tree mode) into `buf`,
+  // where they are rebuilt.
+  std::string_view bytes(StateId id, std::string& buf) const;
+  // Tree mode: the tree (its leaves and nodes), and the 8-byte key of state `id`.
+  StateTree* tree() { return tree_.get(); }
+  const StateTree* tree() const { return tree_.get(); }
+  std::uint64_t key(StateId id) const { return keys_[id]; }
+  // Keys and Tree modes: the raw 8-byte entry operations (no tree: `key` is what is stored).
+  std::pair<StateId, bool> insert_key(std::uint64_t key) { return insert_entry(key_bytes(key), key_hash(key)); }
+  std::optional<StateId> find_key(std::uint64_t key) const { return find_entry(key_bytes(key), key_hash(key)); }
   // Whether `bytes` is the state stored as `id` (in hash-compact mode: has its hash).
   bool matches(StateId id, std::string_view bytes) const;
   std::size_t size() const { return size_; }
@@ -73,7 +103,9 @@ class StateStore {
   using ParallelFor = std::function<void(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body)>;
   bool prepare_batch(std::size_t n, const ParallelFor* par = nullptr);
   struct Claim {
-    enum Kind : std::uint8_t { Found, Marked, Lost } kind;  // stored already / holds a mark / beaten
+    // stored already / holds a mark / beaten / (the explorer's, Tree mode) not claimed: a new state
+    // whose key is made at its commit (state_tree.h)
+    enum Kind : std::uint8_t { Found, Marked, Lost, Pending } kind;
     std::uint32_t value;                                    // Found: the id; Marked: the slot
   };
   // `cand_bytes(k)` and `cand_hash(k)` describe candidate k (only read for candidates with the same
@@ -94,7 +126,7 @@ class StateStore {
   // blocks grow to 1 MiB, so up to 1 MiB is otherwise held for nothing). Appending after it stays legal.
   void shrink_to_fit();
 
-  // Bytes held by the store (blocks, group pointers, lengths, hashes, table).
+  // Bytes held by the store (blocks, group pointers, lengths, hashes, keys, table, and the tree).
   std::size_t memory_bytes() const;
 
   // With hash compaction, an upper bound on the probability that a state was omitted: n^2 / 2^65.
@@ -109,6 +141,10 @@ class StateStore {
   std::uint32_t tag_field(std::uint32_t v) const { return v & ~kMarker & ~((1u << id_bits_) - 1); }
   bool equal(StateId id, std::string_view bytes, std::uint64_t h) const;
   StateId append(std::string_view bytes, std::uint64_t h);
+  // The table operations on stored entries (canonical bytes, a hash, or an 8-byte key).
+  std::pair<StateId, bool> insert_entry(std::string_view bytes, std::uint64_t h);
+  std::optional<StateId> find_entry(std::string_view bytes, std::uint64_t h) const;
+  bool keyed() const { return mode_ == Mode::Tree || mode_ == Mode::Keys; }
   void grow_to(std::size_t capacity, const ParallelFor* par = nullptr);
 
   static constexpr std::uint32_t kMarker = 0x80000000u;
@@ -126,6 +162,9 @@ class StateStore {
   std::unordered_map<StateId, std::uint32_t> long_lengths_;
   // HashCompact.
   SegVector<std::uint64_t> hashes_;
+  // Tree and Keys.
+  SegVector<std::uint64_t> keys_;
+  std::unique_ptr<StateTree> tree_;
   // The table.
   // Large tables are allocated in 2 MiB pages where the system allows (transparent huge pages on
   // request): the lookups are random, and with 4 KiB pages nearly every one missed the TLB as well.

@@ -3,6 +3,7 @@ add_executable(checker_tests
   value_test.cpp
   payload_frames_test.cpp
   state_test.cpp
+  state_tree_test.cpp
   data_analysis_test.cpp
   paper_models_test.cpp
   hand_made_test.cpp

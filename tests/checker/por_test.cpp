@@ -38,12 +38,13 @@ bool load_text(const std::vector<differential::GeneratedProgram>& ps, TextSystem
 }
 
 CheckResult run(const SystemSpec& system, DataSemantics data, bool por, std::uint64_t max_states,
-               unsigned jobs = 1) {
+               unsigned jobs = 1, CheckOptions::Store store = CheckOptions::Store::Auto) {
   CheckOptions o;
   o.data = data;
   o.max_states = max_states;
   o.partial_order_reduction = por;
   o.jobs = jobs;
+  o.store = store;
   frontend::Diagnostics diags;
   return check_communication(system, o, diags);
 }
@@ -254,11 +255,15 @@ TEST(PartialOrder, IndependentPairsCostASum) {
 // parallel, but new states get the ids of the sequential order (state_store.h: the smallest candidate
 // wins), so every result is identical to -j 1, not only the verdict and the combination set: states,
 // transitions, trace, discovery order, limits. The full comparison is kept because it is that strong.
+// -j 1 against -j 2 and -j 3; with `tree`, the flat store at -j 1 against the tree store (state_tree.h)
+// at -j 1, 2 and 3.
 void expect_same_for_jobs(const SystemSpec& system, DataSemantics data, bool por, std::uint64_t max_states,
-                          const std::string& what) {
-  const CheckResult a = run(system, data, por, max_states, 1);
-  for (unsigned jobs : {2u, 3u}) {
-    const CheckResult b = run(system, data, por, max_states, jobs);
+                          const std::string& what, bool tree = false) {
+  const CheckResult a = run(system, data, por, max_states, 1, tree ? CheckOptions::Store::Flat : CheckOptions::Store::Auto);
+  const std::vector<unsigned> jobs_list = tree ? std::vector<unsigned>{1u, 2u, 3u} : std::vector<unsigned>{2u, 3u};
+  for (unsigned jobs : jobs_list) {
+    const CheckResult b =
+        run(system, data, por, max_states, jobs, tree ? CheckOptions::Store::Tree : CheckOptions::Store::Auto);
     EXPECT_EQ(a.verdict, b.verdict) << what;
     EXPECT_EQ(a.complete, b.complete) << what;
     EXPECT_EQ(a.stats.states, b.stats.states) << what;
@@ -267,11 +272,15 @@ void expect_same_for_jobs(const SystemSpec& system, DataSemantics data, bool por
     EXPECT_EQ(a.deadlock_states, b.deadlock_states) << what;
     EXPECT_TRUE(a.combinations == b.combinations) << what;
     EXPECT_EQ(a.discovery_order, b.discovery_order) << what;
+    EXPECT_EQ(a.lasso_start, b.lasso_start) << what;
+    EXPECT_EQ(a.branches_taken, b.branches_taken) << what;
     ASSERT_EQ(a.trace.size(), b.trace.size()) << what;
     for (std::size_t i = 0; i < a.trace.size(); ++i) {
       EXPECT_EQ(a.trace[i].text, b.trace[i].text) << what;
       EXPECT_EQ(a.trace[i].process, b.trace[i].process) << what;
     }
+    ASSERT_EQ(a.final_state.size(), b.final_state.size()) << what;
+    for (std::size_t i = 0; i < a.final_state.size(); ++i) EXPECT_EQ(a.final_state[i].text, b.final_state[i].text) << what;
   }
 }
 
@@ -335,6 +344,38 @@ TEST(ParallelSearch, JobsGiveIdenticalResultsOnAGeneratedFamily) {
   EXPECT_EQ(r.stats.states, 533'596u);
   expect_same_for_jobs(t.system, DataSemantics::Tracked, false, 2'000'000, "collect-deadlock 4");
   expect_same_for_jobs(t.system, DataSemantics::Tracked, false, 300'001, "collect-deadlock 4, limit");
+}
+
+// The tree store (state_tree.h) against the flat one: on the random corpus (POR on and off, both data
+// semantics, deadlocks, Zeno lassos, limits), on 4 ping-pong pairs (many chunks, and a limit inside
+// one) and on collect-deadlock 4 (half a million states, a deadlock trace), the same verdicts, counts,
+// combinations, discovery order and traces, for -j 1, 2 and 3.
+TEST(TreeStore, SearchesGiveTheFlatStoresResultsForEveryJobs) {
+  int compared = 0;
+  for (std::uint64_t seed = 3000; seed < 3120; ++seed) {
+    const auto c = differential::generate_case(seed);
+    TextSystem t;
+    if (!load_text(c.programs, t)) continue;
+    ++compared;
+    const auto data = seed % 3 == 0 ? DataSemantics::Abstract : DataSemantics::Tracked;
+    expect_same_for_jobs(t.system, data, seed % 2 == 0, seed % 5 == 0 ? 300 : 100'000,
+                         "tree, seed " + std::to_string(seed), true);
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GE(compared, 90);
+  TextSystem pairs;
+  ASSERT_TRUE(load_text(ping_pong_pairs(4), pairs));
+  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 2'000'000, "tree, pairs 4", true);
+  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 5'000, "tree, pairs 4, limit", true);
+  TextSystem collect;
+  ASSERT_TRUE(load_text(collect_deadlock(4), collect));
+  expect_same_for_jobs(collect.system, DataSemantics::Tracked, false, 2'000'000, "tree, collect-deadlock 4", true);
+  // Fewer bytes per state than the flat store on the 8 processes of 4 pairs.
+  const CheckResult flat = run(pairs.system, DataSemantics::Tracked, false, 2'000'000, 1, CheckOptions::Store::Flat);
+  const CheckResult tree = run(pairs.system, DataSemantics::Tracked, false, 2'000'000, 1, CheckOptions::Store::Tree);
+  std::printf("pairs 4, no POR: %llu states, %.2f bytes/state flat, %.2f tree\n",
+              static_cast<unsigned long long>(flat.stats.states), flat.stats.bytes_per_state,
+              tree.stats.bytes_per_state);
 }
 
 }  // namespace

@@ -37,6 +37,13 @@ struct CheckOptions {
   // with equal hashes are taken for one; the result says so (CheckResult::exhaustive) and bounds the
   // probability (CheckResult::omission_probability). Deadlock and Zeno traces stay concrete.
   bool hash_compact = false;
+  // Without hash compaction, how states are stored (lossless either way, and the same search: states,
+  // ids, verdict, trace and combinations do not depend on it): Auto takes the tree store (each state an
+  // 8-byte key over interned process parts, explorer's state_tree.h) for wide states (once 65,536 states
+  // are stored, if it then takes at most 85% of the flat bytes) and keeps the flat bytes for narrow
+  // ones; Flat and Tree force one (for tests and measurements; no command-line flag).
+  enum class Store { Auto, Flat, Tree };
+  Store store = Store::Auto;
 
   // True when the options can be used; otherwise false, with the reason in `why` (if given).
   bool is_valid(std::string* why = nullptr) const;

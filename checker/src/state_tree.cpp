@@ -1,0 +1,240 @@
+#include "state_tree.h"
+#include "pgcd/frontend/internal_error.h"
+
+#include <bit>
+#include <cstring>
+#include <limits>
+
+namespace pgcd::checker {
+
+namespace {
+
+std::uint64_t le64(std::uint64_t x) {
+  if constexpr (std::endian::native == std::endian::big) return __builtin_bswap64(x);
+  return x;
+}
+
+constexpr unsigned kChunk = 56;  // bits read at once: any bit offset within a byte plus 56 fit in 64
+
+// The w <= 56 bits of the stream `b` from bit `pos` (bit i of the stream is bit i % 8 of byte i / 8).
+std::uint64_t get_bits(std::string_view b, std::size_t pos, unsigned w) {
+  const std::size_t i = pos >> 3;
+  std::uint64_t x = 0;
+  if (i + 8 <= b.size()) {
+    std::memcpy(&x, b.data() + i, 8);
+    x = le64(x);
+  } else {
+    for (std::size_t k = 0; i + k < b.size(); ++k)
+      x |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(b[i + k])) << (8 * k);
+  }
+  return (x >> (pos & 7)) & ((std::uint64_t{1} << w) - 1);
+}
+
+bool same_bits(std::string_view a, std::size_t pa, std::string_view b, std::size_t pb, std::size_t len) {
+  for (std::size_t o = 0; o < len; o += kChunk) {
+    const auto w = static_cast<unsigned>(std::min<std::size_t>(kChunk, len - o));
+    if (get_bits(a, pa + o, w) != get_bits(b, pb + o, w)) return false;
+  }
+  return true;
+}
+
+// A leaf: bits [start, start + len) of `b`, then a 1 bit, zero padded to whole bytes.
+void make_leaf(std::string_view b, std::size_t start, std::size_t len, std::string& leaf) {
+  leaf.assign((len + 8) / 8, '\0');
+  for (std::size_t o = 0; o < len; o += kChunk) {
+    const auto w = static_cast<unsigned>(std::min<std::size_t>(kChunk, len - o));
+    const std::uint64_t v = get_bits(b, start + o, w);
+    for (std::size_t k = 0; 8 * k < w; ++k) leaf[o / 8 + k] = static_cast<char>((v >> (8 * k)) & 0xFF);
+  }
+  leaf[len / 8] = static_cast<char>(static_cast<std::uint8_t>(leaf[len / 8]) | (1u << (len % 8)));
+}
+
+// The number of bits of a leaf's part (below its closing 1 bit).
+std::size_t leaf_bits(std::string_view leaf) {
+  PGCD_CHECK(!leaf.empty() && leaf.back() != 0, "state tree: a corrupt leaf");
+  return (leaf.size() - 1) * 8 + static_cast<std::size_t>(std::bit_width(static_cast<std::uint8_t>(leaf.back()))) - 1;
+}
+
+// Appends bits to a byte string (zero padded by finish).
+class BitAppender {
+ public:
+  explicit BitAppender(std::string& out) : out_(out) {}
+  void put(std::uint64_t v, unsigned w) {  // w <= 56
+    acc_ |= v << n_;
+    n_ += w;
+    bits_ += w;
+    while (n_ >= 8) {
+      out_.push_back(static_cast<char>(acc_ & 0xFF));
+      acc_ >>= 8;
+      n_ -= 8;
+    }
+  }
+  std::size_t bits() const { return bits_; }
+  void finish() {
+    if (n_) out_.push_back(static_cast<char>(acc_ & 0xFF));
+    acc_ = 0;
+    n_ = 0;
+  }
+
+ private:
+  std::string& out_;
+  std::uint64_t acc_ = 0;
+  unsigned n_ = 0;
+  std::size_t bits_ = 0;
+};
+
+}  // namespace
+
+StateTree::StateTree(std::size_t parts, Splitter split, std::uint64_t max_entries)
+    : parts_(parts),
+      split_(std::move(split)),
+      short_leaves_(StateStore::Mode::Keys, max_entries),
+      long_leaves_(StateStore::Mode::Lossless, std::min<std::uint64_t>(max_entries, kLong - 16)),
+      nodes_(StateStore::Mode::Keys, max_entries) {
+  PGCD_CHECK(parts_ >= 1, "state tree: a state without parts");
+  // The shape, children before parents.
+  std::function<std::uint32_t(std::uint32_t, std::uint32_t)> build = [&](std::uint32_t lo, std::uint32_t hi) {
+    if (hi - lo == 1) return lo;
+    const std::uint32_t mid = lo + (hi - lo + 1) / 2;
+    const std::uint32_t l = build(lo, mid), r = build(mid, hi);
+    inner_.push_back({l, r});
+    return static_cast<std::uint32_t>(parts_ + inner_.size() - 1);
+  };
+  build(0, static_cast<std::uint32_t>(parts_));
+}
+
+std::optional<std::uint64_t> StateTree::key(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref,
+                                            bool insert, Scratch& sc) {
+  const std::size_t total = parts_ + inner_.size();
+  sc.ids.resize(total);
+  sc.changed.resize(total);
+  std::uint32_t* ids = sc.ids.data();
+  std::uint8_t* changed = sc.changed.data();
+  // With a reference: the bits before `first` equal the reference's, and so do the last `tail` bits
+  // (at the same places when the lengths are equal), found by comparing whole words. A part that lies
+  // at the same place as the reference's and inside one of these is unchanged without looking at it.
+  std::size_t first = 0, tail_from = std::numeric_limits<std::size_t>::max();
+  if (ref) {
+    const std::size_t total = ends[parts_ - 1], rtotal = ref->ends[parts_ - 1];
+    const std::size_t nb = std::min(bytes.size(), ref->bytes.size());
+    std::size_t i = 0;
+    for (; i + 8 <= nb; i += 8)
+      if (std::memcmp(bytes.data() + i, ref->bytes.data() + i, 8) != 0) break;
+    while (i < nb && bytes[i] == ref->bytes[i]) ++i;
+    first = std::min(std::min(total, rtotal), 8 * i);
+    if (total == rtotal) {
+      std::size_t j = bytes.size();  // bytes [j, size) are equal
+      while (j >= 8 && j - 8 >= i && std::memcmp(bytes.data() + j - 8, ref->bytes.data() + j - 8, 8) == 0) j -= 8;
+      while (j > i && bytes[j - 1] == ref->bytes[j - 1]) --j;
+      tail_from = 8 * j;
+    }
+  }
+  for (std::size_t p = 0; p < parts_; ++p) {
+    const std::size_t start = p ? ends[p - 1] : 0, len = ends[p] - start;
+    if (ref) {
+      const std::size_t rs = p ? ref->ends[p - 1] : 0, rl = ref->ends[p] - rs;
+      if (rl == len && rs == start && (start + len <= first || start >= tail_from)) {
+        ids[p] = ref->ids[p];
+        changed[p] = 0;
+        continue;
+      }
+      if (rl == len && same_bits(bytes, start, ref->bytes, rs, len)) {
+        ids[p] = ref->ids[p];
+        changed[p] = 0;
+        continue;
+      }
+    }
+    changed[p] = 1;
+    if (len <= kShortBits) {
+      const std::uint64_t leaf = get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len);
+      if (insert) {
+        ids[p] = short_leaves_.insert_key(leaf).first;
+      } else {
+        const auto f = short_leaves_.find_key(leaf);
+        if (!f) return std::nullopt;
+        ids[p] = *f;
+      }
+      continue;
+    }
+    make_leaf(bytes, start, len, sc.leaf);
+    const std::uint64_t h = StateStore::hash(sc.leaf);
+    if (insert) {
+      ids[p] = kLong | long_leaves_.insert(sc.leaf, h).first;
+    } else {
+      const auto f = long_leaves_.find(sc.leaf, h);
+      if (!f) return std::nullopt;
+      ids[p] = kLong | *f;
+    }
+  }
+  if (inner_.empty()) return ids[0];
+  const std::size_t root = inner_.size() - 1;
+  for (std::size_t j = 0; j <= root; ++j) {
+    const Inner& in = inner_[j];
+    if (!changed[in.left] && !changed[in.right]) {  // only with a reference
+      if (j == root) return ref->key;
+      ids[parts_ + j] = ref->ids[parts_ + j];
+      changed[parts_ + j] = 0;
+      continue;
+    }
+    const std::uint64_t pair = (static_cast<std::uint64_t>(ids[in.left]) << 32) | ids[in.right];
+    if (j == root) return pair;
+    if (insert) {
+      ids[parts_ + j] = nodes_.insert_key(pair).first;
+    } else {
+      const auto f = nodes_.find_key(pair);
+      if (!f) return std::nullopt;
+      ids[parts_ + j] = *f;
+    }
+    changed[parts_ + j] = 1;
+  }
+  internal_error("state tree: no root", __FILE__, __LINE__);
+}
+
+std::optional<std::uint64_t> StateTree::key(std::string_view bytes, bool insert) {
+  std::vector<std::uint32_t> ends(parts_);
+  split_(bytes, ends.data());
+  PGCD_CHECK((ends.back() + 7) / 8 == bytes.size(), "state tree: parts that do not cover the state");
+  Scratch sc;
+  return key(bytes, ends.data(), nullptr, insert, sc);
+}
+
+void StateTree::unpack(std::uint64_t key, Unpacked& out) const {
+  const std::size_t total = parts_ + inner_.size();
+  out.key = key;
+  out.ids.resize(total);
+  out.ends.resize(parts_);
+  if (inner_.empty()) {
+    out.ids[0] = static_cast<std::uint32_t>(key);
+  } else {
+    const std::size_t root = inner_.size() - 1;
+    out.ids[parts_ + root] = 0;  // the root is the key, not a node
+    for (std::size_t j = root + 1; j-- > 0;) {
+      const std::uint64_t pair = j == root ? key : nodes_.key(out.ids[parts_ + j]);
+      out.ids[inner_[j].left] = static_cast<std::uint32_t>(pair >> 32);
+      out.ids[inner_[j].right] = static_cast<std::uint32_t>(pair & 0xFFFFFFFFu);
+    }
+  }
+  out.bytes.clear();
+  BitAppender w(out.bytes);
+  for (std::size_t p = 0; p < parts_; ++p) {
+    const std::uint32_t id = out.ids[p];
+    if (!(id & kLong)) {
+      const std::uint64_t leaf = short_leaves_.key(id);
+      PGCD_CHECK(leaf != 0, "state tree: a corrupt leaf");
+      const auto len = static_cast<unsigned>(std::bit_width(leaf) - 1);
+      w.put(leaf & ~(std::uint64_t{1} << len), len);
+      out.ends[p] = static_cast<std::uint32_t>(w.bits());
+      continue;
+    }
+    const std::string_view leaf = long_leaves_.bytes(id & ~kLong);
+    const std::size_t len = leaf_bits(leaf);
+    for (std::size_t o = 0; o < len; o += kChunk) {
+      const auto n = static_cast<unsigned>(std::min<std::size_t>(kChunk, len - o));
+      w.put(get_bits(leaf, o, n), n);
+    }
+    out.ends[p] = static_cast<std::uint32_t>(w.bits());
+  }
+  w.finish();
+}
+
+}  // namespace pgcd::checker

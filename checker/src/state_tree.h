@@ -1,0 +1,124 @@
+// The tree store: a lossless compression of the visited set for wide states (many processes), in the
+// spirit of LTSmin's tree database and SPIN's COLLAPSE mode.
+//
+// Layout. A state's canonical bytes (state.h) are one bit stream made of one contiguous part per
+// process, process 0 first. Each part is a *leaf*: its bits followed by a closing 1 bit, zero padded to
+// a byte, interned once (equal parts of different processes share a leaf): a part of up to 56 bits as
+// the 64-bit number of those bytes in `short_leaves_` (a store of 8-byte keys: its id is the leaf id),
+// a longer one as its bytes in `long_leaves_` (lossless; leaf id = kLong | its id). The P leaves of a state are the leaves of a fixed balanced binary
+// tree (the same shape for every state: node(lo, hi) has children node(lo, mid) and node(mid, hi),
+// mid = lo + (hi - lo + 1) / 2, and node(p, p + 1) is leaf p). Every internal node but the root is the
+// pair (left id, right id) of its children's ids, interned once in `nodes_` (a store of 8-byte keys,
+// dense 32-bit node ids; a pair is interpreted by its place in the shape, so nodes at different places
+// may share an id without ambiguity). The root is not interned here: its pair, packed into 64 bits
+// (left << 32 | right), is the state's *key*, which the visited set (StateStore, Mode::Tree) stores as
+// the state's 8 bytes and looks up in its table. With one process the key is the leaf id.
+//
+// Cost. A stored state costs its 8-byte key and its table slot (StateStore: 4 bytes at load 0.64-0.8),
+// plus the leaves and nodes no earlier state had. States that differ from stored ones in a few processes
+// share every subtree over the other processes: in a search where each step changes one or two processes,
+// the new nodes per new state stay few, and on a product of independent processes the node count is
+// far below the state count (a node over half the processes takes as many values as that half does).
+// Where the states are narrow (a few bytes) the flat Lossless store is smaller (and faster), and the
+// explorer keeps it: it starts flat and, at 65,536 states, builds the tree of the states so far and
+// moves to it only if it takes at most 85% of the flat bytes (explorer.cpp, try_tree).
+//
+// Losslessness and soundness. Interning is injective: a leaf id names exactly one bit string (the
+// closing 1 bit makes its length recoverable: the part is the bits below the highest set bit), and a
+// node id exactly one pair of ids. By induction over the shape, a key determines every node and leaf id
+// below it, hence every part, hence (concatenating the parts in order) the canonical bytes: unpack
+// rebuilds them exactly. Conversely the key is a function of the bytes (the split into parts is the
+// encoder's, and interning returns the id of an equal string or pair). So two states have equal keys
+// if and only if their canonical bytes are equal: the visited set keyed by the key holds exactly the
+// states the flat store would hold, numbered in the same insertion order, and the search (verdicts,
+// counts, combinations, traces, for every -j) cannot tell the stores apart. Node and leaf ids are
+// assigned only where the store is written by one thread (insert, and the commit of a parallel batch,
+// in candidate order), so they too are the same for every -j.
+//
+// Incremental keys. A successor differs from the state it was expanded from in the parts of the
+// processes that moved. key() takes that state's unpacked tree as a reference: a part whose bits equal
+// the reference's part keeps its leaf id, and a node whose two children kept their ids keeps its id, so
+// only the paths from the changed leaves to the root are looked up. Lookups only (insert = false) are
+// safe on any number of threads while nobody inserts; they fail (nullopt) when some part or node is not
+// interned yet, and then no stored state equals this one (every stored state's parts and nodes are
+// interned), so the candidate is new, and its key is made by inserting, in candidate order, when it is
+// stored.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "state_store.h"
+
+namespace pgcd::checker {
+
+class StateTree {
+ public:
+  // `split(bytes, ends)` writes ends[p], the end bit of part p of canonical `bytes`, for each of the
+  // `parts` parts (for callers that do not have the encoder's ends). `max_entries` bounds the leaf and
+  // node ids.
+  using Splitter = std::function<void(std::string_view, std::uint32_t*)>;
+  StateTree(std::size_t parts, Splitter split, std::uint64_t max_entries);
+
+  std::size_t parts() const { return parts_; }
+
+  // A state's tree, unpacked: its canonical bytes, the end bit of each part, its key, and the id of
+  // every leaf (ids[0, parts)) and internal node below the root (ids[parts + j], j in the shape's order).
+  struct Unpacked {
+    std::string bytes;
+    std::vector<std::uint32_t> ends;
+    std::vector<std::uint32_t> ids;
+    std::uint64_t key = 0;
+  };
+  // Per-thread buffers of key().
+  struct Scratch {
+    std::vector<std::uint32_t> ids;
+    std::vector<std::uint8_t> changed;
+    std::string leaf;
+  };
+
+  // The key of canonical `bytes` whose parts end at `ends`. `ref`, when given, is a state's unpacked
+  // tree whose unchanged subtrees are reused. insert = false: lookups only (thread-safe while nobody
+  // inserts), nullopt when a part or node is not interned; insert = true: interns what is missing.
+  std::optional<std::uint64_t> key(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref,
+                                   bool insert, Scratch& scratch);
+  std::optional<std::uint64_t> find_key(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref,
+                                        Scratch& scratch) const {
+    return const_cast<StateTree*>(this)->key(bytes, ends, ref, false, scratch);
+  }
+  // The same for bytes without their ends (split first: slower).
+  std::optional<std::uint64_t> key(std::string_view bytes, bool insert);
+
+  // Rebuilds the state of `key` (thread-safe while nobody inserts).
+  void unpack(std::uint64_t key, Unpacked& out) const;
+
+  std::size_t leaf_count() const { return short_leaves_.size() + long_leaves_.size(); }
+  std::size_t node_count() const { return nodes_.size(); }
+  std::size_t memory_bytes() const {
+    return short_leaves_.memory_bytes() + long_leaves_.memory_bytes() + nodes_.memory_bytes();
+  }
+  // Gives back unused block space of the leaves (StateStore::shrink_to_fit).
+  void shrink_to_fit() { long_leaves_.shrink_to_fit(); }
+
+ private:
+  // Internal node j of the shape: its children, each a leaf index (< parts_) or parts_ + an internal
+  // node's index. Children come before parents; the root is the last.
+  struct Inner {
+    std::uint32_t left, right;
+  };
+
+  std::size_t parts_;
+  Splitter split_;
+  std::vector<Inner> inner_;
+  static constexpr std::uint32_t kLong = 0x80000000u;  // a leaf id in long_leaves_
+  static constexpr unsigned kShortBits = 56;           // the longest part of a short leaf
+  StateStore short_leaves_;  // Keys: a part of <= 56 bits, a closing 1 bit above it
+  StateStore long_leaves_;   // Lossless: each longer part's bits and a closing 1 bit
+  StateStore nodes_;   // Keys: (left id << 32 | right id) of every internal node but the root
+};
+
+}  // namespace pgcd::checker
