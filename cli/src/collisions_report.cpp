@@ -76,10 +76,13 @@ void print_collisions_text(const checker::CheckResult& communication, const geom
   const geometry::CollisionSummary& s = report.summary;
   out << "summary: " << s.vcs << " VCs, " << s.proved << " proved (" << s.vacuous << " of them vacuous), " << s.refuted
       << " refuted, " << s.unknown << " unknown, " << seconds(s.seconds) << ", eps = " << num(eps) << "\n";
+  if (s.pairs_apart > 0)
+    out << "broad phase: " << s.pairs_apart << " more pair" << (s.pairs_apart == 1 ? "" : "s")
+        << " of footprints proved disjoint by their bounding boxes over every state (not VCs; --json lists the boxes)\n";
   out << "verdict: " << overall(s);
   if (s.refuted > 0) out << " (a VC is false: see the witnesses above)";
   else if (s.unknown > 0) out << " (some VCs could not be decided; nothing is claimed for them)";
-  else if (s.vcs == 0) out << " (the model has no VC: nothing to prove, no footprint, annotation or motion contract was checked)";
+  else if (s.vcs == 0 && s.pairs_apart == 0) out << " (the model has no VC: nothing to prove, no footprint, annotation or motion contract was checked)";
   else if (s.vacuous == s.vcs) out << " (every VC is vacuous: the model contradicts itself)";
   else if (s.vacuous > 0) out << " (every VC proved; " << s.vacuous << " vacuously: their hypotheses are unsatisfiable, listed above)";
   else out << " (every VC proved)";
@@ -98,7 +101,8 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
                         {"combinations", communication.combinations.size()}};
   j["summary"] = {{"vcs", report.summary.vcs},         {"proved", report.summary.proved},
                   {"refuted", report.summary.refuted}, {"unknown", report.summary.unknown},
-                  {"vacuous", report.summary.vacuous}, {"seconds", report.summary.seconds}};
+                  {"vacuous", report.summary.vacuous}, {"pairs_apart", report.summary.pairs_apart},
+                  {"seconds", report.summary.seconds}};
   json errors = json::array();
   for (const frontend::Diagnostic& e : report.set.errors) {
     // As the input errors' diagnostics: null where the error has no file or no position.
@@ -143,6 +147,31 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
     list.push_back(std::move(v));
   }
   j["vcs"] = std::move(list);
+  // The broad phase's argument for the pairs that are not VCs: per combination and phase, each member's
+  // bounding box over every state of the hypothesis; every pair of members (not two obstacles) whose boxes
+  // are apart is proved, and every other pair is one of the VCs above.
+  json groups = json::array();
+  for (std::size_t g = 0; g < report.set.groups.size(); ++g) {
+    const geometry::FootprintGroup& group = report.set.groups[g];
+    const geometry::GroupResult& result = report.groups[g];
+    json members = json::array();
+    for (std::size_t i = 0; i < group.members.size(); ++i) {
+      json m{{"name", group.members[i].name}, {"role", group.members[i].role}};
+      if (const auto& b = result.bounds[i]) {
+        m["bounds"] = {{(*b)[0][0], (*b)[0][1], (*b)[0][2]}, {(*b)[1][0], (*b)[1][1], (*b)[1][2]}};
+      } else {
+        m["bounds"] = nullptr;
+      }
+      members.push_back(std::move(m));
+    }
+    groups.push_back({{"combination", group.combination + 1},
+                      {"kind", geometry::vc_kind_name(group.kind)},
+                      {"pairs_apart", result.apart},
+                      {"vcs", result.vcs.size()},
+                      {"vacuous", result.vacuous},
+                      {"members", std::move(members)}});
+  }
+  j["broad_phase"] = std::move(groups);
   return j.dump();
 }
 

@@ -56,7 +56,7 @@ po::options_description visible_options() {
         "not collide (default " + shortest(kDischarge.eps) + ")").c_str())
       ("svg", po::value<std::string>()->value_name("DIR"), "with --collisions: a picture (top and side view) per refuted VC in DIR")
       ("svg-all", "with --svg: also a picture per combination")
-      ("emit-smt2", po::value<std::string>()->value_name("DIR"), "with --collisions: every VC as an SMT-LIB2 file in DIR")
+      ("emit-smt2", po::value<std::string>()->value_name("DIR"), "with --collisions: every VC as an SMT-LIB2 file in DIR (the pairs the broad phase proves apart are not VCs: --json lists their bounds)")
       ("state", po::value<std::vector<std::string>>()->multitoken()->value_name("P.v=X"),
        "with --show: the value of state variable v of process P (default: the model's initial state)");
   po::options_description all;

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <iostream>
+#include <memory>
 #include <optional>
 
 #include "collisions_report.h"
@@ -123,13 +125,17 @@ int run_collisions(const Options& o, std::ostream& out, std::ostream& err, bool 
   if (o.check.time_limit_seconds > 0)
     dopt.time_limit_seconds = std::max(1e-3, o.check.time_limit_seconds - r.stats.seconds);
   if (!o.quiet) {
-    // Progress on stderr: every VC that takes a while, and a count now and then.
-    dopt.on_done = [&err](const geometry::Vc& vc, const geometry::VcResult& res, std::size_t done, std::size_t total) {
+    // Progress on stderr: every VC that takes a while, and a count every two seconds (calls are serialised).
+    auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    dopt.on_done = [&err, last](const geometry::Vc& vc, const geometry::VcResult& res, std::size_t done, std::size_t total) {
+      const auto now = std::chrono::steady_clock::now();
       if (res.seconds >= 1.0) {
         err << "pgcd-mc: [" << done << "/" << total << "] " << geometry::to_string(res.verdict) << " after "
             << static_cast<int>(res.seconds) << " s: " << vc.id << "\n";
-      } else if (done % 100 == 0) {
+        *last = now;
+      } else if (now - *last >= std::chrono::seconds(2)) {
         err << "pgcd-mc: [" << done << "/" << total << "] VCs decided\n";
+        *last = now;
       }
     };
   }

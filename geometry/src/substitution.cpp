@@ -227,6 +227,20 @@ solver::FormulaId ConeOfInfluence::formula(solver::Context& ctx, solver::Formula
   return ctx.conj(std::move(out));
 }
 
+std::vector<std::vector<solver::FormulaId>> ConeOfInfluence::components(solver::FormulaId f) {
+  const Split& sp = split(f);
+  std::vector<std::vector<solver::FormulaId>> out;
+  for (const int i : sp.always) out.push_back({sp.conjuncts[static_cast<std::size_t>(i)]});
+  for (const auto& [c, members] : sp.members) {
+    std::vector<solver::FormulaId> group;
+    for (const int i : members) group.push_back(sp.conjuncts[static_cast<std::size_t>(i)]);
+    std::sort(group.begin(), group.end());
+    out.push_back(std::move(group));
+  }
+  std::sort(out.begin(), out.end());  // a stable order
+  return out;
+}
+
 std::vector<solver::Interval> domain_of_variables(const solver::Context& ctx, const std::vector<int>& vars) {
   std::vector<solver::Interval> box = ctx.domain();
   std::vector<char> keep(box.size(), 0);

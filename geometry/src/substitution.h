@@ -52,6 +52,10 @@ class ConeOfInfluence {
   std::vector<solver::FormulaId> conjuncts(solver::FormulaId f, const std::vector<int>& seed);
   // The same as one formula: f itself when every conjunct is linked, true when none.
   solver::FormulaId formula(solver::Context& ctx, solver::FormulaId f, const std::vector<int>& seed);
+  // f's top-level conjuncts grouped by component, each group sorted (a conjunct without variables alone):
+  // f is satisfiable exactly when each group is (they share no variable), and unsatisfiable when one is
+  // not. The same conjuncts are the same group in every formula (conj() builds a new node each time).
+  std::vector<std::vector<solver::FormulaId>> components(solver::FormulaId f);
 
  private:
   struct Split {

@@ -13,7 +13,6 @@
 
 #include "pgcd/geometry/separation.h"
 #include "pgcd/solver/solver.h"
-#include "broad_phase.h"
 #include "substitution.h"
 
 namespace pgcd::geometry {
@@ -45,9 +44,10 @@ struct Query {
   // shapes cannot see; assuming less, a proof on the boxes holds for the VC. Witnesses are searched under
   // the whole hypothesis (`formula`), so a refutation is always a state of the VC.
   FormulaId box_hypothesis = -1;
-  // Disjoint VCs: each footprint's broad-phase bounds under the hypothesis (broad_phase.h).
-  const BroadPhase::Request* broad_a = nullptr;  // owned by the discharge's BroadPhase
-  const BroadPhase::Request* broad_b = nullptr;
+  // Implication VCs: `formula` asks with only the hypothesis conjuncts linked to the goal (a cone of
+  // influence): unsat proves the VC, since the whole hypothesis implies them. Anything else is asked again
+  // with the whole hypothesis (discharge's second round), so that a witness is a state of the VC.
+  bool partial = false;
 };
 
 SymPoint shifted(solver::Context& ctx, const SymPoint& p, int axis, double by) {
@@ -96,9 +96,9 @@ std::optional<FormulaId> deep_inside(VcSet& set, const SymPoint& p, const SymSha
   return ctx.disj(any);
 }
 
-// What the broad phase reads of a VC's query: a footprint VC's point and shape variables, its box
-// hypothesis and its broad-phase requests (nothing for other VCs). Serial: it builds formulas.
-Query prepare_shapes(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, BroadPhase& broad, const Vc& vc) {
+// A footprint VC's point and shape variables and its box hypothesis (nothing for other VCs). Serial: it
+// builds formulas.
+Query prepare_shapes(VcSet& set, ConeOfInfluence& cone, const Vc& vc) {
   solver::Context& ctx = *set.ctx;
   Query q;
   if (!vc.error.empty()) return q;  // not built: unknown (discharge)
@@ -108,21 +108,25 @@ Query prepare_shapes(VcSet& set, FormulaVariables& variables, ConeOfInfluence& c
   merge(q.shape_vars, a_vars);
   merge(q.shape_vars, b_vars);
   q.box_hypothesis = cone.formula(ctx, vc.hypothesis, q.shape_vars);
-  if (vc_shape(vc.kind) == VcShape::Disjoint) {
-    q.broad_a = broad.request(ctx, cone, variables, vc.hypothesis, *vc.a, a_vars);
-    q.broad_b = broad.request(ctx, cone, variables, vc.hypothesis, *vc.b, b_vars);
-  }
   return q;
 }
 
 // The rest of the query, after prepare_shapes: the formulas and the variables they read. Serial.
-void prepare_formulas(VcSet& set, FormulaVariables& variables, const Vc& vc, double eps, Query& q) {
+void prepare_formulas(VcSet& set, FormulaVariables& variables, ConeOfInfluence& cone, const Vc& vc, double eps, Query& q,
+                      bool whole = false) {
   solver::Context& ctx = *set.ctx;
   if (!vc.error.empty()) return;
+  q.partial = false;
   const bool footprint = vc_shape(vc.kind) == VcShape::Disjoint || vc_shape(vc.kind) == VcShape::Contained;
   std::vector<FormulaId> parts;  // footprint VCs: what formula and proof conjoin besides the hypothesis
   switch (vc_shape(vc.kind)) {
-    case VcShape::Implication: q.formula = ctx.vc(vc.hypothesis, vc.goal, eps); break;
+    case VcShape::Implication: {
+      // A combination's hypothesis holds every process's conjuncts; a goal reads one or two processes.
+      const FormulaId linked = whole ? vc.hypothesis : cone.formula(ctx, vc.hypothesis, variables(vc.goal));
+      q.partial = linked != vc.hypothesis;
+      q.formula = ctx.vc(linked, vc.goal, eps);
+      break;
+    }
     case VcShape::Satisfiable: q.formula = ctx.loosen(vc.hypothesis, eps); break;  // within eps (SEMANTICS §5)
     case VcShape::Disjoint:
     case VcShape::Contained: {
@@ -173,10 +177,11 @@ void prepare_formulas(VcSet& set, FormulaVariables& variables, const Vc& vc, dou
     // variable missed here would be fixed at one value by domain_of_variables: keep `parts` complete.
     for (const FormulaId part : parts) merge(q.variables, variables(part));
   } else {
+    q.variables.clear();
     if (q.formula >= 0) q.variables = variables(q.formula);
     if (q.proof >= 0 && q.proof != q.formula) merge(q.variables, variables(q.proof));
   }
-  merge(q.variables, variables(vc.hypothesis));
+  if (!q.partial) merge(q.variables, variables(vc.hypothesis));
   merge(q.variables, q.shape_vars);
 }
 
@@ -218,8 +223,8 @@ Bounds bounds_of(const std::vector<ConvexPiece>& pieces) {
 class Decider {
  public:
   Decider(const VcSet& set, const DischargeOptions& options, SymFrame identity,
-          std::optional<std::chrono::steady_clock::time_point> deadline, const BroadPhase& broad)
-      : ctx_(*set.ctx), options_(options), identity_(identity), deadline_(deadline), broad_(broad) {}
+          std::optional<std::chrono::steady_clock::time_point> deadline)
+      : ctx_(*set.ctx), options_(options), identity_(identity), deadline_(deadline) {}
 
   VcResult decide(const Vc& vc, const Query& q) const {
     const auto t0 = std::chrono::steady_clock::now();
@@ -232,15 +237,6 @@ class Decider {
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
-  }
-
-  // Whether the broad phase proves the collision VC: its footprints' bounds apart (BroadPhase).
-  bool apart_broadly(const Vc& vc, const Query& q) const {
-    if (!q.broad_a || !q.broad_b) return false;
-    const solver::Options so = solver_options();
-    const auto a = broad_.bounds(ctx_, *q.broad_a, *vc.a, options_.enclosure, so);
-    const auto b = a ? broad_.bounds(ctx_, *q.broad_b, *vc.b, options_.enclosure, so) : std::nullopt;
-    return a && b && apart(*a, *b);
   }
 
   // The time limit has passed (never without one).
@@ -262,7 +258,8 @@ class Decider {
     switch (s.verdict) {
       case solver::Verdict::Unsat:
         r.verdict = VcVerdict::Proved;
-        r.how = "the negation is unsatisfiable (branch and prune, " + std::to_string(s.stats.boxes) + " boxes)";
+        r.how = "the negation is unsatisfiable (branch and prune, " + std::to_string(s.stats.boxes) + " boxes" +
+                (q.partial ? ", under the hypothesis conjuncts that share variables with the goal)" : ")");
         break;
       case solver::Verdict::Sat:
         r.verdict = VcVerdict::Refuted;
@@ -891,11 +888,6 @@ class Decider {
   VcResult footprint(const Vc& vc, const Query& q) const {
     VcResult r;
     const solver::Options so = solver_options();
-    if (apart_broadly(vc, q)) {
-      r.verdict = VcVerdict::Proved;
-      r.how = "broad phase: the footprints' bounding boxes over every state of their hypotheses are apart";
-      return r;
-    }
     Box root = domain_of_variables(ctx_, q.variables);
     if (!solver::contract(ctx_, q.box_hypothesis, root, so)) {
       r.verdict = VcVerdict::Proved;
@@ -1075,7 +1067,6 @@ class Decider {
   const DischargeOptions& options_;
   SymFrame identity_;  // the world frame as constant terms
   std::optional<std::chrono::steady_clock::time_point> deadline_;  // the time limit (none: no limit)
-  const BroadPhase& broad_;  // shared by the VCs decided in parallel (it locks its cache)
 };
 
 // Whether a and b are the same shape term for term (terms are interned, so the same expression at the
@@ -1116,33 +1107,17 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   queries.reserve(set.vcs.size());
   FormulaVariables variables(*set.ctx);
   ConeOfInfluence cone(*set.ctx, variables);
-  BroadPhase broad;
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (options.time_limit_seconds > 0)
     deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(options.time_limit_seconds));
-  for (const Vc& vc : set.vcs) queries.push_back(prepare_shapes(set, variables, cone, broad, vc));
-  const Decider decider(set, options, world_frame(*set.ctx), deadline, broad);
-  // The broad phase of every collision VC first (in parallel; the bounds are shared per request): a VC
-  // it decides needs no formulas, and building them (every process's invariants conjoined anew for each
-  // pair of each combination) was most of a fleet's run. Those VCs are decided again, from the bounds'
-  // cache, with the same answer.
-  std::vector<char> decided_broadly(set.vcs.size(), 0);
-  const auto run_broad = [&] {
-    tbb::parallel_for(std::size_t{0}, set.vcs.size(), [&](std::size_t i) {
-      decided_broadly[i] = set.vcs[i].error.empty() && decider.apart_broadly(set.vcs[i], queries[i]);
-    });
-  };
-  if (options.jobs > 0) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, options.jobs);
-    run_broad();
-  } else {
-    run_broad();
+  for (const Vc& vc : set.vcs) {
+    queries.push_back(prepare_shapes(set, cone, vc));
+    prepare_formulas(set, variables, cone, vc, options.eps, queries.back());
   }
-  for (std::size_t i = 0; i < set.vcs.size(); ++i) {
-    if (!decided_broadly[i]) prepare_formulas(set, variables, set.vcs[i], options.eps, queries[i]);
-  }
+  const Decider decider(set, options, world_frame(*set.ctx), deadline);
   std::vector<VcResult> results(set.vcs.size());
+  std::vector<char> retry(set.vcs.size(), 0);
   std::mutex progress;
   std::size_t done = 0;
   // The VCs that are another's up to renaming (Vc::same_as) go second: a proof is copied.
@@ -1166,6 +1141,10 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
       results[i].how = "the two footprints are the same shape";
     } else {
       results[i] = decider.decide(vc, queries[i]);
+      if (queries[i].partial && results[i].verdict != VcVerdict::Proved) {
+        retry[i] = 1;  // asked again with the whole hypothesis (below), and reported then
+        return;
+      }
       demote_unknown_argument_witness(set, vc, queries[i], results[i]);
     }
     if (options.on_done) {
@@ -1179,8 +1158,18 @@ std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
   std::stable_sort(first.begin(), first.end(), [&](std::size_t x, std::size_t y) {
     return queries[x].shape_vars.size() > queries[y].shape_vars.size();
   });
+  std::vector<std::size_t> again;
   const auto run = [&] {
-    for (const std::vector<std::size_t>* group : {&first, &second}) {
+    for (const std::vector<std::size_t>* group : {&first, &second, &again}) {
+      if (group == &again) {
+        // The implication VCs that their goal's cone of influence did not prove, with the whole
+        // hypothesis now (building formulas: one thread).
+        for (std::size_t i = 0; i < set.vcs.size(); ++i) {
+          if (!retry[i]) continue;
+          prepare_formulas(set, variables, cone, set.vcs[i], options.eps, queries[i], true);
+          again.push_back(i);
+        }
+      }
       std::atomic<std::size_t> next{0};
       const auto workers = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
       tbb::parallel_for(std::size_t{0}, workers, [&](std::size_t) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include "pgcd/checker/motion_paths.h"
 #include "pgcd/frontend/model_builtins.h"
@@ -122,6 +123,7 @@ class Generator {
     const solver::Interval space = solver::Interval::entire();
     point_.c = {model_->free_variable("p.x", space), model_->free_variable("p.y", space),
                 model_->free_variable("p.z", space)};
+    out_.point = point_;
   }
 
   void run() {
@@ -689,61 +691,48 @@ class Generator {
   }
 
   // `frame`: the frame rule's substitution of the phase (unmodified variables are their start values).
-  void collision_vcs(std::size_t k, const std::string& ctext, const std::vector<Part>& parts, FormulaId hyp,
-                     const std::string& hyp_error, VcKind kind, FootprintRole role, const char* phase,
-                     const std::map<int, TermId>& frame) {
-    std::vector<std::optional<SymShape>> fps;
-    std::vector<std::string> fp_errors;
-    // Each footprint's membership formula once: every pair it is in has the same one (nullopt: a hull).
-    std::vector<std::optional<FormulaId>> members;
+  // The pairs are a FootprintGroup; the broad phase makes VCs of those it does not prove apart.
+  void collision_vcs(std::size_t k, const std::vector<Part>& parts, FormulaId hyp, const std::string& hyp_error,
+                     VcKind kind, FootprintRole role, const std::map<int, TermId>& frame) {
+    FootprintGroup g;
+    g.combination = k;
+    g.kind = kind;
+    g.hypothesis = hyp;
+    g.error = hyp_error;
+    g.position = out_.vcs.size();
     for (const Part& part : parts) {
       const std::size_t mark = error_count_;
-      fps.push_back(footprint_of(part, role));
-      if (fps.back()) fps.back() = substituted(std::move(*fps.back()), frame);
-      fp_errors.push_back(errors_since(mark));
-      members.push_back(fps.back() ? model_->inside(point_, *fps.back()) : std::nullopt);
+      FootprintGroup::Member m;
+      m.name = part.name;
+      m.role = footprint_role(part, role);
+      m.shape = footprint_of(part, role);
+      if (m.shape) m.shape = substituted(std::move(*m.shape), frame);
+      m.error = errors_since(mark);
+      // Each footprint's membership formula once: every pair it is in has the same one (-1: a hull).
+      if (m.shape)
+        if (const auto in = model_->inside(point_, *m.shape)) m.in = *in;
+      g.members.push_back(std::move(m));
     }
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      for (std::size_t j = i + 1; j < parts.size(); ++j) {
-        Vc vc;
-        vc.kind = kind;
-        vc.combination = k;
-        vc.id = combo_tag(k) + "/" + vc_kind_name(kind) + "/" + parts[i].name + "/" + parts[j].name;
-        vc.title = std::string("no collision in ") + phase + ": " + parts[i].name + " vs " + parts[j].name + " at " + ctext;
-        vc.hypothesis = hyp;
-        vc.first = parts[i].name;
-        vc.second = parts[j].name;
-        vc.touching = info_.touching.count({parts[i].name, parts[j].name}) > 0;
-        vc.a_role = footprint_role(parts[i], role);
-        vc.b_role = footprint_role(parts[j], role);
-        const std::string why = first_of(hyp_error, first_of(fp_errors[i], fp_errors[j]));
-        if (!fps[i] || !fps[j] || !why.empty()) {
-          add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
-          continue;
-        }
-        add_footprint_vc(std::move(vc), *fps[i], *fps[j], members[i], members[j]);
-      }
-      for (std::size_t o = 0; o < obstacles_.size(); ++o) {
-        const std::string& oname = info_.obstacles[o]->name.text;
-        Vc vc;
-        vc.kind = kind;
-        vc.combination = k;
-        vc.id = combo_tag(k) + "/" + vc_kind_name(kind) + "/" + parts[i].name + "/" + oname;
-        vc.title = std::string("no collision in ") + phase + ": " + parts[i].name + " vs obstacle " + oname + " at " + ctext;
-        vc.hypothesis = hyp;
-        vc.first = parts[i].name;
-        vc.second = oname;
-        vc.touching = info_.touching.count({parts[i].name, oname}) > 0;
-        vc.a_role = footprint_role(parts[i], role);
-        vc.b_role = "obstacle";
-        const std::string why = first_of(hyp_error, first_of(fp_errors[i], obstacle_errors_[o]));
-        if (!fps[i] || !obstacles_[o] || !why.empty()) {
-          add_failed_vc(std::move(vc), why.empty() ? "a footprint has no symbolic form" : why);
-          continue;
-        }
-        add_footprint_vc(std::move(vc), *fps[i], *obstacles_[o], members[i], obstacle_members_[o]);
-      }
+    for (std::size_t o = 0; o < obstacles_.size(); ++o) {
+      FootprintGroup::Member m;
+      m.name = info_.obstacles[o]->name.text;
+      m.role = "obstacle";
+      m.shape = obstacles_[o];
+      m.error = obstacle_errors_[o];
+      if (obstacle_members_[o]) m.in = *obstacle_members_[o];
+      m.obstacle = true;
+      g.members.push_back(std::move(m));
     }
+    // The pairs allowed to touch, from the model's (few) declarations: not a look-up per pair.
+    std::unordered_map<std::string, std::size_t> index;
+    for (std::size_t i = 0; i < g.members.size(); ++i) index.emplace(g.members[i].name, i);
+    for (const auto& [x, y] : info_.touching) {
+      const auto a = index.find(x), b = index.find(y);
+      if (a != index.end() && b != index.end() && a->second < b->second && g.pairs(a->second, b->second))
+        g.touching.emplace_back(a->second, b->second);
+    }
+    std::sort(g.touching.begin(), g.touching.end());
+    out_.groups.push_back(std::move(g));
   }
 
   // Each moving process's own footprint inside its motion's footprint of the phase. (A parked process
@@ -921,7 +910,7 @@ class Generator {
       out_.vcs.push_back(std::move(vc));
     }
     containment_vcs(k, ctext, parts, hyp_pre, pre_error, VcKind::PreContainment, FootprintRole::Pre, "pre", {});
-    collision_vcs(k, ctext, parts, hyp_pre, pre_error, VcKind::PreCollision, FootprintRole::Pre, "pre", {});
+    collision_vcs(k, parts, hyp_pre, pre_error, VcKind::PreCollision, FootprintRole::Pre, {});
 
     // The round: the start state is the pre state moved to the @start variables; what no motion
     // modifies keeps its start value (the frame rule), by substitution, so that an annotation that
@@ -962,12 +951,12 @@ class Generator {
 
     satisfiable_vc(k, VcKind::InvSat, "the invs are satisfiable at " + ctext, hyp_inv, inv_error);
     containment_vcs(k, ctext, parts, hyp_inv, inv_error, VcKind::InvContainment, FootprintRole::Inv, "inv", unmodified);
-    collision_vcs(k, ctext, parts, hyp_inv, inv_error, VcKind::InvCollision, FootprintRole::Inv, "inv", unmodified);
+    collision_vcs(k, parts, hyp_inv, inv_error, VcKind::InvCollision, FootprintRole::Inv, unmodified);
 
     satisfiable_vc(k, VcKind::PostSat, "the posts are satisfiable at " + ctext, hyp_post, post_error);
     next_annotation_vcs(k, ctext, combo, parts, hyp_post, post_error, unmodified);
     containment_vcs(k, ctext, parts, hyp_post, post_error, VcKind::PostContainment, FootprintRole::Post, "post", unmodified);
-    collision_vcs(k, ctext, parts, hyp_post, post_error, VcKind::PostCollision, FootprintRole::Post, "post", unmodified);
+    collision_vcs(k, parts, hyp_post, post_error, VcKind::PostCollision, FootprintRole::Post, unmodified);
   }
 
   // "The invs (posts) of combination k are satisfiable together": id cK/inv-sat (cK/post-sat).
@@ -1041,6 +1030,43 @@ std::string describe(const checker::Combination& c) {
     out += entry_text(c[i]);
   }
   return out + ")";
+}
+
+std::size_t FootprintGroup::pair_count() const {
+  std::size_t processes = 0;
+  for (const Member& m : members) processes += m.obstacle ? 0 : 1;
+  const std::size_t obstacles = members.size() - processes;
+  return processes * (processes - (processes > 0 ? 1 : 0)) / 2 + processes * obstacles;
+}
+
+Vc pair_vc(const VcSet& set, const FootprintGroup& group, std::size_t i, std::size_t j) {
+  const FootprintGroup::Member& a = group.members[i];
+  const FootprintGroup::Member& b = group.members[j];
+  const char* phase = group.kind == VcKind::PreCollision ? "pre" : group.kind == VcKind::InvCollision ? "inv" : "post";
+  Vc vc;
+  vc.kind = group.kind;
+  vc.combination = group.combination;
+  vc.id = combo_tag(group.combination) + "/" + vc_kind_name(group.kind) + "/" + a.name + "/" + b.name;
+  vc.title = std::string("no collision in ") + phase + ": " + a.name + " vs " + (b.obstacle ? "obstacle " : "") + b.name +
+             " at " + describe(set.combinations[group.combination]);
+  vc.hypothesis = group.hypothesis;
+  vc.first = a.name;
+  vc.second = b.name;
+  vc.touching = std::binary_search(group.touching.begin(), group.touching.end(), std::pair{i, j});
+  vc.a_role = a.role;
+  vc.b_role = b.role;
+  const std::string& why = !group.error.empty() ? group.error : !a.error.empty() ? a.error : b.error;
+  if (!a.shape || !b.shape || !why.empty()) {
+    vc.error = why.empty() ? "a footprint has no symbolic form" : why;
+    return vc;
+  }
+  if (a.in < 0 || b.in < 0) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
+  vc.point = set.point;
+  vc.in_a = a.in;
+  vc.in_b = b.in;
+  vc.a = a.shape;
+  vc.b = b.shape;
+  return vc;
 }
 
 VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication, double eps) {

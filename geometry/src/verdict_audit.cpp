@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <set>
 #include <unordered_map>
 
 #include <tbb/global_control.h>
@@ -10,6 +11,7 @@
 
 #include "pgcd/geometry/enclosure.h"
 #include "pgcd/solver/solver.h"
+#include "broad_phase.h"
 #include "substitution.h"
 
 namespace pgcd::geometry {
@@ -74,7 +76,8 @@ void top_conjuncts(const solver::Context& ctx, FormulaId f, std::vector<FormulaI
 
 }  // namespace
 
-AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const DischargeOptions& options) {
+AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::vector<GroupResult>& groups,
+                             const DischargeOptions& options) {
   solver::Context& ctx = *set.ctx;
   AuditFindings findings;
 
@@ -95,14 +98,27 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
     }
     return it->second;
   };
-  // One per hypothesis (loosen builds a new formula each time, which query() would not recognise).
-  std::map<FormulaId, std::size_t> vacuity_of;
+  // One per component of each hypothesis (ConeOfInfluence::components), and each component once: the
+  // hypotheses of a fleet's combinations share most of their processes' components, and one query per
+  // whole hypothesis was most of the audit. (loosen builds a new formula each time, which query() would
+  // not recognise, hence the memos.) A vacuity set is the queries of one hypothesis's components.
+  FormulaVariables variables(ctx);
+  ConeOfInfluence cone(ctx, variables);
+  std::map<FormulaId, std::size_t> vacuity_of;            // hypothesis -> its vacuity set
+  std::map<std::vector<FormulaId>, std::size_t> component_query;  // component (its conjuncts) -> its query
+  std::vector<std::vector<std::size_t>> vacuity_sets;
   auto vacuity_query = [&](FormulaId h) {
     const auto it = vacuity_of.find(h);
     if (it != vacuity_of.end()) return it->second;
-    const std::size_t q = query(ctx.loosen(h, options.eps), true);
-    vacuity_of.emplace(h, q);
-    return q;
+    std::vector<std::size_t> set_of;
+    for (std::vector<FormulaId>& c : cone.components(h)) {
+      const auto [at, fresh] = component_query.emplace(std::move(c), 0);
+      if (fresh) at->second = query(ctx.loosen(ctx.conj(at->first), options.eps), true);
+      set_of.push_back(at->second);
+    }
+    vacuity_sets.push_back(std::move(set_of));
+    vacuity_of.emplace(h, vacuity_sets.size() - 1);
+    return vacuity_sets.size() - 1;
   };
   // Satisfiability of hypotheses already settled by the satisfiability VCs.
   std::map<FormulaId, bool> known_sat;
@@ -121,11 +137,30 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
   // same query (at 16 carts, 19,040 VCs had one query each). A VC some part of which is not shown gets the
   // whole query as before (the parts can only fail to show what it shows where the linked conjuncts are
   // satisfiable and the hypothesis is not, i.e. for a vacuous VC).
-  FormulaVariables variables(ctx);
-  ConeOfInfluence cone(ctx, variables);
   Definedness conditions(ctx);
   std::map<std::pair<FormulaId, FormulaId>, std::size_t> part_of;                  // (hypothesis, fact)
   std::map<std::pair<FormulaId, std::vector<FormulaId>>, std::size_t> part_query;  // (fact, linked conjuncts)
+  // The parts of vc's definedness (none: nothing to show).
+  const auto definedness_of = [&](const Vc& vc) {
+    std::vector<std::size_t> parts;
+    std::vector<FormulaId> facts;
+    for (const FormulaId d : conditions.of(vc)) top_conjuncts(ctx, d, facts);
+    std::sort(facts.begin(), facts.end());
+    facts.erase(std::unique(facts.begin(), facts.end()), facts.end());
+    for (const FormulaId fact : facts) {
+      const auto [at, fresh] = part_of.emplace(std::pair{vc.hypothesis, fact}, 0);
+      if (fresh) {
+        std::vector<FormulaId> linked = cone.conjuncts(vc.hypothesis, variables(fact));
+        std::vector<FormulaId> key = linked;
+        std::sort(key.begin(), key.end());
+        const auto [q, new_query] = part_query.emplace(std::pair{fact, std::move(key)}, 0);
+        if (new_query) q->second = query(ctx.conj(ctx.lax(ctx.conj(std::move(linked))), ctx.negate(fact)), false);
+        at->second = q->second;
+      }
+      parts.push_back(at->second);
+    }
+    return parts;
+  };
   std::vector<std::vector<std::size_t>> definedness_parts(set.vcs.size());
   std::vector<bool> needs_definedness(set.vcs.size(), false);
   std::vector<std::optional<std::size_t>> vacuity(set.vcs.size());
@@ -138,27 +173,37 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
     const bool by_witness = vc_shape(vc.kind) == VcShape::Satisfiable ? r.verdict == VcVerdict::Proved
                                                                        : r.verdict == VcVerdict::Refuted;
     if (r.verdict != VcVerdict::Unknown && !by_witness) {
-      std::vector<FormulaId> facts;
-      for (const FormulaId d : conditions.of(vc)) top_conjuncts(ctx, d, facts);
-      std::sort(facts.begin(), facts.end());
-      facts.erase(std::unique(facts.begin(), facts.end()), facts.end());
-      needs_definedness[i] = !facts.empty();
-      for (const FormulaId fact : facts) {
-        const auto [at, fresh] = part_of.emplace(std::pair{vc.hypothesis, fact}, 0);
-        if (fresh) {
-          std::vector<FormulaId> linked = cone.conjuncts(vc.hypothesis, variables(fact));
-          std::vector<FormulaId> key = linked;
-          std::sort(key.begin(), key.end());
-          const auto [q, new_query] = part_query.emplace(std::pair{fact, std::move(key)}, 0);
-          if (new_query) q->second = query(ctx.conj(ctx.lax(ctx.conj(std::move(linked))), ctx.negate(fact)), false);
-          at->second = q->second;
-        }
-        definedness_parts[i].push_back(at->second);
-      }
+      definedness_parts[i] = definedness_of(vc);
+      needs_definedness[i] = !definedness_parts[i].empty();
     }
     if (r.verdict == VcVerdict::Proved && vc_shape(vc.kind) != VcShape::Satisfiable && !known_sat.count(vc.hypothesis)) {
       vacuity[i] = vacuity_query(vc.hypothesis);
     }
+  }
+  // The pairs of a group proved apart by their bounds rest on the hypothesis and on each bounded
+  // member's footprint as a VC of that one footprint does: the same definedness, per member (it is the
+  // same for each of its pairs), and the same vacuity, per group.
+  struct MemberCheck {
+    std::size_t group, member;
+    Vc vc;  // the footprint alone under the group's hypothesis: what its pairs' VCs would read of it
+    std::vector<std::size_t> parts;
+    std::optional<std::size_t> whole;
+  };
+  std::vector<MemberCheck> member_checks;
+  std::vector<std::optional<std::size_t>> group_vacuity(set.groups.size());
+  for (std::size_t g = 0; g < set.groups.size(); ++g) {
+    const FootprintGroup& group = set.groups[g];
+    if (groups[g].apart == 0 || group.hypothesis < 0) continue;
+    for (std::size_t i = 0; i < group.members.size(); ++i) {
+      if (!groups[g].bounds[i]) continue;
+      MemberCheck c{g, i, {}, {}, {}};
+      c.vc.kind = group.kind;
+      c.vc.hypothesis = group.hypothesis;
+      c.vc.a = group.members[i].shape;
+      c.parts = definedness_of(c.vc);
+      if (!c.parts.empty()) member_checks.push_back(std::move(c));
+    }
+    if (!known_sat.count(group.hypothesis)) group_vacuity[g] = vacuity_query(group.hypothesis);
   }
   std::vector<std::optional<std::size_t>> combination_vacuity(set.combination_hypotheses.size());
   for (std::size_t k = 0; k < set.combination_hypotheses.size(); ++k) {
@@ -200,6 +245,11 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
     const Vc& vc = set.vcs[i];
     definedness[i] = query(ctx.conj(ctx.lax(vc.hypothesis), ctx.negate(ctx.conj(conditions.of(vc)))), false);
   }
+  for (MemberCheck& c : member_checks) {
+    const bool shown = std::all_of(c.parts.begin(), c.parts.end(),
+                                   [&](std::size_t q) { return answers[q].verdict == solver::Verdict::Unsat; });
+    if (!shown) c.whole = query(ctx.conj(ctx.lax(c.vc.hypothesis), ctx.negate(ctx.conj(conditions.of(c.vc)))), false);
+  }
   if (queries.size() > second) solve_from(second);
   auto unsat = [&](const std::optional<std::size_t>& q, FormulaId h) -> std::optional<bool> {
     if (!q) {
@@ -207,9 +257,14 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
       if (it == known_sat.end()) return std::nullopt;
       return !it->second;
     }
-    const solver::Verdict v = answers[*q].verdict;
-    if (v == solver::Verdict::Unknown) return std::nullopt;
-    return v == solver::Verdict::Unsat;
+    // Unsatisfiable when one component is; satisfiable when every one is (they share no variable).
+    bool all_sat = true;
+    for (const std::size_t c : vacuity_sets[*q]) {
+      if (answers[c].verdict == solver::Verdict::Unsat) return true;
+      if (answers[c].verdict != solver::Verdict::Sat) all_sat = false;
+    }
+    if (!all_sat) return std::nullopt;
+    return false;
   };
 
   for (std::size_t i = 0; i < set.vcs.size(); ++i) {
@@ -229,6 +284,32 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const D
     if (r.how.rfind("vacuous", 0) == 0 || unsat(vacuity[i], vc.hypothesis).value_or(false)) {
       r.vacuous = true;
       if (r.how.rfind("vacuous", 0) != 0) r.how = "vacuous: the hypotheses are unsatisfiable; " + r.how;
+    }
+  }
+  // A member whose definedness is not shown: its pairs proved apart are VCs after all, unknown (added
+  // at the end of set.vcs; a pair of two such members once).
+  std::vector<std::set<std::size_t>> undefined(set.groups.size());
+  for (const MemberCheck& c : member_checks) {
+    if (c.whole && answers[*c.whole].verdict != solver::Verdict::Unsat) undefined[c.group].insert(c.member);
+  }
+  for (std::size_t g = 0; g < set.groups.size(); ++g) {
+    const FootprintGroup& group = set.groups[g];
+    GroupResult& gr = groups[g];
+    gr.vacuous = gr.apart > 0 && unsat(group_vacuity[g], group.hypothesis).value_or(false);
+    if (undefined[g].empty()) continue;
+    for (std::size_t i = 0; i < group.members.size(); ++i) {
+      for (std::size_t j = i + 1; j < group.members.size(); ++j) {
+        if (!group.pairs(i, j) || !(undefined[g].count(i) || undefined[g].count(j))) continue;
+        if (!gr.bounds[i] || !gr.bounds[j] || !apart(*gr.bounds[i], *gr.bounds[j])) continue;  // a VC already
+        gr.vcs.push_back(set.vcs.size());
+        --gr.apart;
+        set.vcs.push_back(pair_vc(set, group, i, j));
+        VcResult r;
+        r.verdict = VcVerdict::Unknown;
+        r.how = "the footprints' bounding boxes are apart, but the definedness of a footprint's terms (sqrt, division, "
+                "atan2, tan) could not be proved under the hypotheses";
+        results.push_back(std::move(r));
+      }
     }
   }
   if (set.initial_hypothesis >= 0 && unsat(initial_vacuity, set.initial_hypothesis).value_or(false)) {

@@ -19,6 +19,10 @@ struct AuditFindings {
 // hypotheses) unless that is shown impossible; such verdicts become unknown, with the reason.
 // Vacuity: a proved VC whose hypotheses are unsatisfiable is marked vacuous (VcResult::vacuous).
 // Warnings name the combinations whose pre-state hypotheses and the initial state that are vacuous.
-AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, const DischargeOptions& options);
+// The pairs of the footprint groups proved apart by the broad phase (`groups`, parallel to set.groups)
+// get the same two looks: a member whose definedness is not shown makes its apart pairs VCs, unknown
+// (appended to set.vcs and results), and a group whose hypothesis is unsatisfiable is marked vacuous.
+AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::vector<GroupResult>& groups,
+                             const DischargeOptions& options);
 
 }  // namespace pgcd::geometry

@@ -40,4 +40,30 @@ inline std::shared_ptr<CollisionRun> run_collisions(const std::string& path, boo
   return run;
 }
 
+// Whether the pair `id` names ("c1/pre-collision/A/B", as its VC would be named) is one the broad phase
+// proved apart: no VC, but two members of its group whose bounds are strictly apart along an axis.
+inline bool apart_by_broad_phase(const CollisionReport& r, const std::string& id) {
+  for (std::size_t g = 0; g < r.set.groups.size(); ++g) {
+    const FootprintGroup& group = r.set.groups[g];
+    std::string prefix = "c";  // appended: GCC 12 warns falsely on "c" + std::to_string()
+    prefix += std::to_string(group.combination + 1);
+    prefix += '/';
+    prefix += vc_kind_name(group.kind);
+    prefix += '/';
+    if (id.rfind(prefix, 0) != 0) continue;
+    for (std::size_t i = 0; i < group.members.size(); ++i) {
+      for (std::size_t j = i + 1; j < group.members.size(); ++j) {
+        if (!group.pairs(i, j) || id != prefix + group.members[i].name + "/" + group.members[j].name) continue;
+        const auto& a = r.groups[g].bounds[i];
+        const auto& b = r.groups[g].bounds[j];
+        if (!a || !b) return false;
+        for (std::size_t k = 0; k < 3; ++k)
+          if ((*a)[1][k] < (*b)[0][k] || (*b)[1][k] < (*a)[0][k]) return true;
+        return false;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace pgcd::geometry::testing

@@ -262,7 +262,10 @@ TEST(Fleet, TheTurnTakingFleetIsProvedAndTheCollidingOneRefutedOnce) {
   const auto proved = run_collisions((source_root() / "models/fleet/n4/fleet.pgcdm").string());
   ASSERT_TRUE(proved->report);
   EXPECT_EQ(proved->report->summary.proved, proved->report->summary.vcs) << not_proved(*proved->report);
-  EXPECT_EQ(proved->report->summary.vcs, 560u);
+  // Every pair is accounted for: 560 VCs and pairs apart together (before the broad phase took the pairs
+  // apart out of the VCs, there were 560 VCs); only the pairs whose bounds meet are VCs.
+  EXPECT_EQ(proved->report->summary.vcs + proved->report->summary.pairs_apart, 560u);
+  EXPECT_GT(proved->report->summary.pairs_apart, proved->report->summary.vcs);
 
   const auto collide = run_collisions((source_root() / "models/fleet/n4-collide/fleet.pgcdm").string());
   ASSERT_TRUE(collide->report);
@@ -558,7 +561,9 @@ TEST(CollisionsCli, ARefutedModelExitsOneWithWitnessesAndPictures) {
   EXPECT_NE(r.out.find("witness: "), std::string::npos);
   EXPECT_NE(r.out.find("footprints at the witness:\n           Cart (inv footprint of MoveCart):\n             box_corners"),
             std::string::npos);
-  EXPECT_NE(r.out.find("summary: 169 VCs"), std::string::npos) << r.out.substr(r.out.size() > 400 ? r.out.size() - 400 : 0);
+  // 169 pairs and VCs: 16 pairs proved apart by the broad phase, the others VCs.
+  EXPECT_NE(r.out.find("summary: 153 VCs"), std::string::npos) << r.out.substr(r.out.size() > 400 ? r.out.size() - 400 : 0);
+  EXPECT_NE(r.out.find("broad phase: 16 more pairs of footprints proved disjoint"), std::string::npos);
   EXPECT_NE(r.out.find("eps = 1e-09"), std::string::npos);
   EXPECT_NE(r.out.find("verdict: refuted"), std::string::npos);
   int pictures = 0;

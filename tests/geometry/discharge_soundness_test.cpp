@@ -210,8 +210,9 @@ annotate P { P0: x == 0; }
       EXPECT_GT((*r.results[i].witness->point)[0], 1.9e6);
     }
   }
-  // The pre of Go is at x = 0: no collision there.
-  EXPECT_EQ(verdicts(r, "c1/pre-collision/P/wall"), std::vector<VcVerdict>{VcVerdict::Proved}) << listing(r);
+  // The pre of Go is at x = 0: no collision there (the broad phase proves it: no VC).
+  EXPECT_TRUE(verdicts(r, "c1/pre-collision/P/wall").empty()) << listing(r);
+  EXPECT_TRUE(testing::apart_by_broad_phase(r, "c1/pre-collision/P/wall")) << listing(r);
 }
 
 // Item 7: the footprint point has no fixed domain either. A round wall at (2000, 2000), outside the old
@@ -236,7 +237,8 @@ annotate P { P0: x == 0 && y == 0; }
   ASSERT_TRUE(run->report);
   const CollisionReport& r = *run->report;
   EXPECT_EQ(verdicts(r, "c1/post-collision/P/wall"), std::vector<VcVerdict>{VcVerdict::Refuted}) << listing(r);
-  EXPECT_EQ(verdicts(r, "c1/pre-collision/P/wall"), std::vector<VcVerdict>{VcVerdict::Proved}) << listing(r);
+  EXPECT_TRUE(verdicts(r, "c1/pre-collision/P/wall").empty()) << listing(r);
+  EXPECT_TRUE(testing::apart_by_broad_phase(r, "c1/pre-collision/P/wall")) << listing(r);
 }
 
 // ---------------------------------------------------------------- touching (item 9)

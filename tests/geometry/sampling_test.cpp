@@ -463,19 +463,57 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto run = run_collisions(model_path(GetParam()));
   ASSERT_TRUE(run->report);
-  const CollisionReport& r = *run->report;
+  CollisionReport& r = *run->report;
   const double discharge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::vector<std::size_t> proved;
-  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
-    if (r.results[i].verdict == VcVerdict::Proved) proved.push_back(i);
+  // The pairs that the broad phase proved apart are not VCs: what proves them is each member's bounds,
+  // so each bounded member is sampled as a containment, "the footprint inside its bounds" under the
+  // group's hypothesis (id "cK/KIND/MEMBER/bounds"). Boxes apart along an axis then share no point.
+  std::vector<Vc> bounds_vcs;
+  std::size_t pairs_apart = 0;
+  solver::Context& ctx = *r.set.ctx;
+  for (std::size_t g = 0; g < r.set.groups.size(); ++g) {
+    const FootprintGroup& group = r.set.groups[g];
+    const GroupResult& result = r.groups[g];
+    pairs_apart += result.apart;
+    if (result.apart == 0) continue;
+    for (std::size_t i = 0; i < group.members.size(); ++i) {
+      const auto& b = result.bounds[i];
+      const FootprintGroup::Member& m = group.members[i];
+      if (!b || !m.shape) continue;
+      Vc vc;
+      vc.kind = VcKind::InvContainment;  // sampled as a containment
+      vc.id = "c";  // appended: GCC 12 warns falsely on "c" + std::to_string()
+      vc.id += std::to_string(group.combination + 1);
+      vc.id += std::string("/") + vc_kind_name(group.kind) + "/" + m.name + "/bounds";
+      vc.title = m.name + "'s " + m.role + " inside its broad-phase bounds";
+      vc.hypothesis = group.hypothesis;
+      vc.first = m.name;
+      vc.second = "its bounds";
+      vc.point = r.set.point;
+      vc.a = vc.b = m.shape;
+      vc.in_a = m.in;
+      std::vector<FormulaId> in_box;
+      for (std::size_t k = 0; k < 3; ++k) {
+        in_box.push_back(ctx.ge(r.set.point.c[k], ctx.constant((*b)[0][k])));
+        in_box.push_back(ctx.le(r.set.point.c[k], ctx.constant((*b)[1][k])));
+      }
+      vc.in_b = ctx.conj(in_box);
+      bounds_vcs.push_back(std::move(vc));
+    }
   }
+
+  std::vector<const Vc*> proved;
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.results[i].verdict == VcVerdict::Proved) proved.push_back(&r.set.vcs[i]);
+  }
+  for (const Vc& vc : bounds_vcs) proved.push_back(&vc);
   const DischargeOptions defaults;
   std::vector<VcStats> stats(proved.size());
   std::atomic<std::size_t> next{0};
   const auto worker = [&] {
     for (std::size_t k = next++; k < proved.size(); k = next++) {
-      stats[k] = VcSampler(*r.set.ctx, r.set.vcs[proved[k]], defaults.enclosure).run();
+      stats[k] = VcSampler(*r.set.ctx, *proved[k], defaults.enclosure).run();
     }
   };
   const auto t1 = std::chrono::steady_clock::now();
@@ -492,11 +530,11 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
     double seconds = 0;
   };
   std::map<VcShape, Row> rows;
-  std::size_t violations = 0;
+  std::size_t violations = 0, bounds_full = 0;
   std::ostringstream unsampleable;
   for (std::size_t k = 0; k < proved.size(); ++k) {
     const VcStats& s = stats[k];
-    const Vc& vc = r.set.vcs[proved[k]];
+    const Vc& vc = *proved[k];
     if (s.shape == VcShape::Satisfiable) continue;
     Row& row = rows[s.shape];
     ++row.vcs;
@@ -516,6 +554,7 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
                           : s.sequential                   ? kSequentialImplicationSamples
                                                            : kImplicationSamples)) {
           ++row.full;
+          if (k >= proved.size() - bounds_vcs.size()) ++bounds_full;
         }
         else unsampleable << "  partly sampled: " << vc.id << " (" << s.samples << " samples, " << s.accepted << "/" << s.attempts
                           << " states, " << s.missed_points << " points missed)\n";
@@ -541,8 +580,10 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
     }
   }
 
-  std::printf("\n[sampling] %s: %zu VCs, %zu proved; discharge %.1f s, sampling %.1f s (%u threads)\n", GetParam().c_str(),
-              r.set.vcs.size(), proved.size(), discharge_seconds, sampling_seconds, n_threads);
+  std::printf("\n[sampling] %s: %zu VCs, %zu proved, and %zu pairs proved apart by the bounds of %zu members (sampled as "
+              "containments in the bounds); discharge %.1f s, sampling %.1f s (%u threads)\n",
+              GetParam().c_str(), r.set.vcs.size(), proved.size() - bounds_vcs.size(), pairs_apart, bounds_vcs.size(),
+              discharge_seconds, sampling_seconds, n_threads);
   std::printf("  %-12s %5s %7s %5s %7s %6s %5s %4s %5s %10s %10s %11s %7s %7s\n", "shape", "VCs", "sampled", "full", "vacuous",
               "unsmpl", "hull", "seq", "slow", "states", "accepted", "points", "missed", "cpu s");
   for (const auto& [shape, row] : rows) {
@@ -561,7 +602,11 @@ TEST_P(SamplingModels, ProvedVcsHoldOnRandomStates) {
   const Row& contained = rows[VcShape::Contained];
   const std::size_t footprint_full = disjoint.full + contained.full;
   const std::size_t footprint_sampled = disjoint.sampled + contained.sampled;
-  EXPECT_GE(disjoint.full, 1u) << "no disjoint VC got " << kSamplesPerVc << " samples";
+  // A collision is checked either as a VC or through the bounds of the pairs proved apart.
+  EXPECT_GE(disjoint.full + bounds_full, 1u) << "no disjoint VC, nor bounds of a pair apart, got " << kSamplesPerVc << " samples";
+  if (pairs_apart > 0) {
+    EXPECT_GE(bounds_full, 1u) << "pairs were proved apart, but no member's bounds got " << kSamplesPerVc << " samples";
+  }
   EXPECT_GE(4 * footprint_full, 3 * footprint_sampled) << "too few footprint VCs got the full budget";
   EXPECT_GE(rows[VcShape::Implication].full, 1u);
 }

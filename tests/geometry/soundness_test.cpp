@@ -485,15 +485,14 @@ annotate A { A0: x == -5; }
   const auto far = run_model("broad-apart", blocks + "annotate B { B0: x == 5; }\n");
   ASSERT_TRUE(far->report);
   const CollisionReport& r = *far->report;
-  EXPECT_EQ(verdict_of(r, "c1/pre-collision/A/B"), VcVerdict::Proved) << listing(r);
-  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
-    if (r.set.vcs[i].id == "c1/pre-collision/A/B") {
-      EXPECT_EQ(r.results[i].how.rfind("broad phase", 0), 0u) << r.results[i].how;
-    }
-  }
+  // Proved apart by the bounds, so not a VC at all.
+  EXPECT_TRUE(testing::apart_by_broad_phase(r, "c1/pre-collision/A/B")) << listing(r);
+  for (const Vc& vc : r.set.vcs) EXPECT_NE(vc.id, "c1/pre-collision/A/B");
+  EXPECT_GE(r.summary.pairs_apart, 1u);
   const auto free = run_model("broad-meet", blocks + "annotate B { B0: x >= -10; }\n");
   ASSERT_TRUE(free->report);
   EXPECT_EQ(verdict_of(*free->report, "c1/pre-collision/A/B"), VcVerdict::Refuted) << listing(*free->report);
+  EXPECT_FALSE(testing::apart_by_broad_phase(*free->report, "c1/pre-collision/A/B"));
 }
 
 // 15. "Post implies next annotation" follows the paths the communication check found: the branch that

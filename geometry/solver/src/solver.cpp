@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -120,19 +121,28 @@ struct PreparedFormula {
 
 namespace {
 
-// The local terms an atom reads, descending (parents before children).
-std::vector<std::int32_t> cone_of(const Context& ctx, const SubDag& dag, FormulaId f) {
+// The local terms an atom reads, descending (parents before children). `mark` has one entry per local
+// term, all 0, and is left so: a walk over the atom's own terms, not over the whole formula's (an atom of
+// a fleet's hypothesis reads a few of its thousands of terms).
+std::vector<std::int32_t> cone_of(const Context& ctx, const SubDag& dag, FormulaId f, std::vector<char>& mark) {
   std::vector<std::int32_t> c;
   const std::int32_t root = dag.local(ctx.formula(f).term);
   if (root < 0) return c;
-  std::vector<char> in(dag.terms.size(), 0);
-  in[static_cast<std::size_t>(root)] = 1;
-  for (std::size_t i = static_cast<std::size_t>(root) + 1; i-- > 0;) {
-    if (!in[i]) continue;
-    c.push_back(static_cast<std::int32_t>(i));
-    if (dag.a[i] >= 0) in[static_cast<std::size_t>(dag.a[i])] = 1;
-    if (dag.b[i] >= 0) in[static_cast<std::size_t>(dag.b[i])] = 1;
+  std::vector<std::int32_t> stack{root};
+  mark[static_cast<std::size_t>(root)] = 1;
+  while (!stack.empty()) {
+    const std::int32_t i = stack.back();
+    stack.pop_back();
+    c.push_back(i);
+    for (const std::int32_t child : {dag.a[static_cast<std::size_t>(i)], dag.b[static_cast<std::size_t>(i)]}) {
+      if (child >= 0 && !mark[static_cast<std::size_t>(child)]) {
+        mark[static_cast<std::size_t>(child)] = 1;
+        stack.push_back(child);
+      }
+    }
   }
+  for (const std::int32_t i : c) mark[static_cast<std::size_t>(i)] = 0;
+  std::sort(c.begin(), c.end(), std::greater<>());
   return c;
 }
 
@@ -188,7 +198,10 @@ class Contractor {
       if (it != prepared_cones_->end()) return it->second;
     }
     std::vector<std::int32_t>& c = cones_[f];
-    if (c.empty()) c = cone_of(ctx_, dag_, f);
+    if (c.empty()) {
+      if (mark_.size() != dag_.terms.size()) mark_.assign(dag_.terms.size(), 0);
+      c = cone_of(ctx_, dag_, f, mark_);
+    }
     return c;
   }
 
@@ -328,6 +341,7 @@ class Contractor {
   const SubDag& dag_;   // own_ or the prepared formula's
   const std::unordered_map<FormulaId, std::vector<std::int32_t>>* prepared_cones_ = nullptr;
   std::unordered_map<FormulaId, std::vector<std::int32_t>> cones_;
+  std::vector<char> mark_;  // cone_of's scratch, one entry per local term
   std::vector<Interval> v_;  // per local term
 };
 
@@ -482,12 +496,13 @@ std::shared_ptr<const PreparedFormula> prepare_formula(const Context& ctx, Formu
   p->root = f;
   p->dag = sub_dag_of_formula(ctx, f);
   std::vector<FormulaId> stack{f};
+  std::vector<char> mark(p->dag.terms.size(), 0);
   while (!stack.empty()) {
     const FormulaId g = stack.back();
     stack.pop_back();
     const FormulaNode& n = ctx.formula(g);
     if (n.kind == FKind::Atom) {
-      if (!p->cones.count(g)) p->cones.emplace(g, cone_of(ctx, p->dag, g));
+      if (!p->cones.count(g)) p->cones.emplace(g, cone_of(ctx, p->dag, g, mark));
     } else {
       for (const FormulaId c : n.children) stack.push_back(c);
     }

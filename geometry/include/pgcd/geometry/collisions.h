@@ -19,6 +19,9 @@ namespace pgcd::geometry {
 struct CollisionSummary {
   std::size_t vcs = 0, proved = 0, refuted = 0, unknown = 0;
   std::size_t vacuous = 0;  // of the proved: those whose hypotheses are unsatisfiable (SEMANTICS §5)
+  // Pairs of footprints proved disjoint by the broad phase, not VCs (CollisionReport::groups lists the
+  // bounds that prove them): with the VCs, every pair of every combination's phases is accounted for.
+  std::size_t pairs_apart = 0;
   // The model contradicts itself: a vacuous initial state, vacuous combinations. (The expressions
   // without a symbolic form, each making the VCs built from it unknown, are the set's errors.)
   std::vector<std::string> warnings;
@@ -28,6 +31,7 @@ struct CollisionSummary {
 struct CollisionReport {
   VcSet set;
   std::vector<VcResult> results;  // parallel to set.vcs
+  std::vector<GroupResult> groups;  // parallel to set.groups: the broad phase's bounds and pairs apart
   CollisionSummary summary;
   DischargeOptions options;       // what the VCs were generated and decided with (eps among them)
 };

@@ -78,6 +78,33 @@ struct Vc {
   std::string error;
 };
 
+// The collision VCs of one phase of one combination, kept as a group rather than one VC per pair: every
+// process's footprint must be disjoint from every other's and from every obstacle (obstacles are not
+// paired with each other). The broad phase (broad_phase.h) bounds each member once under the hypothesis
+// and proves the pairs whose bounds are apart together; only the other pairs become VCs (their ids and
+// titles are those a pair VC always had: "c3/inv-collision/C1/C2"). So the cost of a combination is
+// linear in its members plus the pairs whose bounds meet, not in all pairs.
+struct FootprintGroup {
+  struct Member {
+    std::string name;                 // a process, or an obstacle
+    std::string role;                 // "inv footprint of MoveCart", "own footprint", "obstacle"
+    std::optional<SymShape> shape;    // nullopt: not built (error says why)
+    solver::FormulaId in = -1;        // membership at VcSet::point (-1: a hull, or no shape)
+    std::string error;                // why its footprint could not be built (its pairs are unknown)
+    bool obstacle = false;
+  };
+  std::size_t combination = 0;
+  VcKind kind = VcKind::PreCollision;  // PreCollision, InvCollision or PostCollision
+  solver::FormulaId hypothesis = -1;
+  std::string error;                   // why the hypothesis could not be built (every pair is unknown)
+  std::vector<Member> members;         // the processes in the combination's order, then the obstacles
+  std::vector<std::pair<std::size_t, std::size_t>> touching;  // member pairs (i < j) that may touch
+  std::size_t position = 0;            // the pairs' VCs go before set.vcs[position] (generation order)
+
+  bool pairs(std::size_t i, std::size_t j) const { return i != j && !(members[i].obstacle && members[j].obstacle); }
+  std::size_t pair_count() const;
+};
+
 // All VCs of one model. The solver context is shared by every VC; it is complete once generate_vcs
 // returns, so the VCs can be decided in parallel (reading it only).
 struct VcSet {
@@ -85,6 +112,8 @@ struct VcSet {
   std::unique_ptr<SymbolicModel> model;
   std::vector<checker::Combination> combinations;  // in the communication check's discovery order
   std::vector<Vc> vcs;
+  std::vector<FootprintGroup> groups;  // the collision pairs, in generation order (see FootprintGroup)
+  SymPoint point;                      // the footprint point of every footprint VC (three free variables)
   std::vector<std::pair<std::string, SymShape>> obstacles;  // by name, in the model's order
   std::vector<std::pair<std::string, SymShape>> own_footprints;  // per process, in the model's order
   // Why VCs could not be built, each once: an expression without a symbolic form at its file, line and
@@ -106,6 +135,10 @@ struct VcSet {
 // `eps` is the equality tolerance: equalities of annotations mean |a - b| <= eps also where they are
 // assumed (SEMANTICS §5).
 VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication, double eps);
+
+// The VC of the pair (i, j) of `group` (i < j, group.pairs(i, j)), as generation builds every VC: the
+// id, the title, the shapes and membership formulas, or the error that makes it unknown.
+Vc pair_vc(const VcSet& set, const FootprintGroup& group, std::size_t i, std::size_t j);
 
 // A one-line description of a combination: "(A4: RetractArm, B2: Idle, C1: Idle)".
 std::string describe(const checker::Combination& c);

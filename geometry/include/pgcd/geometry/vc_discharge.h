@@ -70,6 +70,22 @@ struct DischargeOptions {
   }
 };
 
+// The broad phase's outcome for one FootprintGroup (VcSet::groups, parallel): the pairs it proves
+// disjoint by bounding boxes are not VCs; the others are (broad_phase.h says why this is sound).
+struct GroupResult {
+  // Per member: its footprint's bounding box over every state the hypothesis admits ({lo, hi}); nullopt
+  // when there is none (not built, an enclosure failed, or no state), and then its pairs are VCs.
+  std::vector<std::optional<std::array<Point3, 2>>> bounds;
+  std::size_t apart = 0;         // pairs proved disjoint by their bounds
+  std::vector<std::size_t> vcs;  // indices in VcSet::vcs of the VCs of the other pairs
+  bool vacuous = false;          // the hypothesis is unsatisfiable (the audit says so)
+};
+
+// The broad phase: bounds every member of every group and adds to set.vcs a VC for each pair whose
+// bounds are not apart (each group's before set.vcs[group.position], so the order is generation's;
+// Vc::same_as follows). Requires options.is_valid(). Call it once, before discharge().
+std::vector<GroupResult> separate_groups(VcSet& set, const DischargeOptions& options);
+
 // Decides every VC of `set` (results in the order of set.vcs); requires options.is_valid(). Adds the queries it needs to set.ctx
 // first (single-threaded), then decides the VCs in parallel.
 std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options);
