@@ -10,8 +10,8 @@
 
 #include "pgcd/geometry/enclosure.h"
 #include "pgcd/geometry/vc_discharge.h"
+#include "analysis.h"
 #include "pgcd/solver/solver.h"
-#include "substitution.h"
 
 namespace pgcd::geometry {
 namespace {
@@ -101,11 +101,16 @@ std::vector<std::pair<std::size_t, std::size_t>> meeting_pairs(const FootprintGr
 }
 
 std::vector<GroupResult> separate_groups(VcSet& set, const DischargeOptions& options) {
+  Analysis analysis(*set.ctx);
+  return separate_groups(set, options, analysis);
+}
+
+std::vector<GroupResult> separate_groups(VcSet& set, const DischargeOptions& options, Analysis& analysis) {
   solver::Context& ctx = *set.ctx;
   std::vector<GroupResult> results(set.groups.size());
   // The requests, built single-threaded (the cone of influence builds formulas).
-  FormulaVariables variables(ctx);
-  ConeOfInfluence cone(ctx, variables);
+  FormulaVariables& variables = analysis.variables;
+  ConeOfInfluence& cone = analysis.cone;
   std::vector<Request> requests;
   std::unordered_map<std::string, std::size_t> request_of;
   std::vector<std::vector<std::optional<std::size_t>>> member_request(set.groups.size());

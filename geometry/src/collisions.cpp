@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "pgcd/solver/smt2.h"
+#include "analysis.h"
 #include "verdict_audit.h"
 #include "pgcd/geometry/witness_recheck.h"
 
@@ -16,13 +17,14 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
   CollisionReport report;
   report.options = options;
   report.set = generate_vcs(info, communication, options.eps);
-  report.groups = separate_groups(report.set, options);
-  report.results = discharge(report.set, options);
+  Analysis analysis(*report.set.ctx);  // one set of memos for the three phases
+  report.groups = separate_groups(report.set, options, analysis);
+  report.results = discharge(report.set, options, analysis);
   recheck_witnesses(info, report.set, report.results, options.eps);
   CollisionSummary& s = report.summary;
   // The VCs that could not be built are not warnings: their reasons are report.set.errors, diagnostics
   // at their place in the model, which the reports print as the model checks' errors.
-  s.warnings = audit_verdicts(report.set, report.results, report.groups, options).warnings;
+  s.warnings = audit_verdicts(report.set, report.results, report.groups, options, analysis).warnings;
   for (const GroupResult& g : report.groups) s.pairs_apart += g.apart;
   s.vcs = report.results.size();
   for (const VcResult& r : report.results) {

@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include "analysis.h"
 #include "pgcd/geometry/separation.h"
 #include "pgcd/solver/solver.h"
 #include "substitution.h"
@@ -1103,10 +1104,15 @@ void demote_unknown_argument_witness(const VcSet& set, const Vc& vc, const Query
 }  // namespace
 
 std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options) {
+  Analysis analysis(*set.ctx);
+  return discharge(set, options, analysis);
+}
+
+std::vector<VcResult> discharge(VcSet& set, const DischargeOptions& options, Analysis& analysis) {
   std::vector<Query> queries;
   queries.reserve(set.vcs.size());
-  FormulaVariables variables(*set.ctx);
-  ConeOfInfluence cone(*set.ctx, variables);
+  FormulaVariables& variables = analysis.variables;
+  ConeOfInfluence& cone = analysis.cone;
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (options.time_limit_seconds > 0)

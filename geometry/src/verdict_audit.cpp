@@ -77,7 +77,7 @@ void top_conjuncts(const solver::Context& ctx, FormulaId f, std::vector<FormulaI
 }  // namespace
 
 AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::vector<GroupResult>& groups,
-                             const DischargeOptions& options) {
+                             const DischargeOptions& options, Analysis& analysis) {
   solver::Context& ctx = *set.ctx;
   AuditFindings findings;
 
@@ -102,8 +102,8 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::ve
   // hypotheses of a fleet's combinations share most of their processes' components, and one query per
   // whole hypothesis was most of the audit. (loosen builds a new formula each time, which query() would
   // not recognise, hence the memos.) A vacuity set is the queries of one hypothesis's components.
-  FormulaVariables variables(ctx);
-  ConeOfInfluence cone(ctx, variables);
+  FormulaVariables& variables = analysis.variables;
+  ConeOfInfluence& cone = analysis.cone;
   std::map<FormulaId, std::size_t> vacuity_of;            // hypothesis -> its vacuity set
   std::map<std::vector<FormulaId>, std::size_t> component_query;  // component (its conjuncts) -> its query
   std::vector<std::vector<std::size_t>> vacuity_sets;
@@ -215,15 +215,18 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::ve
 
   std::vector<solver::Result> answers;
   const auto solve_from = [&](std::size_t from) {
-    std::vector<solver::Box> domains;  // built here, one thread: the memo is not thread-safe
-    for (std::size_t q = from; q < queries.size(); ++q) domains.push_back(domain_of_variables(ctx, variables(queries[q])));
+    // The variables here, one thread (the memo is not thread-safe); each domain in its task (a domain
+    // holds every variable of the context, thousands of queries' domains at once were most of a fleet's
+    // audit memory).
+    std::vector<std::vector<int>> reads;
+    for (std::size_t q = from; q < queries.size(); ++q) reads.push_back(variables(queries[q]));
     answers.resize(queries.size());
     const auto run = [&] {
       tbb::parallel_for(from, queries.size(), [&](std::size_t q) {
         solver::Options so;
         so.max_boxes = small[q] ? std::min<std::size_t>(options.solver_boxes, 2000) : options.solver_boxes;
         so.eps = options.eps;
-        answers[q] = solver::solve(ctx, queries[q], domains[q - from], so);
+        answers[q] = solver::solve(ctx, queries[q], domain_of_variables(ctx, reads[q - from]), so);
       });
     };
     if (options.jobs > 0) {

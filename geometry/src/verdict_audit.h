@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "pgcd/geometry/vc.h"
+#include "analysis.h"
+#include "pgcd/geometry/vc.h"
 #include "pgcd/geometry/vc_discharge.h"
 
 namespace pgcd::geometry {
@@ -23,6 +25,6 @@ struct AuditFindings {
 // get the same two looks: a member whose definedness is not shown makes its apart pairs VCs, unknown
 // (appended to set.vcs and results), and a group whose hypothesis is unsatisfiable is marked vacuous.
 AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::vector<GroupResult>& groups,
-                             const DischargeOptions& options);
+                             const DischargeOptions& options, Analysis& analysis);
 
 }  // namespace pgcd::geometry

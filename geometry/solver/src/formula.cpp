@@ -382,6 +382,7 @@ FormulaId Context::lax(FormulaId f) {
 
 std::vector<Interval> Context::domain() const {
   std::vector<Interval> d;
+  d.reserve(vars_.size());
   for (const Variable& v : vars_) d.push_back(v.domain);
   return d;
 }
