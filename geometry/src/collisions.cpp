@@ -1,5 +1,6 @@
 #include "pgcd/geometry/collisions.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,12 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
   report.set = generate_vcs(info, communication, options.eps);
   Analysis analysis(*report.set.ctx);  // one set of memos for the three phases
   report.groups = separate_groups(report.set, options, analysis);
-  report.results = discharge(report.set, options, analysis);
+  // The time limit bounds both phases together: the discharge gets what the broad phase left.
+  DischargeOptions rest = options;
+  if (options.time_limit_seconds > 0)
+    rest.time_limit_seconds = std::max(1e-3, options.time_limit_seconds -
+                                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  report.results = discharge(report.set, rest, analysis);
   recheck_witnesses(info, report.set, report.results, options.eps);
   CollisionSummary& s = report.summary;
   // The VCs that could not be built are not warnings: their reasons are report.set.errors, diagnostics
