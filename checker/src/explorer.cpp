@@ -96,6 +96,7 @@ struct Expansion {
     std::size_t b = sizeof(*this) + succ.capacity() * sizeof(Candidate) + key.capacity() +
                     s.slots.capacity() * sizeof(Value) + (s.loc.capacity() + s.last.capacity()) * 2 +
                     parent.bytes.capacity() + (parent.ends.capacity() + parent.ids.capacity()) * 4 +
+                    parent.short_leaves.capacity() * 8 +
                     (scratch.ids.capacity() + 1) * 5 + scratch.leaf.capacity();
     for (const auto& c : succ) b += (c.bytes.capacity() > 15 ? c.bytes.capacity() : 0) + c.ends.capacity() * 4;
     return b;

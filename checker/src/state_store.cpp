@@ -158,6 +158,12 @@ StateId StateStore::append(std::string_view b, std::uint64_t h) {
 
 std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h) {
   if (mode_ == Mode::Tree) return insert_key(*tree_->key(b, true));
+  if (mode_ == Mode::Keys) {
+    std::uint64_t k;
+    PGCD_CHECK(b.size() == sizeof k, "state store: a key of another size");
+    std::memcpy(&k, b.data(), sizeof k);
+    return insert_key(k);
+  }
   return insert_entry(b, h);
 }
 
@@ -166,7 +172,42 @@ std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) con
     const auto k = tree_->key(b, false);
     return k ? find_key(*k) : std::nullopt;
   }
+  if (mode_ == Mode::Keys) {
+    std::uint64_t k;
+    PGCD_CHECK(b.size() == sizeof k, "state store: a key of another size");
+    std::memcpy(&k, b.data(), sizeof k);
+    return find_key(k);
+  }
   return find_entry(b, h);
+}
+
+// insert_entry and find_entry for 8-byte keys, comparing the keys directly.
+std::pair<StateId, bool> StateStore::insert_key(std::uint64_t key) {
+  const std::uint64_t h = key_hash(key);
+  const std::uint32_t tag = tag_of(h);
+  std::size_t i = home(h, capacity_);
+  for (;; i = i + 1 == capacity_ ? 0 : i + 1) {
+    const std::uint32_t v = table_[i].load(std::memory_order_relaxed);
+    if (v == 0) break;
+    if (!(v & kMarker) && tag_field(v) == tag && keys_[id_field(v) - 1] == key) return {id_field(v) - 1, false};
+  }
+  PGCD_CHECK(size_ + 2 < (std::size_t{1} << id_bits_), "state store: more states than its ids can number");
+  const auto id = static_cast<StateId>(size_);
+  keys_.push_back(key);
+  ++size_;
+  table_[i].store(tag | (id + 1), std::memory_order_relaxed);
+  if (over_load(size_, capacity_)) grow_to(grown(capacity_));
+  return {id, true};
+}
+
+std::optional<StateId> StateStore::find_key(std::uint64_t key) const {
+  const std::uint64_t h = key_hash(key);
+  const std::uint32_t tag = tag_of(h);
+  for (std::size_t i = home(h, capacity_);; i = i + 1 == capacity_ ? 0 : i + 1) {
+    const std::uint32_t v = table_[i].load(std::memory_order_relaxed);
+    if (v == 0) return std::nullopt;
+    if (!(v & kMarker) && tag_field(v) == tag && keys_[id_field(v) - 1] == key) return id_field(v) - 1;
+  }
 }
 
 std::pair<StateId, bool> StateStore::insert_entry(std::string_view b, std::uint64_t h) {

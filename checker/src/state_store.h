@@ -60,7 +60,14 @@ class StateStore {
 
   static std::uint64_t hash(std::string_view bytes);
   // The hash of an 8-byte key (Tree and Keys modes), and the key as the bytes the store compares.
-  static std::uint64_t key_hash(std::uint64_t key) { return hash(key_bytes(key)); }
+  static std::uint64_t key_hash(std::uint64_t key) {
+    // A 64-bit finalizer (MurmurHash3's fmix64): a bijection that mixes every bit into every bit.
+    key ^= key >> 33;
+    key *= 0xFF51AFD7ED558CCDull;
+    key ^= key >> 33;
+    key *= 0xC4CEB9FE1A85EC53ull;
+    return key ^ (key >> 33);
+  }
   static std::string_view key_bytes(const std::uint64_t& key) {
     return {reinterpret_cast<const char*>(&key), sizeof key};
   }
@@ -88,8 +95,8 @@ class StateStore {
   const StateTree* tree() const { return tree_.get(); }
   std::uint64_t key(StateId id) const { return keys_[id]; }
   // Keys and Tree modes: the raw 8-byte entry operations (no tree: `key` is what is stored).
-  std::pair<StateId, bool> insert_key(std::uint64_t key) { return insert_entry(key_bytes(key), key_hash(key)); }
-  std::optional<StateId> find_key(std::uint64_t key) const { return find_entry(key_bytes(key), key_hash(key)); }
+  std::pair<StateId, bool> insert_key(std::uint64_t key);
+  std::optional<StateId> find_key(std::uint64_t key) const;
   // Whether `bytes` is the state stored as `id` (in hash-compact mode: has its hash).
   bool matches(StateId id, std::string_view bytes) const;
   std::size_t size() const { return size_; }

@@ -1,6 +1,7 @@
 #include "state_tree.h"
 #include "pgcd/frontend/internal_error.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <limits>
@@ -101,93 +102,114 @@ StateTree::StateTree(std::size_t parts, Splitter split, std::uint64_t max_entrie
     return static_cast<std::uint32_t>(parts_ + inner_.size() - 1);
   };
   build(0, static_cast<std::uint32_t>(parts_));
+  parent_.assign(parts_ + inner_.size(), kNone);
+  for (std::size_t j = 0; j < inner_.size(); ++j) {
+    parent_[inner_[j].left] = static_cast<std::uint32_t>(j);
+    parent_[inner_[j].right] = static_cast<std::uint32_t>(j);
+  }
+}
+
+// The leaf id of part [start, start + len) of `bytes`, or nullopt (lookups only) when not interned.
+std::optional<std::uint32_t> StateTree::leaf_id(std::string_view bytes, std::size_t start, std::size_t len,
+                                                bool insert, Scratch& sc) {
+  if (len <= kShortBits) {
+    const std::uint64_t leaf = get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len);
+    if (insert) return short_leaves_.insert_key(leaf).first;
+    return short_leaves_.find_key(leaf);
+  }
+  make_leaf(bytes, start, len, sc.leaf);
+  const std::uint64_t h = StateStore::hash(sc.leaf);
+  if (insert) return kLong | long_leaves_.insert(sc.leaf, h).first;
+  const auto f = long_leaves_.find(sc.leaf, h);
+  if (!f) return std::nullopt;
+  return kLong | *f;
+}
+
+// The id of inner node j (not the root) from its children's ids in `ids`.
+std::optional<std::uint32_t> StateTree::node_id(const std::uint32_t* ids, std::size_t j, bool insert) {
+  const std::uint64_t pair = (static_cast<std::uint64_t>(ids[inner_[j].left]) << 32) | ids[inner_[j].right];
+  if (insert) return nodes_.insert_key(pair).first;
+  return nodes_.find_key(pair);
 }
 
 std::optional<std::uint64_t> StateTree::key(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref,
                                             bool insert, Scratch& sc) {
   const std::size_t total = parts_ + inner_.size();
   sc.ids.resize(total);
-  sc.changed.resize(total);
   std::uint32_t* ids = sc.ids.data();
-  std::uint8_t* changed = sc.changed.data();
-  // With a reference: the bits before `first` equal the reference's, and so do the last `tail` bits
-  // (at the same places when the lengths are equal), found by comparing whole words. A part that lies
-  // at the same place as the reference's and inside one of these is unchanged without looking at it.
-  std::size_t first = 0, tail_from = std::numeric_limits<std::size_t>::max();
-  if (ref) {
-    const std::size_t total = ends[parts_ - 1], rtotal = ref->ends[parts_ - 1];
-    const std::size_t nb = std::min(bytes.size(), ref->bytes.size());
-    std::size_t i = 0;
-    for (; i + 8 <= nb; i += 8)
-      if (std::memcmp(bytes.data() + i, ref->bytes.data() + i, 8) != 0) break;
-    while (i < nb && bytes[i] == ref->bytes[i]) ++i;
-    first = std::min(std::min(total, rtotal), 8 * i);
-    if (total == rtotal) {
-      std::size_t j = bytes.size();  // bytes [j, size) are equal
-      while (j >= 8 && j - 8 >= i && std::memcmp(bytes.data() + j - 8, ref->bytes.data() + j - 8, 8) == 0) j -= 8;
-      while (j > i && bytes[j - 1] == ref->bytes[j - 1]) --j;
-      tail_from = 8 * j;
+  const std::size_t root = inner_.empty() ? 0 : inner_.size() - 1;
+  auto root_key = [&] {
+    return (static_cast<std::uint64_t>(ids[inner_[root].left]) << 32) | ids[inner_[root].right];
+  };
+  if (!ref) {
+    for (std::size_t p = 0; p < parts_; ++p) {
+      const std::size_t start = p ? ends[p - 1] : 0;
+      const auto id = leaf_id(bytes, start, ends[p] - start, insert, sc);
+      if (!id) return std::nullopt;
+      ids[p] = *id;
     }
+    if (inner_.empty()) return ids[0];
+    for (std::size_t j = 0; j < root; ++j) {
+      const auto id = node_id(ids, j, insert);
+      if (!id) return std::nullopt;
+      ids[parts_ + j] = *id;
+    }
+    return root_key();
   }
-  for (std::size_t p = 0; p < parts_; ++p) {
+  // With a reference: every id starts as the reference's. The bits before `first` equal the
+  // reference's, and so do the bits from `tail_from` on when the lengths are equal (found by comparing
+  // whole words); the parts [0, p0) and [p1, parts) lie inside those at the same places as the
+  // reference's (their ends are compared), so they are unchanged without looking at them. Each part
+  // between is compared with the reference's part, and only the changed ones and their ancestors are
+  // looked up.
+  std::memcpy(ids, ref->ids.data(), total * sizeof *ids);
+  const std::size_t bits = ends[parts_ - 1], rbits = ref->ends[parts_ - 1];
+  const std::size_t nb = std::min(bytes.size(), ref->bytes.size());
+  std::size_t i = 0;
+  for (; i + 8 <= nb; i += 8)
+    if (std::memcmp(bytes.data() + i, ref->bytes.data() + i, 8) != 0) break;
+  while (i < nb && bytes[i] == ref->bytes[i]) ++i;
+  const std::size_t first = std::min(std::min(bits, rbits), 8 * i);
+  std::size_t p0 = static_cast<std::size_t>(std::upper_bound(ends, ends + parts_, first) - ends);
+  if (std::memcmp(ends, ref->ends.data(), p0 * sizeof *ends) != 0) p0 = 0;
+  std::size_t p1 = parts_;
+  if (bits == rbits) {
+    std::size_t j = bytes.size();  // bytes [j, size) are equal
+    while (j >= i + 8 && std::memcmp(bytes.data() + j - 8, ref->bytes.data() + j - 8, 8) == 0) j -= 8;
+    while (j > i && bytes[j - 1] == ref->bytes[j - 1]) --j;
+    const auto q = static_cast<std::size_t>(std::lower_bound(ends, ends + parts_, 8 * j) - ends);
+    if (q + 1 < parts_ && std::memcmp(ends + q, ref->ends.data() + q, (parts_ - q) * sizeof *ends) == 0) p1 = q + 1;
+  }
+  p1 = std::max(p1, p0);
+  sc.changed.assign(total, 0);
+  std::uint8_t* dirty = sc.changed.data();
+  bool any = false;
+  for (std::size_t p = p0; p < p1; ++p) {
     const std::size_t start = p ? ends[p - 1] : 0, len = ends[p] - start;
-    if (ref) {
-      const std::size_t rs = p ? ref->ends[p - 1] : 0, rl = ref->ends[p] - rs;
-      if (rl == len && rs == start && (start + len <= first || start >= tail_from)) {
-        ids[p] = ref->ids[p];
-        changed[p] = 0;
-        continue;
-      }
-      if (rl == len && same_bits(bytes, start, ref->bytes, rs, len)) {
-        ids[p] = ref->ids[p];
-        changed[p] = 0;
-        continue;
-      }
-    }
-    changed[p] = 1;
+    const std::size_t rs = p ? ref->ends[p - 1] : 0, rl = ref->ends[p] - rs;
     if (len <= kShortBits) {
-      const std::uint64_t leaf = get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len);
-      if (insert) {
-        ids[p] = short_leaves_.insert_key(leaf).first;
-      } else {
-        const auto f = short_leaves_.find_key(leaf);
-        if (!f) return std::nullopt;
-        ids[p] = *f;
-      }
+      // Compared as the leaf: a part of another length has its closing bit elsewhere.
+      if ((get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len)) == ref->short_leaves[p])
+        continue;
+    } else if (rl == len && ref->short_leaves[p] == 0 && same_bits(bytes, start, ref->bytes, rs, len)) {
       continue;
     }
-    make_leaf(bytes, start, len, sc.leaf);
-    const std::uint64_t h = StateStore::hash(sc.leaf);
-    if (insert) {
-      ids[p] = kLong | long_leaves_.insert(sc.leaf, h).first;
-    } else {
-      const auto f = long_leaves_.find(sc.leaf, h);
-      if (!f) return std::nullopt;
-      ids[p] = kLong | *f;
-    }
+    const auto id = leaf_id(bytes, start, len, insert, sc);
+    if (!id) return std::nullopt;
+    ids[p] = *id;
+    any = true;
+    for (std::uint32_t x = parent_[p]; x != kNone && !dirty[parts_ + x]; x = parent_[parts_ + x]) dirty[parts_ + x] = 1;
   }
+  if (!any) return ref->key;
   if (inner_.empty()) return ids[0];
-  const std::size_t root = inner_.size() - 1;
-  for (std::size_t j = 0; j <= root; ++j) {
-    const Inner& in = inner_[j];
-    if (!changed[in.left] && !changed[in.right]) {  // only with a reference
-      if (j == root) return ref->key;
-      ids[parts_ + j] = ref->ids[parts_ + j];
-      changed[parts_ + j] = 0;
-      continue;
-    }
-    const std::uint64_t pair = (static_cast<std::uint64_t>(ids[in.left]) << 32) | ids[in.right];
-    if (j == root) return pair;
-    if (insert) {
-      ids[parts_ + j] = nodes_.insert_key(pair).first;
-    } else {
-      const auto f = nodes_.find_key(pair);
-      if (!f) return std::nullopt;
-      ids[parts_ + j] = *f;
-    }
-    changed[parts_ + j] = 1;
+  // Children before parents (the shape's order).
+  for (std::size_t j = 0; j < root; ++j) {
+    if (!dirty[parts_ + j]) continue;
+    const auto id = node_id(ids, j, insert);
+    if (!id) return std::nullopt;
+    ids[parts_ + j] = *id;
   }
-  internal_error("state tree: no root", __FILE__, __LINE__);
+  return root_key();
 }
 
 std::optional<std::uint64_t> StateTree::key(std::string_view bytes, bool insert) {
@@ -203,6 +225,7 @@ void StateTree::unpack(std::uint64_t key, Unpacked& out) const {
   out.key = key;
   out.ids.resize(total);
   out.ends.resize(parts_);
+  out.short_leaves.resize(parts_);
   if (inner_.empty()) {
     out.ids[0] = static_cast<std::uint32_t>(key);
   } else {
@@ -224,10 +247,12 @@ void StateTree::unpack(std::uint64_t key, Unpacked& out) const {
       const auto len = static_cast<unsigned>(std::bit_width(leaf) - 1);
       w.put(leaf & ~(std::uint64_t{1} << len), len);
       out.ends[p] = static_cast<std::uint32_t>(w.bits());
+      out.short_leaves[p] = leaf;
       continue;
     }
     const std::string_view leaf = long_leaves_.bytes(id & ~kLong);
     const std::size_t len = leaf_bits(leaf);
+    out.short_leaves[p] = 0;
     for (std::size_t o = 0; o < len; o += kChunk) {
       const auto n = static_cast<unsigned>(std::min<std::size_t>(kChunk, len - o));
       w.put(get_bits(leaf, o, n), n);

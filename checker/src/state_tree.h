@@ -72,6 +72,7 @@ class StateTree {
     std::string bytes;
     std::vector<std::uint32_t> ends;
     std::vector<std::uint32_t> ids;
+    std::vector<std::uint64_t> short_leaves;  // per part its short leaf (0: a long one)
     std::uint64_t key = 0;
   };
   // Per-thread buffers of key().
@@ -111,9 +112,15 @@ class StateTree {
     std::uint32_t left, right;
   };
 
+  std::optional<std::uint32_t> leaf_id(std::string_view bytes, std::size_t start, std::size_t len, bool insert,
+                                       Scratch& sc);
+  std::optional<std::uint32_t> node_id(const std::uint32_t* ids, std::size_t j, bool insert);
+
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::size_t parts_;
   Splitter split_;
   std::vector<Inner> inner_;
+  std::vector<std::uint32_t> parent_;  // per leaf and inner node: the inner node above it (kNone: root)
   static constexpr std::uint32_t kLong = 0x80000000u;  // a leaf id in long_leaves_
   static constexpr unsigned kShortBits = 56;           // the longest part of a short leaf
   StateStore short_leaves_;  // Keys: a part of <= 56 bits, a closing 1 bit above it
