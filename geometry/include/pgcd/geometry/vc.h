@@ -131,7 +131,9 @@ struct VcSet {
 };
 
 // Generates every VC of SEMANTICS §5, each once, in a stable order: abstraction VCs, the initial-state
-// VCs, then per combination (discovery order) pre, inv, post. `info` and the programs must outlive the set.
+// VCs, then per combination (discovery order) pre, inv, post; the collision pairs of each phase are a
+// FootprintGroup, whose pairs separate_groups (vc_discharge.h) proves apart or makes VCs of, in their
+// place in that order. `info` and the programs must outlive the set.
 // `eps` is the equality tolerance: equalities of annotations mean |a - b| <= eps also where they are
 // assumed (SEMANTICS §5).
 VcSet generate_vcs(const frontend::ModelInfo& info, const checker::CheckResult& communication, double eps);
