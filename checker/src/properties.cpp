@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "local_chains.h"
+#include "state_tree.h"
 #include "transitions.h"
 
 namespace pgcd::checker {
@@ -176,35 +177,58 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   const Step merged_hint{StepKind::Local, kNoProcess, kNoProcess, 0};
   // A state's successors are all encoded and their table slots prefetched before they are looked up,
   // so that the cache misses of the lookups overlap (the search does the same, explorer.h).
+  // With the tree store (state_tree.h) a successor's key is looked up from the expanded state's tree,
+  // as in the search, and then its slot is prefetched.
   std::vector<std::string> encs;
   std::vector<std::uint64_t> hashes;
-  std::string stored;  // a state's bytes rebuilt by the tree store
+  std::vector<std::optional<std::uint64_t>> keys;
+  const StateTree* tree = x.store.tree();
+  StateTree::Unpacked unpacked;
+  StateTree::Scratch scratch;
+  std::vector<std::uint32_t> ends(m.procs.size());
   auto encode = [&](std::size_t k, const State& t) {
     if (encs.size() <= k) {
       encs.resize(k + 1);
       hashes.resize(k + 1);
+      keys.resize(k + 1);
     }
     encs[k].clear();
+    if (tree) {
+      encode_state(m, t, encs[k], ends.data());
+      keys[k] = tree->find_key(encs[k], ends.data(), &unpacked, scratch);
+      if (keys[k]) x.store.prefetch(StateStore::key_hash(*keys[k]));
+      return;
+    }
     encode_state(m, t, encs[k]);
     hashes[k] = StateStore::hash(encs[k]);
     x.store.prefetch(hashes[k]);
   };
+  auto find = [&](std::size_t k) -> std::optional<StateId> {
+    if (!tree) return x.store.find(encs[k], hashes[k]);
+    // No key: some part or node of it is not interned, so it is not stored (beyond a limit).
+    return keys[k] ? x.store.find_key(*keys[k]) : std::nullopt;
+  };
   auto expand = [&](StateId id) {
     Frame f{id, {}, 0};
-    decode_state(m, x.store.bytes(id, stored), s);
+    if (tree) {
+      tree->unpack(x.store.key(id), unpacked);
+      decode_state(m, unpacked.bytes, s);
+    } else {
+      decode_state(m, x.store.bytes(id), s);
+    }
     if (por) {
       chains.clear();
       merged_edges(m, *por, s, EdgeSet::AllZeroTime, chains);
       for (std::size_t k = 0; k < chains.size(); ++k) encode(k, chains[k].state);
       for (std::size_t k = 0; k < chains.size(); ++k)
-        if (auto t = x.store.find(encs[k], hashes[k])) f.succ.push_back({*t, merged_hint});
+        if (auto t = find(k)) f.succ.push_back({*t, merged_hint});
       return f;
     }
     succs.clear();
     zero_time_steps(m, s, succs);
     for (std::size_t k = 0; k < succs.size(); ++k) encode(k, succs[k].state);
     for (std::size_t k = 0; k < succs.size(); ++k)  // unstored: beyond a limit
-      if (auto t = x.store.find(encs[k], hashes[k])) f.succ.push_back({*t, succs[k].step});
+      if (auto t = find(k)) f.succ.push_back({*t, succs[k].step});
     return f;
   };
   std::vector<Frame> stack;
