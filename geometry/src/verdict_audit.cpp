@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <map>
 #include <optional>
-#include <set>
 #include <unordered_map>
 
 #include <tbb/global_control.h>
@@ -291,9 +290,10 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::ve
   }
   // A member whose definedness is not shown: its pairs proved apart are VCs after all, unknown (added
   // at the end of set.vcs; a pair of two such members once).
-  std::vector<std::set<std::size_t>> undefined(set.groups.size());
+  std::vector<std::map<std::size_t, bool>> undefined(set.groups.size());  // member -> a state shows it undefined
   for (const MemberCheck& c : member_checks) {
-    if (c.whole && answers[*c.whole].verdict != solver::Verdict::Unsat) undefined[c.group].insert(c.member);
+    if (c.whole && answers[*c.whole].verdict != solver::Verdict::Unsat)
+      undefined[c.group][c.member] = answers[*c.whole].verdict == solver::Verdict::Sat;
   }
   for (std::size_t g = 0; g < set.groups.size(); ++g) {
     const FootprintGroup& group = set.groups[g];
@@ -307,10 +307,14 @@ AuditFindings audit_verdicts(VcSet& set, std::vector<VcResult>& results, std::ve
         gr.vcs.push_back(set.vcs.size());
         --gr.apart;
         set.vcs.push_back(pair_vc(set, group, i, j));
+        const auto at = undefined[g].find(undefined[g].count(i) ? i : j);
         VcResult r;
         r.verdict = VcVerdict::Unknown;
-        r.how = "the footprints' bounding boxes are apart, but the definedness of a footprint's terms (sqrt, division, "
-                "atan2, tan) could not be proved under the hypotheses";
+        r.how = std::string("the footprints' bounding boxes are apart, but ") +
+                (at->second ? "a state the hypotheses admit makes a term of " + group.members[at->first].name +
+                                  "'s footprint undefined (sqrt of a negative, division by zero, atan2(0, 0) or tan at a pole)"
+                            : "the definedness of the terms of " + group.members[at->first].name +
+                                  "'s footprint (sqrt, division, atan2, tan) could not be proved");
         results.push_back(std::move(r));
       }
     }

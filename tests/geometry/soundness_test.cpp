@@ -495,6 +495,44 @@ annotate A { A0: x == -5; }
   EXPECT_FALSE(testing::apart_by_broad_phase(*free->report, "c1/pre-collision/A/B"));
 }
 
+// A pair the broad phase proves apart rests on its footprints' terms being defined, as a VC does: A's
+// footprint sits at sqrt(x) - 5, apart from B at 5 for every x, but where x may be negative the term is
+// undefined, and the pair is a VC again, unknown; with x >= 1 assumed it is proved apart.
+TEST(Soundness, APairApartWithAnUndefinedFootprintTermIsUnknown) {
+  const std::string blocks = R"(
+type Rooted {
+  state x between -10 and 10;
+  footprint own = box(root * translate(sqrt(x) - 5, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Stay() { modifies; }
+}
+type Block {
+  state x between -10 and 10;
+  footprint own = box(root * translate(x, 0, 0), point(0, 0, 0.25), vector(0.25, 0.25, 0.25));
+  motion Stay() { modifies; }
+}
+process A : Rooted on world program { A0: m_Stay; }
+process B : Block on world program { B0: m_Stay; }
+initial A { x = 4; }
+initial B { x = 5; }
+annotate B { B0: x == 5; }
+)";
+  const auto maybe = run_model("broad-undefined", blocks + "annotate A { A0: x >= -1; }\n");
+  ASSERT_TRUE(maybe->report);
+  const CollisionReport& r = *maybe->report;
+  EXPECT_EQ(verdict_of(r, "c1/pre-collision/A/B"), VcVerdict::Unknown) << listing(r);
+  for (std::size_t i = 0; i < r.set.vcs.size(); ++i) {
+    if (r.set.vcs[i].id == "c1/pre-collision/A/B") {
+      EXPECT_EQ(r.results[i].how.rfind("the footprints' bounding boxes are apart, but a state the hypotheses admit makes a "
+                                       "term of A's footprint undefined", 0), 0u) << r.results[i].how;
+    }
+  }
+  EXPECT_GE(r.summary.unknown, 1u);
+  const auto defined = run_model("broad-defined", blocks + "annotate A { A0: x >= 1; }\n");
+  ASSERT_TRUE(defined->report);
+  EXPECT_TRUE(testing::apart_by_broad_phase(*defined->report, "c1/pre-collision/A/B")) << listing(*defined->report);
+  for (const Vc& vc : defined->report->set.vcs) EXPECT_NE(vc.id, "c1/pre-collision/A/B");
+}
+
 // 15. "Post implies next annotation" follows the paths the communication check found: the branch that
 // the tracked `mode` rules out gives no VC (it was a false refutation of A2's annotation).
 TEST(Soundness, PathsThatTrackedDataRulesOutGiveNoVc) {
