@@ -285,6 +285,9 @@ class Search {
     StateStore t(StateStore::Mode::Tree, max_states_, m_.procs.size(), part_splitter(m_));
     for (StateId id = 0; id < x_.store.size(); ++id)
       PGCD_CHECK(t.insert(x_.store.bytes(id)) == std::make_pair(id, true), "tree store: a state renumbered");
+    // Compared without the unused ends of their last blocks (up to 1 MiB, a lot at this size).
+    x_.store.shrink_to_fit();
+    t.shrink_to_fit();
     if (t.memory_bytes() * 100 > x_.store.memory_bytes() * 85) return;
     x_.store = std::move(t);
     tree_ = x_.store.tree();

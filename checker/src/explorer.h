@@ -29,10 +29,11 @@
 // those of the current one (the lookups are cache misses: a third of the time of a large search).
 //
 // Storage: the store keeps bit-packed state bytes (state.h), or for wide states their trees
-// (state_tree.h: each state an 8-byte key over shared, interned process parts), or, with hash
-// compaction, only a 64-bit hash per state plus the frontier's bytes; parent links cost about half a byte per state
-// (parent_index.h) and traces replay the steps (trace.cpp). Memory limits count the store, the
-// links, the combinations and the chunk buffers.
+// (state_tree.h: each state an 8-byte key over shared, interned process parts; a search starts flat
+// and moves to the tree at 65,536 states when the tree is then at most 85% of the flat bytes), or, with
+// hash compaction, only a 64-bit hash per state plus the frontier's bytes; parent links cost about half
+// a byte per state (parent_index.h) and traces replay the steps (trace.cpp). Memory limits count the
+// store, the links, the combinations and the chunk buffers.
 #pragma once
 
 #include <cstdint>

@@ -4,45 +4,59 @@
 // Layout. A state's canonical bytes (state.h) are one bit stream made of one contiguous part per
 // process, process 0 first. Each part is a *leaf*: its bits followed by a closing 1 bit, zero padded to
 // a byte, interned once (equal parts of different processes share a leaf): a part of up to 56 bits as
-// the 64-bit number of those bytes in `short_leaves_` (a store of 8-byte keys: its id is the leaf id),
-// a longer one as its bytes in `long_leaves_` (lossless; leaf id = kLong | its id). The P leaves of a state are the leaves of a fixed balanced binary
-// tree (the same shape for every state: node(lo, hi) has children node(lo, mid) and node(mid, hi),
-// mid = lo + (hi - lo + 1) / 2, and node(p, p + 1) is leaf p). Every internal node but the root is the
-// pair (left id, right id) of its children's ids, interned once in `nodes_` (a store of 8-byte keys,
-// dense 32-bit node ids; a pair is interpreted by its place in the shape, so nodes at different places
-// may share an id without ambiguity). The root is not interned here: its pair, packed into 64 bits
-// (left << 32 | right), is the state's *key*, which the visited set (StateStore, Mode::Tree) stores as
-// the state's 8 bytes and looks up in its table. With one process the key is the leaf id.
+// the 64-bit number of those bytes (bits | 1 << length) in `short_leaves_`, a store of 8-byte keys
+// whose id is the leaf id; a longer part as its bytes in `long_leaves_` (lossless; leaf id = kLong | its
+// id). The P leaves of a state are the leaves of a fixed balanced binary tree (the same shape for every
+// state: node(lo, hi) has children node(lo, mid) and node(mid, hi), mid = lo + (hi - lo + 1) / 2, and
+// node(p, p + 1) is leaf p). Every internal node but the root is the pair (left id, right id) of its
+// children's ids, interned once in `nodes_` (a store of 8-byte keys, dense 32-bit node ids; a pair is
+// read by its place in the shape, so nodes at different places may share an id without ambiguity). The
+// root is not interned here: its pair, packed into 64 bits (left << 32 | right), is the state's *key*,
+// which the visited set (StateStore, Mode::Tree) stores as the state's 8 bytes, by state id, and looks
+// up in its table of 32-bit slots (hash: key_hash). With one process the key is the leaf id.
 //
 // Cost. A stored state costs its 8-byte key and its table slot (StateStore: 4 bytes at load 0.64-0.8),
-// plus the leaves and nodes no earlier state had. States that differ from stored ones in a few processes
-// share every subtree over the other processes: in a search where each step changes one or two processes,
-// the new nodes per new state stay few, and on a product of independent processes the node count is
-// far below the state count (a node over half the processes takes as many values as that half does).
-// Where the states are narrow (a few bytes) the flat Lossless store is smaller (and faster), and the
-// explorer keeps it: it starts flat and, at 65,536 states, builds the tree of the states so far and
-// moves to it only if it takes at most 85% of the flat bytes (explorer.cpp, try_tree).
+// plus the leaves and nodes no earlier state had, and, as in the flat store, about half a byte of
+// parent link (parent_index.h): 13.5 to 15 bytes in all. States that differ from stored ones in a few
+// processes share every subtree over the other processes, so in a search where each step changes one or
+// two processes the new nodes per new state stay few, and on a product of independent processes the
+// node count is far below the state count (a node over half the processes takes as many values as that
+// half does). Measured with --no-por: fetch N=32 (33 processes, 10^7 states) 38.7 -> 13.8 bytes per
+// state, turntable N=12 (13 processes) 22.1 -> 13.75; the nodes and leaves were well under a byte per
+// state in both. Where the states are narrow (a few bytes) the flat Lossless store is smaller and
+// faster, and the explorer keeps it: it starts flat and, at 65,536 states, builds the tree of the
+// states so far and moves to it only if it takes at most 85% of the flat bytes (explorer.cpp,
+// try_tree). The leaf and node ids have 31 bits, at most 8 per state of max_states (an internal error
+// beyond: far more than any search needs, since every state adds at most P - 1 nodes and P leaves and
+// in practice a small fraction of one).
 //
 // Losslessness and soundness. Interning is injective: a leaf id names exactly one bit string (the
 // closing 1 bit makes its length recoverable: the part is the bits below the highest set bit), and a
 // node id exactly one pair of ids. By induction over the shape, a key determines every node and leaf id
 // below it, hence every part, hence (concatenating the parts in order) the canonical bytes: unpack
-// rebuilds them exactly. Conversely the key is a function of the bytes (the split into parts is the
-// encoder's, and interning returns the id of an equal string or pair). So two states have equal keys
-// if and only if their canonical bytes are equal: the visited set keyed by the key holds exactly the
-// states the flat store would hold, numbered in the same insertion order, and the search (verdicts,
-// counts, combinations, traces, for every -j) cannot tell the stores apart. Node and leaf ids are
-// assigned only where the store is written by one thread (insert, and the commit of a parallel batch,
-// in candidate order), so they too are the same for every -j.
+// rebuilds them exactly. Conversely the key is a function of the bytes: the parts are those of the
+// encoder (whose ends the explorer passes; other callers get the same ends by decoding and encoding
+// again), and interning returns the id of an equal string or pair. So two states have equal keys if and
+// only if their canonical bytes are equal: the visited set keyed by the key holds exactly the states the
+// flat store would hold, numbered in the same insertion order, and the search (verdicts, counts,
+// combinations, traces, for every -j) cannot tell the stores apart. Leaf and node ids are assigned only
+// where the store is written by one thread (an insert, or the commit of a parallel batch, in candidate
+// order), so they too are the same for every -j.
 //
 // Incremental keys. A successor differs from the state it was expanded from in the parts of the
-// processes that moved. key() takes that state's unpacked tree as a reference: a part whose bits equal
-// the reference's part keeps its leaf id, and a node whose two children kept their ids keeps its id, so
-// only the paths from the changed leaves to the root are looked up. Lookups only (insert = false) are
-// safe on any number of threads while nobody inserts; they fail (nullopt) when some part or node is not
-// interned yet, and then no stored state equals this one (every stored state's parts and nodes are
-// interned), so the candidate is new, and its key is made by inserting, in candidate order, when it is
-// stored.
+// processes that moved. key() takes that state's unpacked tree as a reference: the parts that lie before
+// the first byte in which the two streams differ, or (equal lengths) after the last one, at the same
+// places as the reference's, keep their leaf ids without being looked at; each part between is compared
+// with the reference's part (a short one as its leaf number); a node keeps its id unless a leaf below it
+// changed, and only the ancestors of changed leaves are looked up. Lookups only (insert = false) are safe
+// on any number of threads while nobody inserts; they fail (nullopt) when some part or node is not
+// interned, and then no stored state equals this one (every stored state's parts and nodes are
+// interned). The explorer looks up every successor's key while expanding; one without a key is new, and
+// cannot equal a successor with a key either (the two would have the same parts and nodes), so a
+// parallel batch claims only the keyed ones and leaves the others (Claim::Pending) to its commit, which
+// in candidate order makes their keys by interning (equal ones among them then find each other), so the
+// ids are those of the sequential search. With one job the lookups of a chunk run before its inserts,
+// so a key may be missing only because an earlier candidate interns it later: the insert makes it then.
 #pragma once
 
 #include <cstdint>
