@@ -78,7 +78,11 @@ void print_collisions_text(const checker::CheckResult& communication, const geom
       << " refuted, " << s.unknown << " unknown, " << seconds(s.seconds) << ", eps = " << num(eps) << "\n";
   if (s.pairs_apart > 0)
     out << "broad phase: " << s.pairs_apart << " more pair" << (s.pairs_apart == 1 ? "" : "s")
-        << " of footprints proved disjoint by their bounding boxes over every state (not VCs; --json lists the boxes)\n";
+        << " of footprints proved disjoint by their bounding boxes over every state (not VCs; --json lists the boxes)"
+        << (s.pairs_apart_vacuous > 0 ? ", " + std::to_string(s.pairs_apart_vacuous) +
+                                             " of them vacuously (their combination's hypotheses are unsatisfiable)"
+                                       : std::string())
+        << "\n";
   out << "verdict: " << overall(s);
   if (s.refuted > 0) out << " (a VC is false: see the witnesses above)";
   else if (s.unknown > 0) out << " (some VCs could not be decided; nothing is claimed for them)";
@@ -102,6 +106,7 @@ std::string collisions_json(const checker::CheckResult& communication, const geo
   j["summary"] = {{"vcs", report.summary.vcs},         {"proved", report.summary.proved},
                   {"refuted", report.summary.refuted}, {"unknown", report.summary.unknown},
                   {"vacuous", report.summary.vacuous}, {"pairs_apart", report.summary.pairs_apart},
+                  {"pairs_apart_vacuous", report.summary.pairs_apart_vacuous},
                   {"seconds", report.summary.seconds}};
   json errors = json::array();
   for (const frontend::Diagnostic& e : report.set.errors) {

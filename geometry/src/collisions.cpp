@@ -31,7 +31,10 @@ CollisionReport check_collisions(const frontend::ModelInfo& info, const checker:
   // The VCs that could not be built are not warnings: their reasons are report.set.errors, diagnostics
   // at their place in the model, which the reports print as the model checks' errors.
   s.warnings = audit_verdicts(report.set, report.results, report.groups, options, analysis).warnings;
-  for (const GroupResult& g : report.groups) s.pairs_apart += g.apart;
+  for (const GroupResult& g : report.groups) {
+    s.pairs_apart += g.apart;
+    if (g.vacuous) s.pairs_apart_vacuous += g.apart;
+  }
   s.vcs = report.results.size();
   for (const VcResult& r : report.results) {
     switch (r.verdict) {

@@ -533,6 +533,32 @@ annotate B { B0: x == 5; }
   for (const Vc& vc : defined->report->set.vcs) EXPECT_NE(vc.id, "c1/pre-collision/A/B");
 }
 
+// Vacuity is reported for the pairs the broad phase proves apart as for VCs: C's annotation contradicts
+// itself, so the pre phase's hypothesis is unsatisfiable; A and B are still bounded (their conjuncts are
+// satisfiable) and apart, and that pair is counted as proved vacuously.
+TEST(Soundness, PairsApartInAVacuousCombinationAreCountedVacuous) {
+  const auto run = run_model("broad-vacuous", std::string(kBlock) + R"(
+process A : Block on world program { A0: m_Stay; }
+process B : Block on world program { B0: m_Stay; }
+process C : Block on world program { C0: m_Stay; }
+initial A { x = -5; }
+initial B { x = 5; }
+initial C { x = 1; }
+annotate A { A0: x == -5; }
+annotate B { B0: x == 5; }
+annotate C { C0: x == 1 && x == 2; }
+)");
+  ASSERT_TRUE(run->report);
+  const CollisionReport& r = *run->report;
+  EXPECT_TRUE(testing::apart_by_broad_phase(r, "c1/pre-collision/A/B")) << listing(r);
+  EXPECT_GE(r.summary.pairs_apart_vacuous, 1u) << listing(r);
+  EXPECT_LE(r.summary.pairs_apart_vacuous, r.summary.pairs_apart);
+  bool vacuous_group = false;
+  for (std::size_t g = 0; g < r.set.groups.size(); ++g)
+    if (r.set.groups[g].kind == VcKind::PreCollision && r.groups[g].vacuous) vacuous_group = true;
+  EXPECT_TRUE(vacuous_group);
+}
+
 // 15. "Post implies next annotation" follows the paths the communication check found: the branch that
 // the tracked `mode` rules out gives no VC (it was a false refutation of A2's annotation).
 TEST(Soundness, PathsThatTrackedDataRulesOutGiveNoVc) {

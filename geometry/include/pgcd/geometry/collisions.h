@@ -22,6 +22,7 @@ struct CollisionSummary {
   // Pairs of footprints proved disjoint by the broad phase, not VCs (CollisionReport::groups lists the
   // bounds that prove them): with the VCs, every pair of every combination's phases is accounted for.
   std::size_t pairs_apart = 0;
+  std::size_t pairs_apart_vacuous = 0;  // of those: in groups whose hypotheses are unsatisfiable
   // The model contradicts itself: a vacuous initial state, vacuous combinations. (The expressions
   // without a symbolic form, each making the VCs built from it unknown, are the set's errors.)
   std::vector<std::string> warnings;
