@@ -59,6 +59,17 @@ VcShape vc_shape(VcKind kind) {
 
 namespace {
 
+// A footprint VC's shapes and their membership formulas at the footprint point (-1 for a hull: its VCs
+// are decided by enclosures only, and have no witness search).
+void set_footprints(Vc& vc, const SymPoint& point, SymShape a, SymShape b, FormulaId in_a, FormulaId in_b) {
+  if (in_a < 0 || in_b < 0) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
+  vc.point = point;
+  vc.in_a = in_a;
+  vc.in_b = in_b;
+  vc.a = std::move(a);
+  vc.b = std::move(b);
+}
+
 std::string entry_text(const checker::ComboEntry& e) {
   if (!e.motion) {
     if (e.loc.line == 0) return e.process + ": parked (never moved)";
@@ -432,17 +443,7 @@ class Generator {
   void add_footprint_vc(Vc vc, SymShape a, SymShape b) {
     const auto in_a = model_->inside(point_, a);
     const auto in_b = model_->inside(point_, b);
-    add_footprint_vc(std::move(vc), std::move(a), std::move(b), in_a, in_b);
-  }
-  // With the membership formulas of a and b at the footprint point built already (nullopt for a hull:
-  // its VCs are decided by enclosures only, and have no witness search).
-  void add_footprint_vc(Vc vc, SymShape a, SymShape b, std::optional<FormulaId> in_a, std::optional<FormulaId> in_b) {
-    if (!in_a || !in_b) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
-    vc.point = point_;
-    vc.in_a = in_a ? *in_a : -1;
-    vc.in_b = in_b ? *in_b : -1;
-    vc.a = std::move(a);
-    vc.b = std::move(b);
+    set_footprints(vc, point_, std::move(a), std::move(b), in_a ? *in_a : -1, in_b ? *in_b : -1);
     out_.vcs.push_back(std::move(vc));
   }
 
@@ -1060,12 +1061,7 @@ Vc pair_vc(const VcSet& set, const FootprintGroup& group, std::size_t i, std::si
     vc.error = why.empty() ? "a footprint has no symbolic form" : why;
     return vc;
   }
-  if (a.in < 0 || b.in < 0) vc.note = "a hull footprint has no membership formula: decided by enclosures only";
-  vc.point = set.point;
-  vc.in_a = a.in;
-  vc.in_b = b.in;
-  vc.a = a.shape;
-  vc.b = b.shape;
+  set_footprints(vc, set.point, *a.shape, *b.shape, a.in, b.in);
   return vc;
 }
 

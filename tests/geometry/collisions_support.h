@@ -45,15 +45,9 @@ inline std::shared_ptr<CollisionRun> run_collisions(const std::string& path, boo
 inline bool apart_by_broad_phase(const CollisionReport& r, const std::string& id) {
   for (std::size_t g = 0; g < r.set.groups.size(); ++g) {
     const FootprintGroup& group = r.set.groups[g];
-    std::string prefix = "c";  // appended: GCC 12 warns falsely on "c" + std::to_string()
-    prefix += std::to_string(group.combination + 1);
-    prefix += '/';
-    prefix += vc_kind_name(group.kind);
-    prefix += '/';
-    if (id.rfind(prefix, 0) != 0) continue;
     for (std::size_t i = 0; i < group.members.size(); ++i) {
       for (std::size_t j = i + 1; j < group.members.size(); ++j) {
-        if (!group.pairs(i, j) || id != prefix + group.members[i].name + "/" + group.members[j].name) continue;
+        if (!group.pairs(i, j) || pair_vc(r.set, group, i, j).id != id) continue;
         const auto& a = r.groups[g].bounds[i];
         const auto& b = r.groups[g].bounds[j];
         if (!a || !b) return false;
