@@ -43,6 +43,15 @@ std::atomic<std::uint32_t>* allocate_table(std::size_t capacity, std::size_t& by
   for (std::size_t i = 0; i < capacity; ++i) new (&t[i]) std::atomic<std::uint32_t>(0);
   return t;
 }
+
+// A state of Keys mode: its 8-byte key.
+std::uint64_t key_of(std::string_view b) {
+  std::uint64_t k;
+  PGCD_CHECK(b.size() == sizeof k, "state store: a key of another size");
+  std::memcpy(&k, b.data(), sizeof k);
+  return k;
+}
+
 }  // namespace
 
 void StateStore::FreeTable::operator()(std::atomic<std::uint32_t>* p) const { std::free(p); }
@@ -158,12 +167,7 @@ StateId StateStore::append(std::string_view b, std::uint64_t h) {
 
 std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h) {
   if (mode_ == Mode::Tree) return insert_key(*tree_->key(b, true));
-  if (mode_ == Mode::Keys) {
-    std::uint64_t k;
-    PGCD_CHECK(b.size() == sizeof k, "state store: a key of another size");
-    std::memcpy(&k, b.data(), sizeof k);
-    return insert_key(k);
-  }
+  if (mode_ == Mode::Keys) return insert_key(key_of(b));
   return insert_entry(b, h);
 }
 
@@ -172,12 +176,7 @@ std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) con
     const auto k = tree_->key(b, false);
     return k ? find_key(*k) : std::nullopt;
   }
-  if (mode_ == Mode::Keys) {
-    std::uint64_t k;
-    PGCD_CHECK(b.size() == sizeof k, "state store: a key of another size");
-    std::memcpy(&k, b.data(), sizeof k);
-    return find_key(k);
-  }
+  if (mode_ == Mode::Keys) return find_key(key_of(b));
   return find_entry(b, h);
 }
 
