@@ -61,9 +61,10 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   limits.merge_local_chains = options.partial_order_reduction;
   limits.jobs = options.jobs;
   limits.hash_compact = options.hash_compact;
-  limits.store = options.store == CheckOptions::Store::Flat   ? ExploreLimits::Store::Flat
-                 : options.store == CheckOptions::Store::Tree ? ExploreLimits::Store::Tree
-                                                              : ExploreLimits::Store::Auto;
+  limits.store = options.store == CheckOptions::Store::Flat    ? ExploreLimits::Store::Flat
+                 : options.store == CheckOptions::Store::Codes ? ExploreLimits::Store::Codes
+                 : options.store == CheckOptions::Store::Tree  ? ExploreLimits::Store::Tree
+                                                               : ExploreLimits::Store::Auto;
   limits.max_distinct_values = options.data == DataSemantics::Tracked ? options.max_distinct_values : 0;
   // Without decodable states find_zeno needs the zero-time edges; only worth keeping if a cycle may exist.
   limits.record_zero_edges =
@@ -105,6 +106,12 @@ CheckResult check_communication(const SystemSpec& system, const CheckOptions& op
   const double per_state_bytes = static_cast<double>(x.store.memory_bytes() + x.parents.memory_bytes());
   r.stats.bytes_per_state = x.store.size() ? per_state_bytes / static_cast<double>(x.store.size()) : 0.0;
   r.stats.states_per_second = x.seconds > 0 ? static_cast<double>(x.store.size()) / x.seconds : 0.0;
+  switch (x.store.mode()) {
+    case StateStore::Mode::Codes: r.stats.store = "codes"; break;
+    case StateStore::Mode::Tree: r.stats.store = "tree"; break;
+    case StateStore::Mode::HashCompact: r.stats.store = "hashes"; break;
+    default: r.stats.store = "flat"; break;
+  }
   r.deadlock_states = x.deadlock_count;
   r.exhaustive = x.store.lossless();
   r.omission_probability = x.store.omission_bound();

@@ -39,11 +39,12 @@ double since(Clock::time_point t0) {
 struct Candidate {
   Step step;  // a merged transition: its first step
   std::string bytes;
-  std::uint64_t hash = 0;  // of the bytes; with the tree store, of the key (when keyed)
-  // The tree store (state_tree.h): where each process's part of the bytes ends, and the key when the
-  // lookups of expand found it (else the state is new, and its key is made when it is stored).
+  std::uint64_t hash = 0;  // of the bytes; with a tree store, of the entry (when keyed)
+  // A tree store (state_tree.h, either layout): where each process's part of the bytes ends, and the
+  // entry when the lookups of expand found it (else the state is new, and its entry is made when it is
+  // stored).
   std::vector<std::uint32_t> ends;
-  std::uint64_t key = 0;
+  std::string entry;
   bool keyed = false;
   // A merged transition (local_chains.h): its branch steps, each with the location it was taken at.
   bool merged = false;
@@ -66,9 +67,11 @@ struct Expansion {
   std::string round_error;  // a round is due but a duration could not be computed
   std::uint32_t children = 0;  // new states among the successors
   std::size_t mem = 0;         // memory_bytes() when last expanded in parallel
-  // The tree store: the expanded state unpacked (its bytes, and the reference of its successors' keys).
+  // A tree store: the expanded state unpacked (its bytes, and the reference of its successors'
+  // entries), and a successor's entry made after expand.
   StateTree::Unpacked parent;
   StateTree::Scratch scratch;
+  std::string entry;
 
   // `tree`: the tree store's tree, looked up (not written) for the successor's key.
   void push(const Model& m, const Step& step, const State& t, const StateTree* tree) {
@@ -86,19 +89,19 @@ struct Expansion {
     }
     c.ends.resize(m.procs.size());
     encode_state(m, t, c.bytes, c.ends.data());
-    const auto k = tree->find_key(c.bytes, c.ends.data(), &parent, scratch);
-    c.keyed = k.has_value();
-    c.key = k.value_or(0);
-    c.hash = c.keyed ? StateStore::key_hash(c.key) : 0;
+    c.keyed = tree->find_entry(c.bytes, c.ends.data(), &parent, scratch, c.entry);
+    c.hash = c.keyed ? tree->entry_hash(c.entry) : 0;
   }
 
   std::size_t memory_bytes() const {
     std::size_t b = sizeof(*this) + succ.capacity() * sizeof(Candidate) + key.capacity() +
                     s.slots.capacity() * sizeof(Value) + (s.loc.capacity() + s.last.capacity()) * 2 +
                     parent.bytes.capacity() + (parent.ends.capacity() + parent.ids.capacity()) * 4 +
-                    parent.short_leaves.capacity() * 8 +
+                    parent.short_leaves.capacity() * 8 + parent.entry.capacity() + entry.capacity() +
                     (scratch.ids.capacity() + 1) * 5 + scratch.leaf.capacity();
-    for (const auto& c : succ) b += (c.bytes.capacity() > 15 ? c.bytes.capacity() : 0) + c.ends.capacity() * 4;
+    for (const auto& c : succ)
+      b += (c.bytes.capacity() > 15 ? c.bytes.capacity() : 0) + (c.entry.capacity() > 15 ? c.entry.capacity() : 0) +
+           c.ends.capacity() * 4;
     return b;
   }
 };
@@ -174,7 +177,14 @@ void expand(const Model& m, const PartialOrder* por, bool merge, std::string_vie
 // or the tree when asked for. With Store::Auto the search may move to the tree later (Search::try_tree).
 StateStore::Mode store_mode(const ExploreLimits& limits) {
   if (limits.hash_compact) return StateStore::Mode::HashCompact;
-  return limits.store == ExploreLimits::Store::Tree ? StateStore::Mode::Tree : StateStore::Mode::Lossless;
+  switch (limits.store) {
+    case ExploreLimits::Store::Tree:
+      return StateStore::Mode::Tree;
+    case ExploreLimits::Store::Codes:
+      return StateStore::Mode::Codes;
+    default:
+      return StateStore::Mode::Lossless;
+  }
 }
 
 // The split of canonical state bytes into their process parts (state_tree.h), for the tree store's
@@ -237,7 +247,8 @@ class Search {
     StateId next = 0;
     bool stopped = false;
     while (next < x_.store.size() && !stopped) {
-      if (!tried_tree_ && x_.store.size() >= kTreeTrialStates) try_tree();
+      if (trials_ == 0 && x_.store.size() >= kCodesTrialStates) try_store(StateStore::Mode::Codes, 80);
+      if (trials_ == 1 && x_.store.size() >= kTreeTrialStates) try_store(StateStore::Mode::Tree, 85);
       // Limits: before every parallel chunk, else every 1024 states.
       if ((chunk_max_ > kSequentialChunk || next == 0 || (next >> 10) != (last_check_ >> 10)) && !within_limits(next))
         break;
@@ -267,28 +278,31 @@ class Search {
   // successors' keys).
   std::string_view stored(StateId begin, std::size_t i, Expansion& e) const {
     if (tree_) {
-      tree_->unpack(x_.store.key(static_cast<StateId>(begin + i)), e.parent);
+      tree_->unpack(x_.store.entry(static_cast<StateId>(begin + i)), e.parent);
       return e.parent.bytes;
     }
     return lossless_ ? x_.store.bytes(static_cast<StateId>(begin + i)) : x_.frontier.at(i);
   }
 
-  // Store::Auto, once kTreeTrialStates states are stored (between two chunks: no expansion refers to
-  // the store): a tree store is built from the flat one's states, inserted in id order so that every
-  // state keeps its id, and the search goes on with it when it takes at most 85% of the flat store's
-  // bytes (wide states, state_tree.h); else with the flat store (narrow states: their bytes cost less
-  // than a key and a share of the tree, and the flat store is faster). The choice changes the bytes
-  // held, never the search.
-  void try_tree() {
-    tried_tree_ = true;
-    if (limits_.store != ExploreLimits::Store::Auto || !lossless_ || tree_) return;
-    StateStore t(StateStore::Mode::Tree, max_states_, m_.procs.size(), part_splitter(m_));
+  // Store::Auto, once kCodesTrialStates and then kTreeTrialStates states are stored (between two
+  // chunks: no expansion refers to the store): a store of `mode` is built from the current one's states,
+  // inserted in id order so that every state keeps its id, and the search goes on with it when it takes
+  // at most `percent` % of the current store's bytes. The codes store pays where processes have few
+  // distinct parts next to their bits, the tree where states are wide; narrow states stay flat (their
+  // bytes cost less than an entry and a share of the parts, and the flat store is the fastest). The
+  // choice changes the bytes held, never the search.
+  void try_store(StateStore::Mode mode, std::size_t percent) {
+    ++trials_;
+    if (limits_.store != ExploreLimits::Store::Auto || !lossless_) return;
+    if (mode == StateStore::Mode::Codes && m_.procs.size() > StateTree::kMaxCodesParts) return;
+    StateStore t(mode, max_states_, m_.procs.size(), part_splitter(m_));
+    std::string buf;
     for (StateId id = 0; id < x_.store.size(); ++id)
-      PGCD_CHECK(t.insert(x_.store.bytes(id)) == std::make_pair(id, true), "tree store: a state renumbered");
+      PGCD_CHECK(t.insert(x_.store.bytes(id, buf)) == std::make_pair(id, true), "state store: a state renumbered");
     // Compared without the unused ends of their last blocks (up to 1 MiB, a lot at this size).
     x_.store.shrink_to_fit();
     t.shrink_to_fit();
-    if (t.memory_bytes() * 100 > x_.store.memory_bytes() * 85) return;
+    if (t.memory_bytes() * 100 > x_.store.memory_bytes() * percent) return;
     x_.store = std::move(t);
     tree_ = x_.store.tree();
   }
@@ -365,18 +379,19 @@ class Search {
     }
   }
 
-  // Candidate c of expansion e looked up, or inserted, in the store (with the tree store by its key:
+  // Candidate c of expansion e looked up, or inserted, in the store (with a tree store by its entry:
   // the one expand found, else one made now, by lookups or by interning its missing parts).
   std::optional<StateId> find(Expansion& e, const Candidate& c) {
     if (!tree_) return x_.store.find(c.bytes, c.hash);
-    if (c.keyed) return x_.store.find_key(c.key);
-    const auto k = tree_->find_key(c.bytes, c.ends.data(), &e.parent, e.scratch);
-    return k ? x_.store.find_key(*k) : std::nullopt;
+    if (c.keyed) return x_.store.find_entry(c.entry, c.hash);
+    if (!tree_->find_entry(c.bytes, c.ends.data(), &e.parent, e.scratch, e.entry)) return std::nullopt;
+    return x_.store.find_entry(e.entry, tree_->entry_hash(e.entry));
   }
   std::pair<StateId, bool> insert(Expansion& e, const Candidate& c) {
     if (!tree_) return x_.store.insert(c.bytes, c.hash);
-    if (c.keyed) return x_.store.insert_key(c.key);
-    return x_.store.insert_key(*tree_->key(c.bytes, c.ends.data(), &e.parent, true, e.scratch));
+    if (c.keyed) return x_.store.insert_entry(c.entry, c.hash);
+    tree_->entry(c.bytes, c.ends.data(), &e.parent, true, e.scratch, e.entry);
+    return x_.store.insert_entry(e.entry, tree_->entry_hash(e.entry));
   }
 
   // A successor of chunk state i is stored (or was already, as `id`).
@@ -412,7 +427,7 @@ class Search {
     };
     if (x_.store.size() + n > max_states_ || !x_.store.prepare_batch(n, &par)) return false;
     const std::function<std::string_view(std::uint32_t)> cand_bytes = [&](std::uint32_t k) {
-      return tree_ ? StateStore::key_bytes(cands_[k]->key) : std::string_view(cands_[k]->bytes);
+      return std::string_view(tree_ ? cands_[k]->entry : cands_[k]->bytes);
     };
     const std::function<std::uint64_t(std::uint32_t)> cand_hash = [&](std::uint32_t k) { return cands_[k]->hash; };
     arena_->execute([&] {
@@ -431,7 +446,7 @@ class Search {
             claims_[k] = {StateStore::Claim::Pending, 0};
             continue;
           }
-          claims_[k] = x_.store.claim(tree_ ? StateStore::key_bytes(c.key) : std::string_view(c.bytes), c.hash,
+          claims_[k] = x_.store.claim(tree_ ? c.entry : c.bytes, c.hash,
                                       static_cast<std::uint32_t>(k), cand_bytes, cand_hash);
         }
       });
@@ -453,7 +468,7 @@ class Search {
           } else {
             const auto [id, fresh] =
                 x_.store.commit(claims_[k].value, static_cast<std::uint32_t>(k),
-                                tree_ ? StateStore::key_bytes(c.key) : std::string_view(c.bytes), c.hash);
+                                tree_ ? c.entry : c.bytes, c.hash);
             stored_successor(begin, i, id, fresh, c);
           }
         }
@@ -619,8 +634,9 @@ class Search {
   const std::uint64_t max_states_;  // state ids are below 2^31 (the store keeps a bit for marks)
   Exploration x_;
   const bool lossless_;
-  StateTree* tree_ = nullptr;  // the tree store's tree, or null
-  bool tried_tree_ = false;
+  StateTree* tree_ = nullptr;  // the tree store's tree (either layout), or null
+  int trials_ = 0;             // the stores try_store has tried
+  static constexpr std::size_t kCodesTrialStates = std::size_t{1} << 10;
   static constexpr std::size_t kTreeTrialStates = std::size_t{1} << 16;
   const Clock::time_point t0_;
   Clock::time_point last_progress_;

@@ -75,10 +75,11 @@ struct ExploreLimits {
                                          // stored state (not needed for soundness, see por.h)
   unsigned jobs = 1;  // threads that expand chunks of the frontier; the result does not depend on it
   bool hash_compact = false;       // store 64-bit hashes only (state_store.h): not exhaustive
-  // Without hash compaction: the flat store of state bytes, or the tree store (state_tree.h), or (Auto)
-  // the flat store, moved to the tree once 65,536 states are stored if the tree then takes at most 85%
-  // of the flat store's bytes (wide states; explorer.cpp, try_tree). Each gives the same search.
-  enum class Store { Auto, Flat, Tree } store = Store::Auto;
+  // Without hash compaction: the flat store of state bytes, the codes store or the tree store
+  // (state_store.h, state_tree.h), or (Auto) the flat store, moved to the codes store once 1,024 states
+  // are stored if it then takes at most 80% of the flat bytes, and to the tree once 65,536 are if that
+  // takes at most 85% of the store's bytes then (explorer.cpp, try_store). Each gives the same search.
+  enum class Store { Auto, Flat, Codes, Tree } store = Store::Auto;
   // Bounded variables (data_analysis.h): the search stops (Exploration::widen_slot) as soon as one of
   // them has taken more than this many distinct values in the states expanded; 0: no bound.
   std::size_t max_distinct_values = 0;

@@ -177,11 +177,12 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   const Step merged_hint{StepKind::Local, kNoProcess, kNoProcess, 0};
   // A state's successors are all encoded and their table slots prefetched before they are looked up,
   // so that the cache misses of the lookups overlap (the search does the same, explorer.h).
-  // With the tree store (state_tree.h) a successor's key is looked up from the expanded state's tree,
+  // With a tree store (state_tree.h) a successor's entry is looked up from the expanded state's tree,
   // as in the search, and then its slot is prefetched.
   std::vector<std::string> encs;
   std::vector<std::uint64_t> hashes;
-  std::vector<std::optional<std::uint64_t>> keys;
+  std::vector<std::string> entries;
+  std::vector<std::uint8_t> keyed;
   const StateTree* tree = x.store.tree();
   StateTree::Unpacked unpacked;
   StateTree::Scratch scratch;
@@ -190,13 +191,17 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
     if (encs.size() <= k) {
       encs.resize(k + 1);
       hashes.resize(k + 1);
-      keys.resize(k + 1);
+      entries.resize(k + 1);
+      keyed.resize(k + 1);
     }
     encs[k].clear();
     if (tree) {
       encode_state(m, t, encs[k], ends.data());
-      keys[k] = tree->find_key(encs[k], ends.data(), &unpacked, scratch);
-      if (keys[k]) x.store.prefetch(StateStore::key_hash(*keys[k]));
+      keyed[k] = tree->find_entry(encs[k], ends.data(), &unpacked, scratch, entries[k]);
+      if (keyed[k]) {
+        hashes[k] = tree->entry_hash(entries[k]);
+        x.store.prefetch(hashes[k]);
+      }
       return;
     }
     encode_state(m, t, encs[k]);
@@ -205,13 +210,13 @@ std::optional<Lasso> find_zeno(const Model& m, const Exploration& x) {
   };
   auto find = [&](std::size_t k) -> std::optional<StateId> {
     if (!tree) return x.store.find(encs[k], hashes[k]);
-    // No key: some part or node of it is not interned, so it is not stored (beyond a limit).
-    return keys[k] ? x.store.find_key(*keys[k]) : std::nullopt;
+    // No entry: some part or node of it is not interned, so it is not stored (beyond a limit).
+    return keyed[k] ? x.store.find_entry(entries[k], hashes[k]) : std::nullopt;
   };
   auto expand = [&](StateId id) {
     Frame f{id, {}, 0};
     if (tree) {
-      tree->unpack(x.store.key(id), unpacked);
+      tree->unpack(x.store.entry(id), unpacked);
       decode_state(m, unpacked.bytes, s);
     } else {
       decode_state(m, x.store.bytes(id), s);

@@ -44,15 +44,15 @@ std::atomic<std::uint32_t>* allocate_table(std::size_t capacity, std::size_t& by
   return t;
 }
 
-// A state of Keys mode: its 8-byte key.
-std::uint64_t key_of(std::string_view b) {
+}  // namespace
+
+// A state of Keys or Tree mode: its 8-byte key.
+std::uint64_t StateStore::key_of(std::string_view b) {
   std::uint64_t k;
   PGCD_CHECK(b.size() == sizeof k, "state store: a key of another size");
   std::memcpy(&k, b.data(), sizeof k);
   return k;
 }
-
-}  // namespace
 
 void StateStore::FreeTable::operator()(std::atomic<std::uint32_t>* p) const { std::free(p); }
 
@@ -62,10 +62,11 @@ StateStore::StateStore(Mode mode, std::uint64_t max_states, std::size_t parts,
   // Ids + 1 up to max_states + 1 (and batch candidate numbers) must fit; the rest of 31 bits is tag.
   id_bits_ = std::clamp<unsigned>(static_cast<unsigned>(std::bit_width(max_states + 1)), 20, 31);
   tag_bits_ = 31 - id_bits_;
-  if (mode_ == Mode::Tree) {
+  if (mode_ == Mode::Tree || mode_ == Mode::Codes) {
     // Leaves and nodes: at most a few per state in any search seen; their ids have 31 bits at most.
     const std::uint64_t entries = std::min<std::uint64_t>(0x7FFFFFF0ull, 8 * std::min<std::uint64_t>(max_states, 0x7FFFFFF0ull) + 4096);
-    tree_ = std::make_unique<StateTree>(parts, std::move(split), entries);
+    tree_ = std::make_unique<StateTree>(parts, std::move(split), entries,
+                                        mode_ == Mode::Codes ? StateTree::Layout::Codes : StateTree::Layout::Pairs);
   }
   grow_to(kMinCapacity);
 }
@@ -93,7 +94,7 @@ std::uint64_t StateStore::hash(std::string_view b) {
 }
 
 std::string_view StateStore::bytes(StateId id) const {
-  PGCD_CHECK(mode_ == Mode::Lossless || mode_ == Mode::Keys, "state store: bytes(id) of a tree or of hashes");
+  PGCD_CHECK(mode_ != Mode::Tree && mode_ != Mode::HashCompact, "state store: bytes(id) of a tree or of hashes");
   if (keyed()) return key_bytes(keys_[id]);
   auto len = [&](StateId j) -> std::size_t {
     const std::uint8_t l = lengths_[j];
@@ -109,20 +110,20 @@ std::string_view StateStore::bytes(StateId id) const {
 }
 
 std::string_view StateStore::bytes(StateId id, std::string& buf) const {
-  if (mode_ != Mode::Tree) return bytes(id);
+  if (!tree_) return bytes(id);
   StateTree::Unpacked u;
-  tree_->unpack(keys_[id], u);
+  tree_->unpack(entry(id), u);
   buf = std::move(u.bytes);
   return buf;
 }
 
 bool StateStore::equal(StateId id, std::string_view b, std::uint64_t h) const {
   if (keyed()) return std::memcmp(&keys_[id], b.data(), sizeof(std::uint64_t)) == 0;
-  return mode_ == Mode::Lossless ? bytes(id) == b : hashes_[id] == h;
+  return holds_bytes() ? bytes(id) == b : hashes_[id] == h;
 }
 
 bool StateStore::matches(StateId id, std::string_view b) const {
-  if (mode_ == Mode::Tree) {
+  if (tree_) {
     std::string buf;
     return bytes(id, buf) == b;
   }
@@ -135,7 +136,7 @@ StateId StateStore::append(std::string_view b, std::uint64_t h) {
     std::uint64_t k;
     std::memcpy(&k, b.data(), sizeof k);
     keys_.push_back(k);
-  } else if (mode_ == Mode::Lossless) {
+  } else if (holds_bytes()) {
     const bool group_start = (id & 15) == 0;
     const char* group = group_start ? nullptr : groups_[id >> 4];
     if (blocks_.empty() || block_used_ + b.size() > block_sizes_.back()) {
@@ -166,21 +167,26 @@ StateId StateStore::append(std::string_view b, std::uint64_t h) {
 }
 
 std::pair<StateId, bool> StateStore::insert(std::string_view b, std::uint64_t h) {
-  if (mode_ == Mode::Tree) return insert_key(*tree_->key(b, true));
+  if (tree_) {
+    std::string e;
+    tree_->entry(b, true, e);
+    return insert_entry(e, tree_->entry_hash(e));
+  }
   if (mode_ == Mode::Keys) return insert_key(key_of(b));
-  return insert_entry(b, h);
+  return insert_bytes(b, h);
 }
 
 std::optional<StateId> StateStore::find(std::string_view b, std::uint64_t h) const {
-  if (mode_ == Mode::Tree) {
-    const auto k = tree_->key(b, false);
-    return k ? find_key(*k) : std::nullopt;
+  if (tree_) {
+    std::string e;
+    if (!tree_->entry(b, false, e)) return std::nullopt;
+    return find_entry(e, tree_->entry_hash(e));
   }
   if (mode_ == Mode::Keys) return find_key(key_of(b));
-  return find_entry(b, h);
+  return find_bytes(b, h);
 }
 
-// insert_entry and find_entry for 8-byte keys, comparing the keys directly.
+// insert_bytes and find_bytes for 8-byte keys, comparing the keys directly.
 std::pair<StateId, bool> StateStore::insert_key(std::uint64_t key) {
   const std::uint64_t h = key_hash(key);
   const std::uint32_t tag = tag_of(h);
@@ -209,7 +215,7 @@ std::optional<StateId> StateStore::find_key(std::uint64_t key) const {
   }
 }
 
-std::pair<StateId, bool> StateStore::insert_entry(std::string_view b, std::uint64_t h) {
+std::pair<StateId, bool> StateStore::insert_bytes(std::string_view b, std::uint64_t h) {
   const std::uint32_t tag = tag_of(h);
   std::size_t i = home(h, capacity_);
   for (;; i = i + 1 == capacity_ ? 0 : i + 1) {
@@ -228,7 +234,7 @@ std::pair<StateId, bool> StateStore::insert_entry(std::string_view b, std::uint6
 void StateStore::prefetch(std::uint64_t h) const { __builtin_prefetch(&table_[home(h, capacity_)]); }
 void StateStore::prefetch_slot(std::uint32_t slot) const { __builtin_prefetch(&table_[slot]); }
 
-std::optional<StateId> StateStore::find_entry(std::string_view b, std::uint64_t h) const {
+std::optional<StateId> StateStore::find_bytes(std::string_view b, std::uint64_t h) const {
   const std::uint32_t tag = tag_of(h);
   for (std::size_t i = home(h, capacity_);; i = i + 1 == capacity_ ? 0 : i + 1) {
     const std::uint32_t v = table_[i].load(std::memory_order_relaxed);
@@ -254,7 +260,7 @@ void StateStore::grow_to(std::size_t capacity, const ParallelFor* par) {
         const StateId id = first + static_cast<StateId>(k);
         if (keyed()) {
           hs[k] = key_hash(keys_[id]);
-        } else if (mode_ == Mode::Lossless) {
+        } else if (holds_bytes()) {
           if ((id & 15) == 0) p = groups_[id >> 4];
           const std::uint8_t l = lengths_[id];
           const std::size_t len = l == 255 ? long_lengths_.at(id) : l;
@@ -350,7 +356,7 @@ std::pair<StateId, bool> StateStore::commit(std::uint32_t slot, std::uint32_t k,
 
 void StateStore::shrink_to_fit() {
   if (tree_) tree_->shrink_to_fit();
-  if (mode_ != Mode::Lossless || blocks_.empty() || block_used_ == block_sizes_.back()) return;
+  if (!holds_bytes() || blocks_.empty() || block_used_ == block_sizes_.back()) return;
   const char* old = blocks_.back().get();
   const std::size_t size = std::max<std::size_t>(block_used_, 1);
   auto fresh = std::make_unique_for_overwrite<char[]>(size);

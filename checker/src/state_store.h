@@ -9,6 +9,12 @@
 //     leaves and nodes. The bytes passed to insert, find and matches are canonical state bytes, as in
 //     Lossless mode; those passed to claim and commit are the 8-byte key (StateTree::key), and the hash
 //     with them key_hash(key). bytes(id, buf) rebuilds the canonical bytes from the tree.
+//   Codes (lossless): each state is its entry in the codes layout of state_tree.h (per process the
+//     index of its part among that process's distinct parts, as a short prefix code), stored as the
+//     Lossless mode stores bytes, plus the parts. The bytes passed to insert, find and matches are
+//     canonical state bytes; those passed to claim, commit, insert_entry and find_entry are entries
+//     (StateTree::entry), and the hash with them StateTree::entry_hash. bytes(id) is the entry,
+//     bytes(id, buf) the canonical bytes rebuilt.
 //   Keys: fixed 8-byte entries (a uint64 in host order, as 8 bytes) stored as they are; the tree's
 //     nodes live in such a store.
 //   HashCompact (--hash-compact): only a 64-bit hash per state. Two distinct states with equal hashes
@@ -47,9 +53,9 @@ class StateTree;
 
 class StateStore {
  public:
-  enum class Mode { Lossless, HashCompact, Tree, Keys };
+  enum class Mode { Lossless, HashCompact, Tree, Keys, Codes };
 
-  // `max_states` bounds the ids (it decides how many slot bits are left for the tag). Mode::Tree needs
+  // `max_states` bounds the ids (it decides how many slot bits are left for the tag). Modes Tree and Codes need
   // the number of process parts of a state and a function that finds the end bit of each part of a
   // state's canonical bytes (state_tree.h).
   explicit StateStore(Mode mode = Mode::Lossless, std::uint64_t max_states = 0xFFFFFFF0ull, std::size_t parts = 0,
@@ -85,16 +91,25 @@ class StateStore {
 
   bool lossless() const { return mode_ != Mode::HashCompact; }
   Mode mode() const { return mode_; }
-  // The stored bytes of `id` (Lossless and Keys modes only: a view into the store).
+  // The stored bytes of `id` (Lossless, Keys and Codes modes only: a view into the store).
   std::string_view bytes(StateId id) const;
+  // Tree and Codes modes: the entry of `id` (StateTree::entry; a view into the store), and the table
+  // operations on entries (`h`: StateTree::entry_hash of the entry).
+  std::string_view entry(StateId id) const { return mode_ == Mode::Tree ? key_bytes(keys_[id]) : bytes(id); }
+  std::pair<StateId, bool> insert_entry(std::string_view entry, std::uint64_t h) {
+    return keyed() ? insert_key(key_of(entry)) : insert_bytes(entry, h);
+  }
+  std::optional<StateId> find_entry(std::string_view entry, std::uint64_t h) const {
+    return keyed() ? find_key(key_of(entry)) : find_bytes(entry, h);
+  }
   // The canonical bytes of `id` in any lossless mode: a view into the store, or (Tree mode) into `buf`,
   // where they are rebuilt.
   std::string_view bytes(StateId id, std::string& buf) const;
-  // Tree mode: the tree (its leaves and nodes), and the 8-byte key of state `id`.
+  // Tree and Codes modes: the tree (its leaves and, Tree, nodes).
   StateTree* tree() { return tree_.get(); }
   const StateTree* tree() const { return tree_.get(); }
+  // Keys and Tree modes: the 8-byte key of `id`, and the raw 8-byte entry operations (no tree: `key` is what is stored).
   std::uint64_t key(StateId id) const { return keys_[id]; }
-  // Keys and Tree modes: the raw 8-byte entry operations (no tree: `key` is what is stored).
   std::pair<StateId, bool> insert_key(std::uint64_t key);
   std::optional<StateId> find_key(std::uint64_t key) const;
   // Whether `bytes` is the state stored as `id` (in hash-compact mode: has its hash).
@@ -148,10 +163,12 @@ class StateStore {
   std::uint32_t tag_field(std::uint32_t v) const { return v & ~kMarker & ~((1u << id_bits_) - 1); }
   bool equal(StateId id, std::string_view bytes, std::uint64_t h) const;
   StateId append(std::string_view bytes, std::uint64_t h);
-  // The table operations on stored entries (canonical bytes, a hash, or an 8-byte key).
-  std::pair<StateId, bool> insert_entry(std::string_view bytes, std::uint64_t h);
-  std::optional<StateId> find_entry(std::string_view bytes, std::uint64_t h) const;
+  // The table operations on stored bytes or hashes (canonical bytes, an entry of Codes, a hash).
+  std::pair<StateId, bool> insert_bytes(std::string_view bytes, std::uint64_t h);
+  std::optional<StateId> find_bytes(std::string_view bytes, std::uint64_t h) const;
   bool keyed() const { return mode_ == Mode::Tree || mode_ == Mode::Keys; }
+  bool holds_bytes() const { return mode_ == Mode::Lossless || mode_ == Mode::Codes; }
+  static std::uint64_t key_of(std::string_view entry);
   void grow_to(std::size_t capacity, const ParallelFor* par = nullptr);
 
   static constexpr std::uint32_t kMarker = 0x80000000u;
@@ -160,7 +177,7 @@ class StateStore {
   Mode mode_;
   unsigned id_bits_ = 31, tag_bits_ = 0;
   std::size_t size_ = 0;
-  // Lossless.
+  // Lossless and Codes.
   std::vector<std::unique_ptr<char[]>> blocks_;
   std::vector<std::size_t> block_sizes_;
   std::size_t block_used_ = 0;
@@ -171,6 +188,7 @@ class StateStore {
   SegVector<std::uint64_t> hashes_;
   // Tree and Keys.
   SegVector<std::uint64_t> keys_;
+  // Tree and Codes.
   std::unique_ptr<StateTree> tree_;
   // The table.
   // Large tables are allocated in 2 MiB pages where the system allows (transparent huge pages on

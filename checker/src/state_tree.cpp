@@ -86,13 +86,21 @@ class BitAppender {
 
 }  // namespace
 
-StateTree::StateTree(std::size_t parts, Splitter split, std::uint64_t max_entries)
+StateTree::StateTree(std::size_t parts, Splitter split, std::uint64_t max_entries, Layout layout)
     : parts_(parts),
+      layout_(layout),
+      short_bits_(layout == Layout::Codes ? kCodesShortBits : kShortBits),
       split_(std::move(split)),
       short_leaves_(StateStore::Mode::Keys, max_entries),
       long_leaves_(StateStore::Mode::Lossless, std::min<std::uint64_t>(max_entries, kLong - 16)),
       nodes_(StateStore::Mode::Keys, max_entries) {
   PGCD_CHECK(parts_ >= 1, "state tree: a state without parts");
+  if (layout_ == Layout::Codes) {
+    // No inner nodes: the entry is the parts' codes. A short leaf carries its process above bit 49.
+    PGCD_CHECK(parts_ <= kMaxCodesParts, "state tree: too many processes for the codes layout");
+    globals_.resize(parts_);
+    return;
+  }
   // The shape, children before parents.
   std::function<std::uint32_t(std::uint32_t, std::uint32_t)> build = [&](std::uint32_t lo, std::uint32_t hi) {
     if (hi - lo == 1) return lo;
@@ -110,19 +118,101 @@ StateTree::StateTree(std::size_t parts, Splitter split, std::uint64_t max_entrie
 }
 
 // The leaf id of part [start, start + len) of `bytes`, or nullopt (lookups only) when not interned.
-std::optional<std::uint32_t> StateTree::leaf_id(std::string_view bytes, std::size_t start, std::size_t len,
-                                                bool insert, Scratch& sc) {
-  if (len <= kShortBits) {
-    const std::uint64_t leaf = get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len);
-    if (insert) return short_leaves_.insert_key(leaf).first;
-    return short_leaves_.find_key(leaf);
+std::optional<std::uint32_t> StateTree::leaf_id(std::string_view bytes, std::size_t p, std::size_t start,
+                                                std::size_t len, bool insert, Scratch& sc) {
+  const bool codes = layout_ == Layout::Codes;
+  // In the codes layout a leaf is interned per process (its local index is its code): the process is
+  // part of what is interned.
+  if (len <= short_bits_) {
+    const std::uint64_t leaf = get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len) |
+                               (codes ? static_cast<std::uint64_t>(p) << (kCodesShortBits + 1) : 0);
+    if (!insert) return short_leaves_.find_key(leaf);
+    const auto [id, fresh] = short_leaves_.insert_key(leaf);
+    if (codes && fresh) {
+      local_short_.push_back(static_cast<std::uint32_t>(globals_[p].size()));
+      globals_[p].push_back(id);
+    }
+    return id;
   }
   make_leaf(bytes, start, len, sc.leaf);
+  if (codes) {
+    sc.leaf.push_back(static_cast<char>(p & 0xFF));
+    sc.leaf.push_back(static_cast<char>(p >> 8));
+  }
   const std::uint64_t h = StateStore::hash(sc.leaf);
-  if (insert) return kLong | long_leaves_.insert(sc.leaf, h).first;
-  const auto f = long_leaves_.find(sc.leaf, h);
-  if (!f) return std::nullopt;
-  return kLong | *f;
+  if (!insert) {
+    const auto f = long_leaves_.find(sc.leaf, h);
+    if (!f) return std::nullopt;
+    return kLong | *f;
+  }
+  const auto [id, fresh] = long_leaves_.insert(sc.leaf, h);
+  if (codes && fresh) {
+    local_long_.push_back(static_cast<std::uint32_t>(globals_[p].size()));
+    globals_[p].push_back(kLong | id);
+  }
+  return kLong | id;
+}
+
+std::uint32_t StateTree::local_of(std::uint32_t leaf) const {
+  return leaf & kLong ? local_long_[leaf & ~kLong] : local_short_[leaf];
+}
+
+std::uint64_t StateTree::entry_hash(std::string_view entry) const {
+  if (layout_ == Layout::Codes) return StateStore::hash(entry);
+  std::uint64_t k;
+  std::memcpy(&k, entry.data(), sizeof k);
+  return StateStore::key_hash(k);
+}
+
+// The codes layout's entry: each part's local index as a prefix code, process 0 first (code.h-style
+// widths chosen for processes with a few to a few hundred distinct parts):
+//   0 + 2 bits: 0..3;  10 + 3 bits: 4..11;  110 + 5 bits: 12..43;  1110 + 8 bits: 44..299;
+//   1111 + 32 bits: 300 and more.
+void StateTree::write_codes(const std::uint32_t* ids, std::string& entry) const {
+  entry.clear();
+  BitAppender w(entry);
+  for (std::size_t p = 0; p < parts_; ++p) {
+    const std::uint32_t v = local_of(ids[p]);
+    if (v < 4) {
+      w.put(static_cast<std::uint64_t>(v) << 1, 3);
+    } else if (v < 12) {
+      w.put(0b01 | static_cast<std::uint64_t>(v - 4) << 2, 5);
+    } else if (v < 44) {
+      w.put(0b011 | static_cast<std::uint64_t>(v - 12) << 3, 8);
+    } else if (v < 300) {
+      w.put(0b0111 | static_cast<std::uint64_t>(v - 44) << 4, 12);
+    } else {
+      w.put(0b1111 | static_cast<std::uint64_t>(v - 300) << 4, 36);
+    }
+  }
+  w.finish();
+}
+
+void StateTree::read_codes(std::string_view entry, std::uint32_t* ids) const {
+  std::size_t pos = 0;
+  for (std::size_t p = 0; p < parts_; ++p) {
+    PGCD_CHECK(pos + 3 <= 8 * entry.size(), "state tree: a corrupt entry");
+    const std::uint64_t x = get_bits(entry, pos, std::min<unsigned>(36, static_cast<unsigned>(8 * entry.size() - pos)));
+    std::uint64_t v;
+    if (!(x & 1)) {
+      v = (x >> 1) & 3;
+      pos += 3;
+    } else if (!(x & 2)) {
+      v = 4 + ((x >> 2) & 7);
+      pos += 5;
+    } else if (!(x & 4)) {
+      v = 12 + ((x >> 3) & 31);
+      pos += 8;
+    } else if (!(x & 8)) {
+      v = 44 + ((x >> 4) & 255);
+      pos += 12;
+    } else {
+      v = 300 + ((x >> 4) & 0xFFFFFFFFull);
+      pos += 36;
+    }
+    PGCD_CHECK(pos <= 8 * entry.size() && v < globals_[p].size(), "state tree: a corrupt entry");
+    ids[p] = globals_[p][v];
+  }
 }
 
 // The id of inner node j (not the root) from its children's ids in `ids`.
@@ -132,29 +222,37 @@ std::optional<std::uint32_t> StateTree::node_id(const std::uint32_t* ids, std::s
   return nodes_.find_key(pair);
 }
 
-std::optional<std::uint64_t> StateTree::key(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref,
-                                            bool insert, Scratch& sc) {
+bool StateTree::entry(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref, bool insert,
+                      Scratch& sc, std::string& out) {
   const std::size_t total = parts_ + inner_.size();
   sc.ids.resize(total);
   std::uint32_t* ids = sc.ids.data();
   const std::size_t root = inner_.empty() ? 0 : inner_.size() - 1;
-  auto root_key = [&] {
-    return (static_cast<std::uint64_t>(ids[inner_[root].left]) << 32) | ids[inner_[root].right];
+  // The entry once every leaf id (and, in the pairs layout, every node id) is known.
+  auto finish = [&] {
+    if (layout_ == Layout::Codes) {
+      write_codes(ids, out);
+      return true;
+    }
+    const std::uint64_t key = inner_.empty()
+                                  ? ids[0]
+                                  : (static_cast<std::uint64_t>(ids[inner_[root].left]) << 32) | ids[inner_[root].right];
+    out.assign(StateStore::key_bytes(key));
+    return true;
   };
   if (!ref) {
     for (std::size_t p = 0; p < parts_; ++p) {
       const std::size_t start = p ? ends[p - 1] : 0;
-      const auto id = leaf_id(bytes, start, ends[p] - start, insert, sc);
-      if (!id) return std::nullopt;
+      const auto id = leaf_id(bytes, p, start, ends[p] - start, insert, sc);
+      if (!id) return false;
       ids[p] = *id;
     }
-    if (inner_.empty()) return ids[0];
     for (std::size_t j = 0; j < root; ++j) {
       const auto id = node_id(ids, j, insert);
-      if (!id) return std::nullopt;
+      if (!id) return false;
       ids[parts_ + j] = *id;
     }
-    return root_key();
+    return finish();
   }
   // With a reference: every id starts as the reference's. The bits before `first` equal the
   // reference's, and so do the bits from `tail_from` on when the lengths are equal (found by comparing
@@ -187,46 +285,56 @@ std::optional<std::uint64_t> StateTree::key(std::string_view bytes, const std::u
   for (std::size_t p = p0; p < p1; ++p) {
     const std::size_t start = p ? ends[p - 1] : 0, len = ends[p] - start;
     const std::size_t rs = p ? ref->ends[p - 1] : 0, rl = ref->ends[p] - rs;
-    if (len <= kShortBits) {
+    if (len <= short_bits_) {
       // Compared as the leaf: a part of another length has its closing bit elsewhere.
       if ((get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len)) == ref->short_leaves[p])
         continue;
     } else if (rl == len && ref->short_leaves[p] == 0 && same_bits(bytes, start, ref->bytes, rs, len)) {
       continue;
     }
-    const auto id = leaf_id(bytes, start, len, insert, sc);
-    if (!id) return std::nullopt;
+    const auto id = leaf_id(bytes, p, start, len, insert, sc);
+    if (!id) return false;
     ids[p] = *id;
     any = true;
-    for (std::uint32_t x = parent_[p]; x != kNone && !dirty[parts_ + x]; x = parent_[parts_ + x]) dirty[parts_ + x] = 1;
+    if (layout_ == Layout::Pairs)
+      for (std::uint32_t x = parent_[p]; x != kNone && !dirty[parts_ + x]; x = parent_[parts_ + x]) dirty[parts_ + x] = 1;
   }
-  if (!any) return ref->key;
-  if (inner_.empty()) return ids[0];
+  if (!any) {
+    out = ref->entry;
+    return true;
+  }
   // Children before parents (the shape's order).
   for (std::size_t j = 0; j < root; ++j) {
     if (!dirty[parts_ + j]) continue;
     const auto id = node_id(ids, j, insert);
-    if (!id) return std::nullopt;
+    if (!id) return false;
     ids[parts_ + j] = *id;
   }
-  return root_key();
+  return finish();
 }
 
-std::optional<std::uint64_t> StateTree::key(std::string_view bytes, bool insert) {
+bool StateTree::entry(std::string_view bytes, bool insert, std::string& out) {
   std::vector<std::uint32_t> ends(parts_);
   split_(bytes, ends.data());
   PGCD_CHECK((ends.back() + 7) / 8 == bytes.size(), "state tree: parts that do not cover the state");
   Scratch sc;
-  return key(bytes, ends.data(), nullptr, insert, sc);
+  return entry(bytes, ends.data(), nullptr, insert, sc, out);
 }
 
-void StateTree::unpack(std::uint64_t key, Unpacked& out) const {
+void StateTree::unpack(std::string_view entry, Unpacked& out) const {
   const std::size_t total = parts_ + inner_.size();
-  out.key = key;
+  out.entry.assign(entry);
   out.ids.resize(total);
   out.ends.resize(parts_);
   out.short_leaves.resize(parts_);
-  if (inner_.empty()) {
+  std::uint64_t key = 0;
+  if (layout_ == Layout::Pairs) {
+    PGCD_CHECK(entry.size() == sizeof key, "state tree: a key of another size");
+    std::memcpy(&key, entry.data(), sizeof key);
+  }
+  if (layout_ == Layout::Codes) {
+    read_codes(entry, out.ids.data());
+  } else if (inner_.empty()) {
     out.ids[0] = static_cast<std::uint32_t>(key);
   } else {
     const std::size_t root = inner_.size() - 1;
@@ -242,7 +350,10 @@ void StateTree::unpack(std::uint64_t key, Unpacked& out) const {
   for (std::size_t p = 0; p < parts_; ++p) {
     const std::uint32_t id = out.ids[p];
     if (!(id & kLong)) {
-      const std::uint64_t leaf = short_leaves_.key(id);
+      // (In the codes layout the process is above the closing bit: masked off.)
+      const std::uint64_t leaf =
+          layout_ == Layout::Codes ? short_leaves_.key(id) & ((std::uint64_t{1} << (kCodesShortBits + 1)) - 1)
+                                   : short_leaves_.key(id);
       PGCD_CHECK(leaf != 0, "state tree: a corrupt leaf");
       const auto len = static_cast<unsigned>(std::bit_width(leaf) - 1);
       w.put(leaf & ~(std::uint64_t{1} << len), len);
@@ -250,7 +361,8 @@ void StateTree::unpack(std::uint64_t key, Unpacked& out) const {
       out.short_leaves[p] = leaf;
       continue;
     }
-    const std::string_view leaf = long_leaves_.bytes(id & ~kLong);
+    std::string_view leaf = long_leaves_.bytes(id & ~kLong);
+    if (layout_ == Layout::Codes) leaf.remove_suffix(2);  // the process
     const std::size_t len = leaf_bits(leaf);
     out.short_leaves[p] = 0;
     for (std::size_t o = 0; o < len; o += kChunk) {

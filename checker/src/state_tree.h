@@ -57,6 +57,25 @@
 // in candidate order makes their keys by interning (equal ones among them then find each other), so the
 // ids are those of the sequential search. With one job the lookups of a chunk run before its inserts,
 // so a key may be missing only because an earlier candidate interns it later: the insert makes it then.
+// The codes layout (StateStore::Mode::Codes, SPIN's COLLAPSE in spirit). There are no inner nodes:
+// each part is interned per process (the process's number is interned with it: a short leaf carries it
+// above its closing bit, a part of more than 48 bits is a long leaf with the number in two bytes after
+// it), and a leaf's *local index* is the number of leaves of its process interned before it. A state's
+// entry is the concatenation, process 0 first, of each part's local index as a prefix code (3, 5, 8,
+// 12 or 36 bits: write_codes), zero padded to a byte; the visited set stores entries as the flat store
+// stores bytes. Where the processes have few distinct parts next to their bits (counters, a few
+// locations, values that repeat) an entry is about half the canonical bytes: relay N=10 without POR
+// 11.4 -> 4.3 bytes, and 18.7 -> 11.5 bytes per state in all.
+//
+// Losslessness of the codes layout. A local index names exactly one leaf of its process (indices are
+// dense per process, assigned once, never changed), the leaf one part, and the prefix code is
+// uniquely decodable with the number of parts known: read_codes recovers each index, hence each part,
+// hence the canonical bytes. Conversely the entry is a function of the bytes (the parts are the
+// encoder's, interning returns the leaf of an equal part of the same process), and zero padding cannot
+// make two entries equal, since two different code sequences of the same number of codes differ in a
+// code both have. So entries are equal exactly when the canonical bytes are, and the argument above for
+// keys (same states, same ids, any -j; lookups without inserts thread-safe; a missing part means a new
+// state) carries over word for word, with entries in place of keys and leaves in place of nodes.
 #pragma once
 
 #include <cstdint>
@@ -66,55 +85,69 @@
 #include <string_view>
 #include <vector>
 
+#include "seg_vector.h"
 #include "state_store.h"
 
 namespace pgcd::checker {
 
 class StateTree {
  public:
+  // Pairs: the balanced tree above, the entry an 8-byte key. Codes: no nodes, the entry the parts'
+  // per-process codes (see the codes layout above).
+  enum class Layout { Pairs, Codes };
+
   // `split(bytes, ends)` writes ends[p], the end bit of part p of canonical `bytes`, for each of the
   // `parts` parts (for callers that do not have the encoder's ends). `max_entries` bounds the leaf and
   // node ids.
   using Splitter = std::function<void(std::string_view, std::uint32_t*)>;
-  StateTree(std::size_t parts, Splitter split, std::uint64_t max_entries);
+  StateTree(std::size_t parts, Splitter split, std::uint64_t max_entries, Layout layout = Layout::Pairs);
 
   std::size_t parts() const { return parts_; }
+  Layout layout() const { return layout_; }
+  // The codes layout numbers processes in 15 bits.
+  static constexpr std::size_t kMaxCodesParts = 0x7FFF;
 
-  // A state's tree, unpacked: its canonical bytes, the end bit of each part, its key, and the id of
+  // A state's tree, unpacked: its canonical bytes, the end bit of each part, its entry, and the id of
   // every leaf (ids[0, parts)) and internal node below the root (ids[parts + j], j in the shape's order).
   struct Unpacked {
     std::string bytes;
     std::vector<std::uint32_t> ends;
     std::vector<std::uint32_t> ids;
     std::vector<std::uint64_t> short_leaves;  // per part its short leaf (0: a long one)
-    std::uint64_t key = 0;
+    std::string entry;
   };
-  // Per-thread buffers of key().
+  // Per-thread buffers of entry().
   struct Scratch {
     std::vector<std::uint32_t> ids;
     std::vector<std::uint8_t> changed;
     std::string leaf;
   };
 
-  // The key of canonical `bytes` whose parts end at `ends`. `ref`, when given, is a state's unpacked
-  // tree whose unchanged subtrees are reused. insert = false: lookups only (thread-safe while nobody
-  // inserts), nullopt when a part or node is not interned; insert = true: interns what is missing.
-  std::optional<std::uint64_t> key(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref,
-                                   bool insert, Scratch& scratch);
-  std::optional<std::uint64_t> find_key(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref,
-                                        Scratch& scratch) const {
-    return const_cast<StateTree*>(this)->key(bytes, ends, ref, false, scratch);
+  // The entry of canonical `bytes` whose parts end at `ends`, into `out`. `ref`, when given, is a
+  // state's unpacked tree whose unchanged subtrees are reused. insert = false: lookups only (thread-safe
+  // while nobody inserts), false when a part or node is not interned; insert = true: interns what is
+  // missing (always true).
+  bool entry(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref, bool insert, Scratch& scratch,
+             std::string& out);
+  bool find_entry(std::string_view bytes, const std::uint32_t* ends, const Unpacked* ref, Scratch& scratch,
+                  std::string& out) const {
+    return const_cast<StateTree*>(this)->entry(bytes, ends, ref, false, scratch, out);
   }
   // The same for bytes without their ends (split first: slower).
-  std::optional<std::uint64_t> key(std::string_view bytes, bool insert);
+  bool entry(std::string_view bytes, bool insert, std::string& out);
+  // The hash the visited set files an entry under (Pairs: StateStore::key_hash of the key; Codes:
+  // StateStore::hash of the bytes).
+  std::uint64_t entry_hash(std::string_view entry) const;
 
-  // Rebuilds the state of `key` (thread-safe while nobody inserts).
-  void unpack(std::uint64_t key, Unpacked& out) const;
+  // Rebuilds the state of `entry` (thread-safe while nobody inserts).
+  void unpack(std::string_view entry, Unpacked& out) const;
 
   std::size_t leaf_count() const { return short_leaves_.size() + long_leaves_.size(); }
   std::size_t node_count() const { return nodes_.size(); }
   std::size_t memory_bytes() const {
-    return short_leaves_.memory_bytes() + long_leaves_.memory_bytes() + nodes_.memory_bytes();
+    std::size_t locals = local_short_.memory_bytes() + local_long_.memory_bytes();
+    for (const auto& g : globals_) locals += g.capacity() * sizeof(std::uint32_t) + sizeof g;
+    return short_leaves_.memory_bytes() + long_leaves_.memory_bytes() + nodes_.memory_bytes() + locals;
   }
   // Gives back unused block space of the leaves (StateStore::shrink_to_fit).
   void shrink_to_fit() { long_leaves_.shrink_to_fit(); }
@@ -126,20 +159,33 @@ class StateTree {
     std::uint32_t left, right;
   };
 
-  std::optional<std::uint32_t> leaf_id(std::string_view bytes, std::size_t start, std::size_t len, bool insert,
-                                       Scratch& sc);
+  std::optional<std::uint32_t> leaf_id(std::string_view bytes, std::size_t part, std::size_t start, std::size_t len,
+                                       bool insert, Scratch& sc);
   std::optional<std::uint32_t> node_id(const std::uint32_t* ids, std::size_t j, bool insert);
+  // The codes layout: a leaf's index among its process's leaves, and the entry of leaf ids and back.
+  std::uint32_t local_of(std::uint32_t leaf) const;
+  void write_codes(const std::uint32_t* ids, std::string& entry) const;
+  void read_codes(std::string_view entry, std::uint32_t* ids) const;
 
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::size_t parts_;
+  Layout layout_;
+  unsigned short_bits_;  // the longest part of a short leaf
   Splitter split_;
   std::vector<Inner> inner_;
   std::vector<std::uint32_t> parent_;  // per leaf and inner node: the inner node above it (kNone: root)
   static constexpr std::uint32_t kLong = 0x80000000u;  // a leaf id in long_leaves_
-  static constexpr unsigned kShortBits = 56;           // the longest part of a short leaf
-  StateStore short_leaves_;  // Keys: a part of <= 56 bits, a closing 1 bit above it
-  StateStore long_leaves_;   // Lossless: each longer part's bits and a closing 1 bit
+  static constexpr unsigned kShortBits = 56;           // the pairs layout's short leaves
+  static constexpr unsigned kCodesShortBits = 48;      // the codes layout's: the process above bit 49
+  StateStore short_leaves_;  // Keys: a part of <= short_bits_ bits, a closing 1 bit above it (codes: and
+                             // the process above that)
+  StateStore long_leaves_;   // Lossless: each longer part's bits and a closing 1 bit (codes: and the
+                             // process in two bytes)
   StateStore nodes_;   // Keys: (left id << 32 | right id) of every internal node but the root
+  // The codes layout: each leaf's local index (short and long leaves by id), each process's leaves by
+  // local index.
+  SegVector<std::uint32_t> local_short_, local_long_;
+  std::vector<std::vector<std::uint32_t>> globals_;
 };
 
 }  // namespace pgcd::checker

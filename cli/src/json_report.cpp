@@ -25,10 +25,11 @@
 //   deadlock_states  number of reachable deadlocked states
 //   warnings     list of {kind, message, file, line, col} (file/line/col null when not tied to a place)
 //   stats        {states, transitions, rounds, seconds, peak_memory_bytes, bytes_per_state,
-//                 states_per_second}
+//                 states_per_second, store (the store the search ended with: "flat" | "codes" | "tree"
+//                 | "hashes")}
 //   options      what the check was asked to do: {data ("tracked" | "abstract"), max_states,
 //                 max_memory_mib, time_limit_seconds (0: none), max_distinct_values (0: never),
-//                 partial_order_reduction, jobs, hash_compact}
+//                 partial_order_reduction, jobs, hash_compact, store ("auto" | "flat" | "codes" | "tree")}
 #include "json_report.h"
 
 #include <nlohmann/json.hpp>
@@ -155,7 +156,8 @@ std::string json_report(const CheckResult& r) {
                 {"seconds", r.stats.seconds},
                 {"peak_memory_bytes", r.stats.peak_memory_bytes},
                 {"bytes_per_state", r.stats.bytes_per_state},
-                {"states_per_second", r.stats.states_per_second}};
+                {"states_per_second", r.stats.states_per_second},
+                {"store", r.stats.store}};
   const checker::CheckOptions& o = r.options;
   j["options"] = {{"data", o.data == checker::DataSemantics::Tracked ? "tracked" : "abstract"},
                   {"max_states", o.max_states},
@@ -164,7 +166,11 @@ std::string json_report(const CheckResult& r) {
                   {"max_distinct_values", o.max_distinct_values},
                   {"partial_order_reduction", o.partial_order_reduction},
                   {"jobs", o.jobs},
-                  {"hash_compact", o.hash_compact}};
+                  {"hash_compact", o.hash_compact},
+                  {"store", o.store == checker::CheckOptions::Store::Flat    ? "flat"
+                            : o.store == checker::CheckOptions::Store::Codes ? "codes"
+                            : o.store == checker::CheckOptions::Store::Tree  ? "tree"
+                                                                             : "auto"}};
   return j.dump();
 }
 

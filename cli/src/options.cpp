@@ -53,6 +53,11 @@ po::options_description visible_options() {
                                                           "N=5: 8.6 s -> 10.4 s)")
       ("hash-compact", "store a 64-bit hash per state instead of the state: less memory, but not exhaustive "
                        "(the output gives the omission probability; exit 0 only says no violation was found)")
+      ("store", po::value<std::string>()->value_name("KIND"),
+       "how the visited states are kept, all lossless and giving the same result: flat (each state's bytes; "
+       "the fastest), codes (a short code per process over its distinct parts), tree (an 8-byte key over "
+       "shared parts, for wide states), or auto (default: flat, moving to codes or tree when that takes a fifth "
+       "or more fewer bytes)")
       ("eps", po::value<double>()->value_name("E"),
        ("with --collisions: tolerance of equalities in goals, and depth below which touching footprints do "
         "not collide (default " + shortest(kDischarge.eps) + ")").c_str())
@@ -158,6 +163,22 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
   o.quiet = vm.count("quiet") > 0;
   if (vm.count("no-por")) o.check.partial_order_reduction = false;
   if (vm.count("hash-compact")) o.check.hash_compact = true;
+  if (vm.count("store")) {
+    const std::string& k = vm["store"].as<std::string>();
+    using Store = checker::CheckOptions::Store;
+    if (k == "auto") o.check.store = Store::Auto;
+    else if (k == "flat") o.check.store = Store::Flat;
+    else if (k == "codes") o.check.store = Store::Codes;
+    else if (k == "tree") o.check.store = Store::Tree;
+    else {
+      error = "the argument ('" + k + "') for option '--store' is invalid: auto, flat, codes or tree";
+      return std::nullopt;
+    }
+    if (o.check.hash_compact && o.check.store != Store::Auto) {
+      error = "--store and --hash-compact exclude each other (hash compaction keeps no state)";
+      return std::nullopt;
+    }
+  }
   // Parsed by hand: lexical_cast would accept "-1" for an unsigned type and wrap it around.
   auto count = [&]<typename T>(const char* name, T& dst) {
     if (!vm.count(name)) return true;

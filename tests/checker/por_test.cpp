@@ -255,15 +255,15 @@ TEST(PartialOrder, IndependentPairsCostASum) {
 // parallel, but new states get the ids of the sequential order (state_store.h: the smallest candidate
 // wins), so every result is identical to -j 1, not only the verdict and the combination set: states,
 // transitions, trace, discovery order, limits. The full comparison is kept because it is that strong.
-// -j 1 against -j 2 and -j 3; with `tree`, the flat store at -j 1 against the tree store (state_tree.h)
-// at -j 1, 2 and 3.
+// -j 1 against -j 2 and -j 3; with `store` Tree or Codes, the flat store at -j 1 against that store
+// (state_tree.h) at -j 1, 2 and 3.
 void expect_same_for_jobs(const SystemSpec& system, DataSemantics data, bool por, std::uint64_t max_states,
-                          const std::string& what, bool tree = false) {
-  const CheckResult a = run(system, data, por, max_states, 1, tree ? CheckOptions::Store::Flat : CheckOptions::Store::Auto);
-  const std::vector<unsigned> jobs_list = tree ? std::vector<unsigned>{1u, 2u, 3u} : std::vector<unsigned>{2u, 3u};
+                          const std::string& what, CheckOptions::Store store = CheckOptions::Store::Auto) {
+  const bool forced = store != CheckOptions::Store::Auto;
+  const CheckResult a = run(system, data, por, max_states, 1, forced ? CheckOptions::Store::Flat : store);
+  const std::vector<unsigned> jobs_list = forced ? std::vector<unsigned>{1u, 2u, 3u} : std::vector<unsigned>{2u, 3u};
   for (unsigned jobs : jobs_list) {
-    const CheckResult b =
-        run(system, data, por, max_states, jobs, tree ? CheckOptions::Store::Tree : CheckOptions::Store::Auto);
+    const CheckResult b = run(system, data, por, max_states, jobs, store);
     EXPECT_EQ(a.verdict, b.verdict) << what;
     EXPECT_EQ(a.complete, b.complete) << what;
     EXPECT_EQ(a.stats.states, b.stats.states) << what;
@@ -346,11 +346,11 @@ TEST(ParallelSearch, JobsGiveIdenticalResultsOnAGeneratedFamily) {
   expect_same_for_jobs(t.system, DataSemantics::Tracked, false, 300'001, "collect-deadlock 4, limit");
 }
 
-// The tree store (state_tree.h) against the flat one: on the random corpus (POR on and off, both data
-// semantics, deadlocks, Zeno lassos, limits), on 4 ping-pong pairs (many chunks, and a limit inside
-// one) and on collect-deadlock 4 (half a million states, a deadlock trace), the same verdicts, counts,
-// combinations, discovery order and traces, for -j 1, 2 and 3.
-TEST(TreeStore, SearchesGiveTheFlatStoresResultsForEveryJobs) {
+// The tree and codes stores (state_tree.h, both layouts) against the flat one: on the random corpus
+// (POR on and off, both data semantics, deadlocks, Zeno lassos, limits), on 4 ping-pong pairs (many
+// chunks, and a limit inside one) and on collect-deadlock 4 (half a million states, a deadlock trace),
+// the same verdicts, counts, combinations, discovery order and traces, for -j 1, 2 and 3.
+void expect_store_gives_the_flat_results(CheckOptions::Store store, const std::string& name) {
   int compared = 0;
   for (std::uint64_t seed = 3000; seed < 3120; ++seed) {
     const auto c = differential::generate_case(seed);
@@ -359,23 +359,34 @@ TEST(TreeStore, SearchesGiveTheFlatStoresResultsForEveryJobs) {
     ++compared;
     const auto data = seed % 3 == 0 ? DataSemantics::Abstract : DataSemantics::Tracked;
     expect_same_for_jobs(t.system, data, seed % 2 == 0, seed % 5 == 0 ? 300 : 100'000,
-                         "tree, seed " + std::to_string(seed), true);
+                         name + ", seed " + std::to_string(seed), store);
     if (::testing::Test::HasFailure()) break;
   }
   EXPECT_GE(compared, 90);
   TextSystem pairs;
   ASSERT_TRUE(load_text(ping_pong_pairs(4), pairs));
-  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 2'000'000, "tree, pairs 4", true);
-  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 5'000, "tree, pairs 4, limit", true);
+  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 2'000'000, name + ", pairs 4", store);
+  expect_same_for_jobs(pairs.system, DataSemantics::Tracked, false, 5'000, name + ", pairs 4, limit", store);
   TextSystem collect;
   ASSERT_TRUE(load_text(collect_deadlock(4), collect));
-  expect_same_for_jobs(collect.system, DataSemantics::Tracked, false, 2'000'000, "tree, collect-deadlock 4", true);
-  // Fewer bytes per state than the flat store on the 8 processes of 4 pairs.
+  expect_same_for_jobs(collect.system, DataSemantics::Tracked, false, 2'000'000, name + ", collect-deadlock 4", store);
+  // The bytes per state on the 8 processes of 4 pairs (the codes store's fewer than the flat one's).
   const CheckResult flat = run(pairs.system, DataSemantics::Tracked, false, 2'000'000, 1, CheckOptions::Store::Flat);
-  const CheckResult tree = run(pairs.system, DataSemantics::Tracked, false, 2'000'000, 1, CheckOptions::Store::Tree);
-  std::printf("pairs 4, no POR: %llu states, %.2f bytes/state flat, %.2f tree\n",
+  const CheckResult other = run(pairs.system, DataSemantics::Tracked, false, 2'000'000, 1, store);
+  if (store == CheckOptions::Store::Codes) {
+    EXPECT_LT(other.stats.bytes_per_state, flat.stats.bytes_per_state);
+  }
+  std::printf("pairs 4, no POR: %llu states, %.2f bytes/state flat, %.2f %s\n",
               static_cast<unsigned long long>(flat.stats.states), flat.stats.bytes_per_state,
-              tree.stats.bytes_per_state);
+              other.stats.bytes_per_state, name.c_str());
+}
+
+TEST(TreeStore, SearchesGiveTheFlatStoresResultsForEveryJobs) {
+  expect_store_gives_the_flat_results(CheckOptions::Store::Tree, "tree");
+}
+
+TEST(CodesStore, SearchesGiveTheFlatStoresResultsForEveryJobs) {
+  expect_store_gives_the_flat_results(CheckOptions::Store::Codes, "codes");
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
-// The tree store (checker/src/state_tree.h): lookups, inserts of equal and different states, the
-// bytes rebuilt from a key, the keys made incrementally from another state, and the parts of every
-// width (short and long leaves, one process). Whole searches against the flat store, for -j 1, 2, 3,
-// are in por_test.cpp (TreeStore.SearchesGiveTheFlatStoresResultsForEveryJobs).
+// The tree and codes stores (checker/src/state_tree.h, both layouts): lookups, inserts of equal and
+// different states, the bytes rebuilt from an entry, the entries made incrementally from another
+// state, and the parts of every width (short and long leaves, one process, codes of every length).
+// Whole searches against the flat store, for -j 1, 2, 3, are in por_test.cpp
+// (TreeStore and CodesStore.SearchesGiveTheFlatStoresResultsForEveryJobs).
 #include <gtest/gtest.h>
 
 #include <deque>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -66,7 +68,12 @@ std::function<void(std::string_view, std::uint32_t*)> splitter(const Model& m) {
   };
 }
 
-TEST(TreeStore, LookupsInsertsAndBytesRoundTrip) {
+// Both layouts of the tree: the stores of Mode::Tree and Mode::Codes.
+class Layouts : public ::testing::TestWithParam<StateStore::Mode> {};
+INSTANTIATE_TEST_SUITE_P(TreeStore, Layouts, ::testing::Values(StateStore::Mode::Tree, StateStore::Mode::Codes),
+                         [](const auto& info) { return info.param == StateStore::Mode::Tree ? "Pairs" : "Codes"; });
+
+TEST_P(Layouts, LookupsInsertsAndBytesRoundTrip) {
   Built b;
   build(five(), b);
   const Model& m = b.model;
@@ -82,7 +89,7 @@ TEST(TreeStore, LookupsInsertsAndBytesRoundTrip) {
   }
   EXPECT_TRUE(long_part) << "no part long enough for a long leaf";
 
-  StateStore store(StateStore::Mode::Tree, 1'000'000, m.procs.size(), splitter(m));
+  StateStore store(GetParam(), 1'000'000, m.procs.size(), splitter(m));
   const std::size_t half = states.size() / 2;
   for (std::size_t i = 0; i < half; ++i) {
     const auto [id, fresh] = store.insert(states[i]);
@@ -105,34 +112,38 @@ TEST(TreeStore, LookupsInsertsAndBytesRoundTrip) {
     ASSERT_TRUE(store.matches(static_cast<StateId>(i), states[i])) << i;
     ASSERT_FALSE(store.matches(static_cast<StateId>(i), states[(i + 1) % states.size()])) << i;
   }
-  // Keys made from any other state's unpacked tree (the incremental lookup) are the plain keys.
+  // Entries made from any other state's unpacked tree (the incremental lookup) are the plain entries.
   StateTree& tree = *store.tree();
   std::mt19937 rng(16);
   StateTree::Unpacked ref;
   StateTree::Scratch scratch;
   std::vector<std::uint32_t> ends(m.procs.size());
+  std::string entry, plain;
   for (int k = 0; k < 5'000; ++k) {
     const auto a = static_cast<StateId>(rng() % states.size()), c = static_cast<StateId>(rng() % states.size());
-    tree.unpack(store.key(a), ref);
+    tree.unpack(store.entry(a), ref);
     ASSERT_EQ(ref.bytes, states[a]);
     splitter(m)(states[c], ends.data());
-    const auto key = tree.find_key(states[c], ends.data(), &ref, scratch);
-    ASSERT_TRUE(key) << a << " " << c;
-    EXPECT_EQ(*key, store.key(c)) << a << " " << c;
-    EXPECT_EQ(tree.key(states[c], false), std::optional<std::uint64_t>(store.key(c)));
+    ASSERT_TRUE(tree.find_entry(states[c], ends.data(), &ref, scratch, entry)) << a << " " << c;
+    EXPECT_EQ(entry, store.entry(c)) << a << " " << c;
+    ASSERT_TRUE(tree.entry(states[c], false, plain));
+    EXPECT_EQ(plain, store.entry(c));
   }
   // Sharing: far fewer leaves and nodes than states, and fewer bytes than the states' own.
   std::size_t raw = 0;
   for (const auto& s : states) raw += s.size();
   EXPECT_LT(tree.leaf_count() + tree.node_count(), states.size());
-  std::printf("%zu states of %.2f bytes: %zu leaves, %zu nodes, %.2f bytes per state in the tree store\n",
+  if (GetParam() == StateStore::Mode::Codes) {
+    EXPECT_LT(store.memory_bytes(), raw);
+  }
+  std::printf("%zu states of %.2f bytes: %zu leaves, %zu nodes, %.2f bytes per state in the store\n",
               states.size(), static_cast<double>(raw) / static_cast<double>(states.size()), tree.leaf_count(),
               tree.node_count(), static_cast<double>(store.memory_bytes()) / static_cast<double>(states.size()));
 }
 
 // A state that is not stored but whose parts all are (a new combination of known parts): lookups find
 // every leaf, and the key (or a node) is missing.
-TEST(TreeStore, NewCombinationsOfKnownPartsAreNew) {
+TEST_P(Layouts, NewCombinationsOfKnownPartsAreNew) {
   Built b;
   build({{"P", "i = 0; while (true) { if (more) { i = i + 1; } if (i > 3) { i = 0; } Work(i); }"},
          {"Q", "j = 0; while (true) { if (more) { j = j + 1; } if (j > 3) { j = 0; } Work(j); }"},
@@ -143,7 +154,7 @@ TEST(TreeStore, NewCombinationsOfKnownPartsAreNew) {
   const std::vector<std::string> states = all_states(m, limits);
   ASSERT_GT(states.size(), 16u);
   for (std::size_t leave_out = 0; leave_out < states.size(); leave_out += 5) {
-    StateStore store(StateStore::Mode::Tree, 100'000, m.procs.size(), splitter(m));
+    StateStore store(GetParam(), 100'000, m.procs.size(), splitter(m));
     for (std::size_t i = 0; i < states.size(); ++i)
       if (i != leave_out) store.insert(states[i]);
     EXPECT_FALSE(store.find(states[leave_out])) << leave_out;
@@ -177,10 +188,11 @@ TEST(TreeStore, OneProcessAndWholeSearches) {
 }
 
 // Store::Auto moves a search of wide states to the tree once 65,536 states are stored, keeping every id;
-// the result is the flat store's, with fewer bytes.
+// the result is the flat store's, with fewer bytes. (40 processes: at least 40 codes of 3 bits in the
+// codes store, more than a key and a share of the tree.)
 TEST(TreeStore, AutoMovesWideSearchesToTheTree) {
   std::vector<std::pair<std::string, std::string>> texts;
-  for (int i = 0; i < 10; ++i) {
+  for (int i = 0; i < 40; ++i) {
     std::string name = "W";  // (not "W" + ...: GCC 12's -Wrestrict false positive)
     name.append(std::to_string(i));
     texts.push_back({name, "k = 9; while (true) { if (more) { k = k + 1; } if (k > 12) { k = 9; } Work(k); }"});
@@ -198,7 +210,69 @@ TEST(TreeStore, AutoMovesWideSearchesToTheTree) {
   std::string buf;
   for (StateId id = 0; id < f.store.size(); id += 101) ASSERT_EQ(a.store.bytes(id, buf), f.store.bytes(id)) << id;
   EXPECT_LT(a.store.memory_bytes(), f.store.memory_bytes());
-  std::printf("10 processes, %zu states: %.2f bytes per state flat, %.2f tree\n", f.store.size(),
+  std::printf("40 processes, %zu states: %.2f bytes per state flat, %.2f tree\n", f.store.size(),
+              static_cast<double>(f.store.memory_bytes() + f.parents.memory_bytes()) / static_cast<double>(f.store.size()),
+              static_cast<double>(a.store.memory_bytes() + a.parents.memory_bytes()) / static_cast<double>(a.store.size()));
+}
+
+// The codes layout: a process with hundreds of distinct parts takes codes of every length (3, 5, 8, 12
+// and 36 bits, state_tree.cpp's write_codes); every state comes back from its entry, and entries of
+// different states differ.
+TEST(CodesStore, CodesOfEveryLengthRoundTrip) {
+  Built b;
+  build({{"A", "i = 0; while (i < 700) { Step(i); i = i + 1; }"},
+         {"B", "j = 0; while (true) { if (more) { j = j + 1; } if (j > 2) { j = 0; } Work(j); }"}},
+        b);
+  const Model& m = b.model;
+  ExploreLimits limits;
+  limits.partial_order_reduction = false;
+  limits.merge_local_chains = false;
+  const std::vector<std::string> states = all_states(m, limits);
+  ASSERT_GT(states.size(), 2'000u);
+  StateStore store(StateStore::Mode::Codes, 100'000, m.procs.size(), splitter(m));
+  for (std::size_t i = 0; i < states.size(); ++i) ASSERT_EQ(store.insert(states[i]), std::make_pair(StateId(i), true));
+  std::set<std::size_t> lengths;
+  std::set<std::string> entries;
+  std::string buf;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const auto id = static_cast<StateId>(i);
+    lengths.insert(store.entry(id).size());
+    entries.emplace(store.entry(id));
+    ASSERT_EQ(store.bytes(id, buf), states[i]) << i;
+    ASSERT_EQ(store.insert(states[i]), std::make_pair(id, false)) << i;
+  }
+  EXPECT_EQ(entries.size(), states.size());
+  // Two 3-bit codes fit in 1 byte; a 36-bit code with another takes 5 to 6.
+  EXPECT_EQ(*lengths.begin(), 1u);
+  EXPECT_GE(*lengths.rbegin(), 5u);
+  EXPECT_EQ(store.tree()->node_count(), 0u);
+}
+
+// Store::Auto moves a search whose processes have few distinct parts next to their bits to the codes
+// store once 1,024 states are stored, and it stays there: the result is the flat store's, with fewer
+// bytes.
+TEST(CodesStore, AutoMovesSearchesWithFewPartsToCodes) {
+  std::vector<std::pair<std::string, std::string>> texts;
+  for (int i = 0; i < 4; ++i) {
+    std::string name = "V";
+    name.append(std::to_string(i));
+    texts.push_back({name, "x = 0.5; while (true) { if (more) { x = x + 0.25; } if (x > 1.5) { x = 0.5; } Work(x); }"});
+  }
+  Built b;
+  build(texts, b);
+  ExploreLimits flat_limits, auto_limits;
+  flat_limits.store = ExploreLimits::Store::Flat;
+  flat_limits.max_states = auto_limits.max_states = 100'000;
+  const Exploration f = explore(b.model, flat_limits), a = explore(b.model, auto_limits);
+  ASSERT_GT(f.store.size(), 65'536u);  // past the tree's trial too
+  EXPECT_EQ(a.store.mode(), StateStore::Mode::Codes);
+  ASSERT_EQ(f.store.size(), a.store.size());
+  EXPECT_EQ(f.transitions, a.transitions);
+  EXPECT_EQ(f.combos.size(), a.combos.size());
+  std::string buf;
+  for (StateId id = 0; id < f.store.size(); ++id) ASSERT_EQ(a.store.bytes(id, buf), f.store.bytes(id)) << id;
+  EXPECT_LT(a.store.memory_bytes(), f.store.memory_bytes());
+  std::printf("4 processes, %zu states: %.2f bytes per state flat, %.2f codes\n", f.store.size(),
               static_cast<double>(f.store.memory_bytes() + f.parents.memory_bytes()) / static_cast<double>(f.store.size()),
               static_cast<double>(a.store.memory_bytes() + a.parents.memory_bytes()) / static_cast<double>(a.store.size()));
 }

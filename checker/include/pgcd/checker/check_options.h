@@ -38,11 +38,12 @@ struct CheckOptions {
   // probability (CheckResult::omission_probability). Deadlock and Zeno traces stay concrete.
   bool hash_compact = false;
   // Without hash compaction, how states are stored (lossless either way, and the same search: states,
-  // ids, verdict, trace and combinations do not depend on it): Auto takes the tree store (each state an
-  // 8-byte key over interned process parts, explorer's state_tree.h) for wide states (once 65,536 states
-  // are stored, if it then takes at most 85% of the flat bytes) and keeps the flat bytes for narrow
-  // ones; Flat and Tree force one (for tests and measurements; no command-line flag).
-  enum class Store { Auto, Flat, Tree };
+  // ids, verdict, trace and combinations do not depend on it): the flat bytes; Codes, each state a short
+  // code per process over that process's interned parts; Tree, each state an 8-byte key over interned
+  // process parts and pairs of them (the explorer's state_tree.h). Auto starts flat, moves to Codes at
+  // 1,024 states if that takes at most 80% of the flat bytes, and to Tree at 65,536 states if that takes
+  // at most 85% of the bytes then. --store on the command line.
+  enum class Store { Auto, Flat, Codes, Tree };
   Store store = Store::Auto;
 
   // True when the options can be used; otherwise false, with the reason in `why` (if given).

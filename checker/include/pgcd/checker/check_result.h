@@ -113,6 +113,7 @@ struct CheckStats {
                                      // index, hash table) and the parent links, at their allocated
                                      // capacities
   double states_per_second = 0.0;    // states stored / seconds
+  std::string store;                 // the store the search ended with: flat, codes, tree or hashes
 };
 
 // The limit of CheckOptions that stopped an incomplete search, if one did.
