@@ -5,7 +5,8 @@ usage: bench/explorer_states/targets.py PGCD_MC [FAMILY:N ...]
   PGCD_MC  the pgcd-mc binary (build target pgcd-mc)
 Runs `pgcd-mc --deadlock --json [--no-por] -j J --max-states 50000000` on each family of
 bench/families/generate_family.py and prints a Markdown table on stdout, one row per run: the verdict,
-the states, pgcd-mc's own bytes per state (store and parent links, `stats.bytes_per_state`), the search's
+the states, the store the search ended with (`stats.store`: flat, codes or tree), pgcd-mc's own bytes
+per state (store and parent links, `stats.bytes_per_state`), the search's
 seconds and states per second (`stats`), the CPU seconds of the process (user + system, from the
 operating system), and the 1-minute load average before and after the run (/proc/loadavg), because the
 machine may be shared. Every number is measured, none is typed in.
@@ -21,7 +22,8 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases as cases_lib  # noqa: E402
 
-DEFAULT = ["relay:10", "turntable:10", "fetch:8", "docking:8", "docking-repaired:5", "patrol:4",
+DEFAULT = ["relay:6", "relay:10", "turntable:10", "turntable:12", "fetch:8", "docking:6", "docking:8",
+           "docking-repaired:5", "docking-repaired:6", "patrol:4",
            "patrol-deadlock:4", "collect:4", "collect:5", "collect-deadlock:4", "collect-deadlock:5",
            "pipeline:8", "pipeline-deadlock:8"]
 CONFIGS = (("no POR", ["--no-por"]), ("POR", []))
@@ -48,9 +50,9 @@ def main(argv):
         sys.stderr.write(__doc__)
         return 2
     tool, cases = argv[1], argv[2:] or DEFAULT
-    print("| family | N | config | -j | verdict | states | bytes/state | search s | states/s | CPU s | "
+    print("| family | N | config | -j | verdict | states | store | bytes/state | search s | states/s | CPU s | "
           "load before / after |")
-    print("|" + "---|" * 11)
+    print("|" + "---|" * 12)
     for fam, n, args, label, flags in cases_lib.generated(cases, CONFIGS):
         for jobs in JOBS:
             for _ in range(REPEAT):
@@ -63,8 +65,9 @@ def main(argv):
                     continue
                 o = json.loads(out)
                 s = o["stats"]
-                print("| %s | %s | %s | %d | %s | %s | %.2f | %.2f | %s | %.2f | %.2f / %.2f |" % (
-                    fam, n, label, jobs, o["verdict"], "{:,}".format(s["states"]), s["bytes_per_state"],
+                print("| %s | %s | %s | %d | %s | %s | %s | %.2f | %.2f | %s | %.2f | %.2f / %.2f |" % (
+                    fam, n, label, jobs, o["verdict"], "{:,}".format(s["states"]), s.get("store", "?"),
+                    s["bytes_per_state"],
                     s["seconds"], "{:,.0f}".format(s["states_per_second"]), cpu, l0, l1))
                 sys.stdout.flush()
     return 0

@@ -1,7 +1,9 @@
 // An append-only array in fixed segments: no reallocation of a full segment (so no copy and no doubled
 // capacity when it grows, which keeps the explorer's bytes per state close to the payload). The first
-// segment starts small and doubles up to the full segment size, so that a small search does not hold
-// a whole segment per array; elements keep their addresses once the array is past its first segment.
+// segment starts small and grows by a quarter (in multiples of 16 elements) up to the full segment
+// size, so that a small search holds neither a whole segment per array nor up to twice its elements
+// (the copies are of at most one segment); elements keep their addresses once the array is past its
+// first segment.
 #pragma once
 
 #include <algorithm>
@@ -42,7 +44,7 @@ class SegVector {
       first_ = kFirst;
       segs_.push_back(std::make_unique<T[]>(first_));
     } else if (first_ < kSegment) {
-      const std::size_t cap = std::min(kSegment, 2 * first_);
+      const std::size_t cap = std::min(kSegment, (first_ + first_ / 4 + 15) / 16 * 16);
       auto seg = std::make_unique<T[]>(cap);
       std::copy(segs_[0].get(), segs_[0].get() + size_, seg.get());
       segs_[0] = std::move(seg);

@@ -168,11 +168,11 @@ std::uint64_t StateTree::entry_hash(std::string_view entry) const {
 // widths chosen for processes with a few to a few hundred distinct parts):
 //   0 + 2 bits: 0..3;  10 + 3 bits: 4..11;  110 + 5 bits: 12..43;  1110 + 8 bits: 44..299;
 //   1111 + 32 bits: 300 and more.
-void StateTree::write_codes(const std::uint32_t* ids, std::string& entry) const {
+void StateTree::write_codes(const std::uint32_t* locals, std::string& entry) const {
   entry.clear();
   BitAppender w(entry);
   for (std::size_t p = 0; p < parts_; ++p) {
-    const std::uint32_t v = local_of(ids[p]);
+    const std::uint32_t v = locals[p];
     if (v < 4) {
       w.put(static_cast<std::uint64_t>(v) << 1, 3);
     } else if (v < 12) {
@@ -188,7 +188,7 @@ void StateTree::write_codes(const std::uint32_t* ids, std::string& entry) const 
   w.finish();
 }
 
-void StateTree::read_codes(std::string_view entry, std::uint32_t* ids) const {
+void StateTree::read_codes(std::string_view entry, std::uint32_t* locals) const {
   std::size_t pos = 0;
   for (std::size_t p = 0; p < parts_; ++p) {
     PGCD_CHECK(pos + 3 <= 8 * entry.size(), "state tree: a corrupt entry");
@@ -211,7 +211,7 @@ void StateTree::read_codes(std::string_view entry, std::uint32_t* ids) const {
       pos += 36;
     }
     PGCD_CHECK(pos <= 8 * entry.size() && v < globals_[p].size(), "state tree: a corrupt entry");
-    ids[p] = globals_[p][v];
+    locals[p] = static_cast<std::uint32_t>(v);
   }
 }
 
@@ -245,7 +245,7 @@ bool StateTree::entry(std::string_view bytes, const std::uint32_t* ends, const U
       const std::size_t start = p ? ends[p - 1] : 0;
       const auto id = leaf_id(bytes, p, start, ends[p] - start, insert, sc);
       if (!id) return false;
-      ids[p] = *id;
+      ids[p] = layout_ == Layout::Codes ? local_of(*id) : *id;
     }
     for (std::size_t j = 0; j < root; ++j) {
       const auto id = node_id(ids, j, insert);
@@ -279,7 +279,7 @@ bool StateTree::entry(std::string_view bytes, const std::uint32_t* ends, const U
     if (q + 1 < parts_ && std::memcmp(ends + q, ref->ends.data() + q, (parts_ - q) * sizeof *ends) == 0) p1 = q + 1;
   }
   p1 = std::max(p1, p0);
-  sc.changed.assign(total, 0);
+  if (layout_ == Layout::Pairs) sc.changed.assign(total, 0);
   std::uint8_t* dirty = sc.changed.data();
   bool any = false;
   for (std::size_t p = p0; p < p1; ++p) {
@@ -294,7 +294,7 @@ bool StateTree::entry(std::string_view bytes, const std::uint32_t* ends, const U
     }
     const auto id = leaf_id(bytes, p, start, len, insert, sc);
     if (!id) return false;
-    ids[p] = *id;
+    ids[p] = layout_ == Layout::Codes ? local_of(*id) : *id;
     any = true;
     if (layout_ == Layout::Pairs)
       for (std::uint32_t x = parent_[p]; x != kNone && !dirty[parts_ + x]; x = parent_[parts_ + x]) dirty[parts_ + x] = 1;
@@ -348,7 +348,7 @@ void StateTree::unpack(std::string_view entry, Unpacked& out) const {
   out.bytes.clear();
   BitAppender w(out.bytes);
   for (std::size_t p = 0; p < parts_; ++p) {
-    const std::uint32_t id = out.ids[p];
+    const std::uint32_t id = layout_ == Layout::Codes ? globals_[p][out.ids[p]] : out.ids[p];
     if (!(id & kLong)) {
       // (In the codes layout the process is above the closing bit: masked off.)
       const std::uint64_t leaf =

@@ -108,7 +108,8 @@ class StateTree {
   static constexpr std::size_t kMaxCodesParts = 0x7FFF;
 
   // A state's tree, unpacked: its canonical bytes, the end bit of each part, its entry, and the id of
-  // every leaf (ids[0, parts)) and internal node below the root (ids[parts + j], j in the shape's order).
+  // every leaf (ids[0, parts); in the codes layout each leaf's local index) and internal node below the
+  // root (ids[parts + j], j in the shape's order).
   struct Unpacked {
     std::string bytes;
     std::vector<std::uint32_t> ends;
@@ -162,10 +163,11 @@ class StateTree {
   std::optional<std::uint32_t> leaf_id(std::string_view bytes, std::size_t part, std::size_t start, std::size_t len,
                                        bool insert, Scratch& sc);
   std::optional<std::uint32_t> node_id(const std::uint32_t* ids, std::size_t j, bool insert);
-  // The codes layout: a leaf's index among its process's leaves, and the entry of leaf ids and back.
+  // The codes layout: a leaf's index among its process's leaves, and the entry of the parts' local
+  // indices and back.
   std::uint32_t local_of(std::uint32_t leaf) const;
-  void write_codes(const std::uint32_t* ids, std::string& entry) const;
-  void read_codes(std::string_view entry, std::uint32_t* ids) const;
+  void write_codes(const std::uint32_t* locals, std::string& entry) const;
+  void read_codes(std::string_view entry, std::uint32_t* locals) const;
 
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::size_t parts_;

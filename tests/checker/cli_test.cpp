@@ -238,6 +238,38 @@ TEST(Cli, NoPorAndJobsGiveTheSameResult) {
   EXPECT_NE(text.out.find("states/s"), std::string::npos);
 }
 
+// --store picks how states are kept: the same result for each, the store used in stats.store and
+// the one asked for in options.store; a bad kind, or a store with --hash-compact, is a usage error.
+TEST(Cli, StoreKindsGiveTheSameResult) {
+  const auto flat = pgcd_mc("--deadlock " + kFetch + " --json --no-por --store flat");
+  ASSERT_EQ(flat.status, 0) << flat.err;
+  const auto jf = nlohmann::json::parse(flat.out);
+  EXPECT_EQ(jf.at("stats").at("store"), "flat");
+  EXPECT_EQ(jf.at("options").at("store"), "flat");
+  for (const std::string kind : {"codes", "tree", "auto"}) {
+    const auto r = pgcd_mc("--deadlock " + kFetch + " --json --no-por --store " + kind);
+    ASSERT_EQ(r.status, 0) << kind << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("options").at("store"), kind);
+    if (kind != "auto") {
+      EXPECT_EQ(j.at("stats").at("store"), kind);
+    }
+    EXPECT_EQ(j.at("verdict"), jf.at("verdict")) << kind;
+    EXPECT_EQ(j.at("states"), jf.at("states")) << kind;
+    EXPECT_EQ(j.at("transitions"), jf.at("transitions")) << kind;
+    EXPECT_EQ(j.at("combinations"), jf.at("combinations")) << kind;
+  }
+  for (const std::string args : {"--store zip", "--store", "--store tree --hash-compact"}) {
+    const auto r = pgcd_mc("--deadlock " + kFetch + " " + args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find("--store"), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_EQ(nlohmann::json::parse(pgcd_mc("--deadlock " + kFetch + " --json --hash-compact").out)
+                .at("stats")
+                .at("store"),
+            "hashes");
+}
+
 }  // namespace
 
 // --time-limit bounds the VCs too: those not started by then are unknown, and so is the verdict.
