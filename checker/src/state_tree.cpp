@@ -164,10 +164,12 @@ std::uint64_t StateTree::entry_hash(std::string_view entry) const {
   return StateStore::key_hash(k);
 }
 
-// The codes layout's entry: each part's local index as a prefix code, process 0 first (code.h-style
-// widths chosen for processes with a few to a few hundred distinct parts):
+// The codes layout's entry: each part's local index as a prefix code, process 0 first. The widths suit
+// processes with a few to a few hundred distinct parts, the first ones met (BFS meets the common ones
+// first) the shortest:
 //   0 + 2 bits: 0..3;  10 + 3 bits: 4..11;  110 + 5 bits: 12..43;  1110 + 8 bits: 44..299;
 //   1111 + 32 bits: 300 and more.
+// (In the stream the prefix's first bit is the lowest: 10 is written as the value 0b01.)
 void StateTree::write_codes(const std::uint32_t* locals, std::string& entry) const {
   entry.clear();
   BitAppender w(entry);
