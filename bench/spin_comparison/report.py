@@ -213,6 +213,18 @@ def main():
             st, b, fam, n = max(big_np)
             out.append("  Without POR the state spaces are larger: on the largest (%s N=%s, %s states) pgcd-mc "
                        "stored %.1f bytes/state." % (fam, n, fmt_int(st), b))
+            # The same target by size of the store, over every pgcd-mc run with a figure (POR and not).
+            runs = [(num(r["states"]), num(r["bytes_per_state"]), r["family"], r["n"], r["config"]) for r in rows
+                    if r["tool"] == "pgcd-mc" and r["config"] in ("por", "nopor")
+                    and num(r.get("bytes_per_state")) is not None and num(r.get("states")) is not None]
+            for lo in (10000, 1000):
+                sized = [x for x in runs if x[0] >= lo]
+                over = sorted((x for x in sized if x[1] > 16), key=lambda x: -x[1])
+                out.append("  Runs (POR and no-POR) that stored >= %s states: <= 16 bytes/state in %d of %d%s." % (
+                    fmt_int(lo), len(sized) - len(over), len(sized),
+                    "" if not over else " (above: " + ", ".join(
+                        "%s N=%s %s %s states %.2f" % (f, n, "no-POR" if c == "nopor" else "POR", fmt_int(st), b)
+                        for st, b, f, n, c in over) + ")"))
         out.append("  With POR most state spaces here are small, so the fixed costs of a search (automata, the "
                    "hash table's first buckets, the frontier) dominate the per-state figure; the no-POR line "
                    "above is the per-state cost of a large store.")

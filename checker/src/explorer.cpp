@@ -73,7 +73,7 @@ struct Expansion {
   StateTree::Scratch scratch;
   std::string entry;
 
-  // `tree`: the tree store's tree, looked up (not written) for the successor's key.
+  // `tree`: the tree store's tree (either layout), looked up (not written) for the successor's entry.
   void push(const Model& m, const Step& step, const State& t, const StateTree* tree) {
     if (count == succ.size()) succ.emplace_back();
     Candidate& c = succ[count++];
@@ -107,7 +107,7 @@ struct Expansion {
 };
 
 // `scratch`, `buffer` and `chains` are the caller's reusable buffers (one set per thread).
-// `tree`: the tree store's tree (then `stored` is e.parent.bytes), or null.
+// `tree`: the tree or codes store's tree (then `stored` is e.parent.bytes), or null.
 void expand(const Model& m, const PartialOrder* por, bool merge, std::string_view stored, Expansion& e,
             std::vector<Successor>& scratch, SuccessorBuffer& buffer, std::vector<ChainSuccessor>& chains,
             const StateTree* tree) {
@@ -174,7 +174,8 @@ void expand(const Model& m, const PartialOrder* por, bool merge, std::string_vie
 }
 
 // The store the search starts with (explorer.h): with hash compaction the hashes; else the flat bytes,
-// or the tree when asked for. With Store::Auto the search may move to the tree later (Search::try_tree).
+// or the codes or tree store when asked for. With Store::Auto the search may move to one of those later
+// (Search::try_store).
 StateStore::Mode store_mode(const ExploreLimits& limits) {
   if (limits.hash_compact) return StateStore::Mode::HashCompact;
   switch (limits.store) {
@@ -187,8 +188,8 @@ StateStore::Mode store_mode(const ExploreLimits& limits) {
   }
 }
 
-// The split of canonical state bytes into their process parts (state_tree.h), for the tree store's
-// callers that do not have the encoder's ends: decoded and encoded again.
+// The split of canonical state bytes into their process parts (state_tree.h), for the callers of the
+// tree and codes stores that do not have the encoder's ends: decoded and encoded again.
 std::function<void(std::string_view, std::uint32_t*)> part_splitter(const Model& m) {
   return [&m](std::string_view b, std::uint32_t* ends) {
     State s;
@@ -274,8 +275,8 @@ class Search {
   }
 
  private:
-  // The bytes of chunk state i; with the tree store unpacked into e.parent (the reference of its
-  // successors' keys).
+  // The bytes of chunk state i; with a tree store unpacked into e.parent (the reference of its
+  // successors' entries).
   std::string_view stored(StateId begin, std::size_t i, Expansion& e) const {
     if (tree_) {
       tree_->unpack(x_.store.entry(static_cast<StateId>(begin + i)), e.parent);

@@ -182,8 +182,7 @@ class StateStore {
   std::vector<std::size_t> block_sizes_;
   std::size_t block_used_ = 0;
   SegVector<const char*> groups_;          // the first byte of each group of 16 states
-  SegVector<std::uint8_t, 10> lengths_;    // 255: see long_lengths_ (1 KiB segments: a small search
-                                           // holds at most 1 KiB more than its lengths)
+  SegVector<std::uint8_t> lengths_;        // 255: see long_lengths_
   std::unordered_map<StateId, std::uint32_t> long_lengths_;
   // HashCompact.
   SegVector<std::uint64_t> hashes_;

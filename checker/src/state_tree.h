@@ -25,8 +25,8 @@
 // state, turntable N=12 (13 processes) 22.1 -> 13.75; the nodes and leaves were well under a byte per
 // state in both. Where the states are narrow (a few bytes) the flat Lossless store is smaller and
 // faster, and the explorer keeps it: it starts flat and, at 65,536 states, builds the tree of the
-// states so far and moves to it only if it takes at most 85% of the flat bytes (explorer.cpp,
-// try_tree). The leaf and node ids have 31 bits, at most 8 per state of max_states (an internal error
+// states so far and moves to it only if it takes at most 85% of the current store's bytes (explorer.cpp,
+// try_store; at 1,024 states it has tried the codes layout below the same way). The leaf and node ids have 31 bits, at most 8 per state of max_states (an internal error
 // beyond: far more than any search needs, since every state adds at most P - 1 nodes and P leaves and
 // in practice a small fraction of one).
 //

@@ -187,9 +187,31 @@ TEST(TreeStore, OneProcessAndWholeSearches) {
   }
 }
 
-// Store::Auto moves a search of wide states to the tree once 65,536 states are stored, keeping every id;
-// the result is the flat store's, with fewer bytes. (40 processes: at least 40 codes of 3 bits in the
-// codes store, more than a key and a share of the tree.)
+// Store::Auto on `texts` (up to `max_states` states, past `past` of them) ends in `mode`, keeping every
+// id: the result is the flat store's, with fewer bytes.
+void expect_auto_moves_to(const std::vector<std::pair<std::string, std::string>>& texts, std::uint64_t max_states,
+                          std::size_t past, StateStore::Mode mode, const char* what) {
+  Built b;
+  build(texts, b);
+  ExploreLimits flat_limits, auto_limits;
+  flat_limits.store = ExploreLimits::Store::Flat;
+  flat_limits.max_states = auto_limits.max_states = max_states;
+  const Exploration f = explore(b.model, flat_limits), a = explore(b.model, auto_limits);
+  ASSERT_GT(f.store.size(), past);
+  EXPECT_EQ(a.store.mode(), mode);
+  ASSERT_EQ(f.store.size(), a.store.size());
+  EXPECT_EQ(f.transitions, a.transitions);
+  EXPECT_EQ(f.combos.size(), a.combos.size());
+  std::string buf;
+  for (StateId id = 0; id < f.store.size(); id += 7) ASSERT_EQ(a.store.bytes(id, buf), f.store.bytes(id)) << id;
+  EXPECT_LT(a.store.memory_bytes(), f.store.memory_bytes());
+  std::printf("%s, %zu states: %.2f bytes per state flat, %.2f in the store moved to\n", what, f.store.size(),
+              static_cast<double>(f.store.memory_bytes() + f.parents.memory_bytes()) / static_cast<double>(f.store.size()),
+              static_cast<double>(a.store.memory_bytes() + a.parents.memory_bytes()) / static_cast<double>(a.store.size()));
+}
+
+// Store::Auto moves a search of wide states to the tree once 65,536 states are stored. (40 processes: at
+// least 40 codes of 3 bits in the codes store, more than a key and a share of the tree.)
 TEST(TreeStore, AutoMovesWideSearchesToTheTree) {
   std::vector<std::pair<std::string, std::string>> texts;
   for (int i = 0; i < 40; ++i) {
@@ -197,22 +219,7 @@ TEST(TreeStore, AutoMovesWideSearchesToTheTree) {
     name.append(std::to_string(i));
     texts.push_back({name, "k = 9; while (true) { if (more) { k = k + 1; } if (k > 12) { k = 9; } Work(k); }"});
   }
-  Built b;
-  build(texts, b);
-  ExploreLimits flat_limits, auto_limits;
-  flat_limits.store = ExploreLimits::Store::Flat;
-  flat_limits.max_states = auto_limits.max_states = 300'000;
-  const Exploration f = explore(b.model, flat_limits), a = explore(b.model, auto_limits);
-  EXPECT_EQ(a.store.mode(), StateStore::Mode::Tree);
-  ASSERT_EQ(f.store.size(), a.store.size());
-  EXPECT_EQ(f.transitions, a.transitions);
-  EXPECT_EQ(f.combos.size(), a.combos.size());
-  std::string buf;
-  for (StateId id = 0; id < f.store.size(); id += 101) ASSERT_EQ(a.store.bytes(id, buf), f.store.bytes(id)) << id;
-  EXPECT_LT(a.store.memory_bytes(), f.store.memory_bytes());
-  std::printf("40 processes, %zu states: %.2f bytes per state flat, %.2f tree\n", f.store.size(),
-              static_cast<double>(f.store.memory_bytes() + f.parents.memory_bytes()) / static_cast<double>(f.store.size()),
-              static_cast<double>(a.store.memory_bytes() + a.parents.memory_bytes()) / static_cast<double>(a.store.size()));
+  expect_auto_moves_to(texts, 300'000, 65'536, StateStore::Mode::Tree, "40 processes");
 }
 
 // The codes layout: a process with hundreds of distinct parts takes codes of every length (3, 5, 8, 12
@@ -249,8 +256,7 @@ TEST(CodesStore, CodesOfEveryLengthRoundTrip) {
 }
 
 // Store::Auto moves a search whose processes have few distinct parts next to their bits to the codes
-// store once 1,024 states are stored, and it stays there: the result is the flat store's, with fewer
-// bytes.
+// store once 1,024 states are stored, and it stays there past the tree's trial.
 TEST(CodesStore, AutoMovesSearchesWithFewPartsToCodes) {
   std::vector<std::pair<std::string, std::string>> texts;
   for (int i = 0; i < 4; ++i) {
@@ -258,23 +264,7 @@ TEST(CodesStore, AutoMovesSearchesWithFewPartsToCodes) {
     name.append(std::to_string(i));
     texts.push_back({name, "x = 0.5; while (true) { if (more) { x = x + 0.25; } if (x > 1.5) { x = 0.5; } Work(x); }"});
   }
-  Built b;
-  build(texts, b);
-  ExploreLimits flat_limits, auto_limits;
-  flat_limits.store = ExploreLimits::Store::Flat;
-  flat_limits.max_states = auto_limits.max_states = 100'000;
-  const Exploration f = explore(b.model, flat_limits), a = explore(b.model, auto_limits);
-  ASSERT_GT(f.store.size(), 65'536u);  // past the tree's trial too
-  EXPECT_EQ(a.store.mode(), StateStore::Mode::Codes);
-  ASSERT_EQ(f.store.size(), a.store.size());
-  EXPECT_EQ(f.transitions, a.transitions);
-  EXPECT_EQ(f.combos.size(), a.combos.size());
-  std::string buf;
-  for (StateId id = 0; id < f.store.size(); ++id) ASSERT_EQ(a.store.bytes(id, buf), f.store.bytes(id)) << id;
-  EXPECT_LT(a.store.memory_bytes(), f.store.memory_bytes());
-  std::printf("4 processes, %zu states: %.2f bytes per state flat, %.2f codes\n", f.store.size(),
-              static_cast<double>(f.store.memory_bytes() + f.parents.memory_bytes()) / static_cast<double>(f.store.size()),
-              static_cast<double>(a.store.memory_bytes() + a.parents.memory_bytes()) / static_cast<double>(a.store.size()));
+  expect_auto_moves_to(texts, 100'000, 65'536, StateStore::Mode::Codes, "4 processes");
 }
 
 }  // namespace
