@@ -14,16 +14,20 @@
 namespace pgcd::checker {
 
 namespace {
-constexpr std::size_t kMinCapacity = 64;  // small searches stay small: the table grows by 1.25
+constexpr std::size_t kMinCapacity = 64;  // small searches stay small: the table grows gradually (grown)
 // Load factor 0.8: linear probing stays short because the tag settles most occupied slots at once.
 bool over_load(std::size_t n, std::size_t capacity) { return n * 5 > capacity * 4; }
 // Capacities need not be powers of two: the home slot is the high half of hash * capacity, and the
-// table grows by 1.25, so the load stays between 0.64 and 0.8 (fewer bytes per state than doubling).
+// table grows by 1.125 or 1.25, so the load stays between 0.71 or 0.64 and 0.8 (fewer bytes per state
+// than doubling).
 __extension__ using u128 = unsigned __int128;
 std::size_t home(std::uint64_t h, std::size_t capacity) {
   return static_cast<std::size_t>((static_cast<u128>(h) * capacity) >> 64);
 }
-std::size_t grown(std::size_t capacity) { return capacity + capacity / 4; }
+// Tables of up to 2^16 slots (256 KiB: they stay in the caches, so a rehash is cheap) grow by an
+// eighth, which keeps their load between 0.71 and 0.8 (a small search holds up to 0.6 byte per state
+// less); larger ones by a quarter, which rehashes half as often.
+std::size_t grown(std::size_t capacity) { return capacity + (capacity <= (std::size_t{1} << 16) ? capacity / 8 : capacity / 4); }
 
 // A zeroed table of `capacity` slots and the bytes allocated for it: from 8 MiB on, in whole 2 MiB
 // pages, advised as huge pages (a hint: without transparent huge pages it is an ordinary allocation).

@@ -20,9 +20,9 @@
 //   HashCompact (--hash-compact): only a 64-bit hash per state. Two distinct states with equal hashes
 //     are taken for one, so the search is not exhaustive; for n states and a uniform hash the chance
 //     that any state is omitted is at most n^2 / 2^65 (omission_bound).
-// An open-addressing table (linear probing, load 0.64 to 0.8) of 32-bit slots finds states: each slot holds
-// the id + 1 in its low id_bits and some bits of the hash as a tag in the others, so most probes are
-// decided without touching the state.
+// An open-addressing table (linear probing, load 0.64 to 0.8; 0.71 to 0.8 up to 2^16 slots) of 32-bit
+// slots finds states: each slot holds the id + 1 in its low id_bits and some bits of the hash as a tag in
+// the others, so most probes are decided without touching the state.
 //
 // Parallel insertion (explorer.cpp) runs in two phases over a batch of candidate states numbered
 // 0..n-1 in the order a sequential search would insert them:
