@@ -248,7 +248,10 @@ class Search {
     StateId next = 0;
     bool stopped = false;
     while (next < x_.store.size() && !stopped) {
-      if (trials_ == 0 && x_.store.size() >= kCodesTrialStates) try_store(StateStore::Mode::Codes, 80);
+      // The bars: measured at the trials, the old families' codes stores took 70-76% of the flat bytes
+      // (relay, turntable, docking, docking-repaired: 38-55% fewer bytes at their ends), the narrow
+      // POR-hard ones 80-88% (patrol, collect, pipeline: where they would save little and cost speed).
+      if (trials_ == 0 && x_.store.size() >= kCodesTrialStates) try_store(StateStore::Mode::Codes, 78);
       if (trials_ == 1 && x_.store.size() >= kTreeTrialStates) try_store(StateStore::Mode::Tree, 85);
       // Limits: before every parallel chunk, else every 1024 states.
       if ((chunk_max_ > kSequentialChunk || next == 0 || (next >> 10) != (last_check_ >> 10)) && !within_limits(next))

@@ -77,7 +77,7 @@ struct ExploreLimits {
   bool hash_compact = false;       // store 64-bit hashes only (state_store.h): not exhaustive
   // Without hash compaction: the flat store of state bytes, the codes store or the tree store
   // (state_store.h, state_tree.h), or (Auto) the flat store, moved to the codes store once 1,024 states
-  // are stored if it then takes at most 80% of the flat bytes, and to the tree once 65,536 are if that
+  // are stored if it then takes at most 78% of the flat bytes, and to the tree once 65,536 are if that
   // takes at most 85% of the store's bytes then (explorer.cpp, try_store). Each gives the same search.
   enum class Store { Auto, Flat, Codes, Tree } store = Store::Auto;
   // Bounded variables (data_analysis.h): the search stops (Exploration::widen_slot) as soon as one of

@@ -56,8 +56,8 @@ po::options_description visible_options() {
       ("store", po::value<std::string>()->value_name("KIND"),
        "how the visited states are kept, all lossless and giving the same result: flat (each state's bytes; "
        "the fastest), codes (a short code per process over its distinct parts), tree (an 8-byte key over "
-       "shared parts, for wide states), or auto (default: flat, moving to codes or tree when that takes a fifth "
-       "or more fewer bytes)")
+       "shared parts, for wide states), or auto (default: flat, moving to codes at 1,024 states if that takes "
+       "at most 78% of the bytes, to tree at 65,536 if that takes at most 85%)")
       ("eps", po::value<double>()->value_name("E"),
        ("with --collisions: tolerance of equalities in goals, and depth below which touching footprints do "
         "not collide (default " + shortest(kDischarge.eps) + ")").c_str())

@@ -41,7 +41,7 @@ struct CheckOptions {
   // ids, verdict, trace and combinations do not depend on it): the flat bytes; Codes, each state a short
   // code per process over that process's interned parts; Tree, each state an 8-byte key over interned
   // process parts and pairs of them (the explorer's state_tree.h). Auto starts flat, moves to Codes at
-  // 1,024 states if that takes at most 80% of the flat bytes, and to Tree at 65,536 states if that takes
+  // 1,024 states if that takes at most 78% of the flat bytes, and to Tree at 65,536 states if that takes
   // at most 85% of the bytes then. --store on the command line.
   enum class Store { Auto, Flat, Codes, Tree };
   Store store = Store::Auto;
