@@ -65,7 +65,7 @@
 // 12 or 36 bits: write_codes), zero padded to a byte; the visited set stores entries as the flat store
 // stores bytes. Where the processes have few distinct parts next to their bits (counters, a few
 // locations, values that repeat) an entry is about half the canonical bytes: relay N=10 without POR
-// takes 11.5 bytes per state in all instead of 18.7 (bench/results/explorer-states.md).
+// takes 12.1 bytes per state in all instead of 18.7 (bench/results/explorer-states.md).
 //
 // Losslessness of the codes layout. A local index names exactly one leaf of its process (indices are
 // dense per process, assigned once, never changed), the leaf one part, and the prefix code is
