@@ -77,6 +77,8 @@ class StateStore {
   static std::string_view key_bytes(const std::uint64_t& key) {
     return {reinterpret_cast<const char*>(&key), sizeof key};
   }
+  // The key of an 8-byte entry (key_bytes back; an internal error for another size).
+  static std::uint64_t key_of(std::string_view entry);
 
   // Inserts `bytes` unless an equal state is stored; returns its id and whether it was new.
   std::pair<StateId, bool> insert(std::string_view bytes) { return insert(bytes, hash(bytes)); }
@@ -168,7 +170,6 @@ class StateStore {
   std::optional<StateId> find_bytes(std::string_view bytes, std::uint64_t h) const;
   bool keyed() const { return mode_ == Mode::Tree || mode_ == Mode::Keys; }
   bool holds_bytes() const { return mode_ == Mode::Lossless || mode_ == Mode::Codes; }
-  static std::uint64_t key_of(std::string_view entry);
   void grow_to(std::size_t capacity, const ParallelFor* par = nullptr);
 
   static constexpr std::uint32_t kMarker = 0x80000000u;

@@ -125,7 +125,7 @@ std::optional<std::uint32_t> StateTree::leaf_id(std::string_view bytes, std::siz
   // part of what is interned.
   if (len <= short_bits_) {
     const std::uint64_t leaf = get_bits(bytes, start, static_cast<unsigned>(len)) | (std::uint64_t{1} << len) |
-                               (codes ? static_cast<std::uint64_t>(p) << (kCodesShortBits + 1) : 0);
+                               (codes ? static_cast<std::uint64_t>(p) << kCodesProcessShift : 0);
     if (!insert) return short_leaves_.find_key(leaf);
     const auto [id, fresh] = short_leaves_.insert_key(leaf);
     if (codes && fresh) {
@@ -158,34 +158,38 @@ std::uint32_t StateTree::local_of(std::uint32_t leaf) const {
 }
 
 std::uint64_t StateTree::entry_hash(std::string_view entry) const {
-  if (layout_ == Layout::Codes) return StateStore::hash(entry);
-  std::uint64_t k;
-  std::memcpy(&k, entry.data(), sizeof k);
-  return StateStore::key_hash(k);
+  return layout_ == Layout::Codes ? StateStore::hash(entry) : StateStore::key_hash(StateStore::key_of(entry));
 }
 
 // The codes layout's entry: each part's local index as a prefix code, process 0 first. The widths suit
 // processes with a few to a few hundred distinct parts, the first ones met (BFS meets the common ones
-// first) the shortest:
-//   0 + 2 bits: 0..3;  10 + 3 bits: 4..11;  110 + 5 bits: 12..43;  1110 + 8 bits: 44..299;
-//   1111 + 32 bits: 300 and more.
-// (In the stream the prefix's first bit is the lowest: 10 is written as the value 0b01.)
+// first) the shortest. Tier t < 4 has the prefix of t one bits and a zero, the last tier 1111; in the
+// stream a prefix's first bit is the lowest, so the tier is the number of one bits the code starts with.
+namespace {
+struct CodeTier {
+  unsigned prefix_bits, payload_bits;
+  std::uint64_t prefix;  // its bits as written, first bit lowest
+  std::uint64_t first;   // the first index of the tier
+};
+constexpr CodeTier kTiers[] = {
+    {1, 2, 0b0, 0},       // 0 + 2 bits: 0..3
+    {2, 3, 0b01, 4},      // 10 + 3 bits: 4..11
+    {3, 5, 0b011, 12},    // 110 + 5 bits: 12..43
+    {4, 8, 0b0111, 44},   // 1110 + 8 bits: 44..299
+    {4, 32, 0b1111, 300}  // 1111 + 32 bits: 300 and more
+};
+constexpr unsigned kLongestCode = 36;
+}  // namespace
+
 void StateTree::write_codes(const std::uint32_t* locals, std::string& entry) const {
   entry.clear();
   BitAppender w(entry);
   for (std::size_t p = 0; p < parts_; ++p) {
     const std::uint32_t v = locals[p];
-    if (v < 4) {
-      w.put(static_cast<std::uint64_t>(v) << 1, 3);
-    } else if (v < 12) {
-      w.put(0b01 | static_cast<std::uint64_t>(v - 4) << 2, 5);
-    } else if (v < 44) {
-      w.put(0b011 | static_cast<std::uint64_t>(v - 12) << 3, 8);
-    } else if (v < 300) {
-      w.put(0b0111 | static_cast<std::uint64_t>(v - 44) << 4, 12);
-    } else {
-      w.put(0b1111 | static_cast<std::uint64_t>(v - 300) << 4, 36);
-    }
+    std::size_t t = 0;
+    while (t + 1 < std::size(kTiers) && v >= kTiers[t + 1].first) ++t;
+    const CodeTier& c = kTiers[t];
+    w.put(c.prefix | (v - c.first) << c.prefix_bits, c.prefix_bits + c.payload_bits);
   }
   w.finish();
 }
@@ -194,24 +198,11 @@ void StateTree::read_codes(std::string_view entry, std::uint32_t* locals) const 
   std::size_t pos = 0;
   for (std::size_t p = 0; p < parts_; ++p) {
     PGCD_CHECK(pos + 3 <= 8 * entry.size(), "state tree: a corrupt entry");
-    const std::uint64_t x = get_bits(entry, pos, std::min<unsigned>(36, static_cast<unsigned>(8 * entry.size() - pos)));
-    std::uint64_t v;
-    if (!(x & 1)) {
-      v = (x >> 1) & 3;
-      pos += 3;
-    } else if (!(x & 2)) {
-      v = 4 + ((x >> 2) & 7);
-      pos += 5;
-    } else if (!(x & 4)) {
-      v = 12 + ((x >> 3) & 31);
-      pos += 8;
-    } else if (!(x & 8)) {
-      v = 44 + ((x >> 4) & 255);
-      pos += 12;
-    } else {
-      v = 300 + ((x >> 4) & 0xFFFFFFFFull);
-      pos += 36;
-    }
+    const std::uint64_t x =
+        get_bits(entry, pos, std::min<unsigned>(kLongestCode, static_cast<unsigned>(8 * entry.size() - pos)));
+    const CodeTier& c = kTiers[std::countr_one(x & 0xF)];
+    const std::uint64_t v = c.first + ((x >> c.prefix_bits) & ((std::uint64_t{1} << c.payload_bits) - 1));
+    pos += c.prefix_bits + c.payload_bits;
     PGCD_CHECK(pos <= 8 * entry.size() && v < globals_[p].size(), "state tree: a corrupt entry");
     locals[p] = static_cast<std::uint32_t>(v);
   }
@@ -329,16 +320,12 @@ void StateTree::unpack(std::string_view entry, Unpacked& out) const {
   out.ids.resize(total);
   out.ends.resize(parts_);
   out.short_leaves.resize(parts_);
-  std::uint64_t key = 0;
-  if (layout_ == Layout::Pairs) {
-    PGCD_CHECK(entry.size() == sizeof key, "state tree: a key of another size");
-    std::memcpy(&key, entry.data(), sizeof key);
-  }
   if (layout_ == Layout::Codes) {
     read_codes(entry, out.ids.data());
   } else if (inner_.empty()) {
-    out.ids[0] = static_cast<std::uint32_t>(key);
+    out.ids[0] = static_cast<std::uint32_t>(StateStore::key_of(entry));
   } else {
+    const std::uint64_t key = StateStore::key_of(entry);
     const std::size_t root = inner_.size() - 1;
     out.ids[parts_ + root] = 0;  // the root is the key, not a node
     for (std::size_t j = root + 1; j-- > 0;) {
@@ -354,7 +341,7 @@ void StateTree::unpack(std::string_view entry, Unpacked& out) const {
     if (!(id & kLong)) {
       // (In the codes layout the process is above the closing bit: masked off.)
       const std::uint64_t leaf =
-          layout_ == Layout::Codes ? short_leaves_.key(id) & ((std::uint64_t{1} << (kCodesShortBits + 1)) - 1)
+          layout_ == Layout::Codes ? short_leaves_.key(id) & ((std::uint64_t{1} << kCodesProcessShift) - 1)
                                    : short_leaves_.key(id);
       PGCD_CHECK(leaf != 0, "state tree: a corrupt leaf");
       const auto len = static_cast<unsigned>(std::bit_width(leaf) - 1);

@@ -178,7 +178,8 @@ class StateTree {
   std::vector<std::uint32_t> parent_;  // per leaf and inner node: the inner node above it (kNone: root)
   static constexpr std::uint32_t kLong = 0x80000000u;  // a leaf id in long_leaves_
   static constexpr unsigned kShortBits = 56;           // the pairs layout's short leaves
-  static constexpr unsigned kCodesShortBits = 48;      // the codes layout's: the process above bit 49
+  static constexpr unsigned kCodesShortBits = 48;      // the codes layout's: the process above the
+  static constexpr unsigned kCodesProcessShift = kCodesShortBits + 1;  // closing bit, from this bit
   StateStore short_leaves_;  // Keys: a part of <= short_bits_ bits, a closing 1 bit above it (codes: and
                              // the process above that)
   StateStore long_leaves_;   // Lossless: each longer part's bits and a closing 1 bit (codes: and the
