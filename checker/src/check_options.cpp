@@ -1,6 +1,7 @@
 #include "pgcd/checker/check_options.h"
 
 #include <cmath>
+#include <utility>
 
 namespace pgcd::checker {
 
@@ -17,6 +18,25 @@ bool CheckOptions::is_valid(std::string* why) const {
   if (progress && !(progress_interval_seconds > 0)) return fail("the progress interval must be positive");
   if (jobs < 1 || jobs > kMaxJobs) return fail("the number of threads must be between 1 and 256");
   return true;
+}
+
+namespace {
+constexpr std::pair<CheckOptions::Store, const char*> kStoreNames[] = {{CheckOptions::Store::Auto, "auto"},
+                                                                       {CheckOptions::Store::Flat, "flat"},
+                                                                       {CheckOptions::Store::Codes, "codes"},
+                                                                       {CheckOptions::Store::Tree, "tree"}};
+}  // namespace
+
+const char* CheckOptions::store_name(Store s) {
+  for (const auto& [store, name] : kStoreNames)
+    if (store == s) return name;
+  return "auto";
+}
+
+std::optional<CheckOptions::Store> CheckOptions::store_named(std::string_view n) {
+  for (const auto& [store, name] : kStoreNames)
+    if (n == name) return store;
+  return std::nullopt;
 }
 
 }  // namespace pgcd::checker

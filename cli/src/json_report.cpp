@@ -167,10 +167,7 @@ std::string json_report(const CheckResult& r) {
                   {"partial_order_reduction", o.partial_order_reduction},
                   {"jobs", o.jobs},
                   {"hash_compact", o.hash_compact},
-                  {"store", o.store == checker::CheckOptions::Store::Flat    ? "flat"
-                            : o.store == checker::CheckOptions::Store::Codes ? "codes"
-                            : o.store == checker::CheckOptions::Store::Tree  ? "tree"
-                                                                             : "auto"}};
+                  {"store", checker::CheckOptions::store_name(o.store)}};
   return j.dump();
 }
 

@@ -165,16 +165,13 @@ std::optional<Options> parse_options(const std::vector<std::string>& args, std::
   if (vm.count("hash-compact")) o.check.hash_compact = true;
   if (vm.count("store")) {
     const std::string& k = vm["store"].as<std::string>();
-    using Store = checker::CheckOptions::Store;
-    if (k == "auto") o.check.store = Store::Auto;
-    else if (k == "flat") o.check.store = Store::Flat;
-    else if (k == "codes") o.check.store = Store::Codes;
-    else if (k == "tree") o.check.store = Store::Tree;
-    else {
+    const auto store = checker::CheckOptions::store_named(k);
+    if (!store) {
       error = "the argument ('" + k + "') for option '--store' is invalid: auto, flat, codes or tree";
       return std::nullopt;
     }
-    if (o.check.hash_compact && o.check.store != Store::Auto) {
+    o.check.store = *store;
+    if (o.check.hash_compact && o.check.store != checker::CheckOptions::Store::Auto) {
       error = "--store and --hash-compact exclude each other (hash compaction keeps no state)";
       return std::nullopt;
     }

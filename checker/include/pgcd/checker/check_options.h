@@ -5,7 +5,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace pgcd::checker {
 
@@ -45,6 +47,10 @@ struct CheckOptions {
   // at most 85% of the bytes then. --store on the command line.
   enum class Store { Auto, Flat, Codes, Tree };
   Store store = Store::Auto;
+  // A store's name as --store and the JSON spell it ("auto", "flat", "codes", "tree"), and back (nullopt
+  // for any other name).
+  static const char* store_name(Store s);
+  static std::optional<Store> store_named(std::string_view name);
 
   // True when the options can be used; otherwise false, with the reason in `why` (if given).
   bool is_valid(std::string* why = nullptr) const;
