@@ -49,8 +49,8 @@ po::options_description visible_options() {
       ("no-por", "no partial-order reduction: explore every interleaving of zero-time steps")
       ("jobs,j", po::value<std::string>()->value_name("N"), "threads for the search (default 1; the result is the same for every N). "
                                                           "On 2 vCPUs, -j 2 pays on large searches of wide states (turntable N=12 "
-                                                          "without POR: 5.1 s -> 3.9 s) and costs on narrow ones (collect-deadlock "
-                                                          "N=5: 8.6 s -> 10.4 s)")
+                                                          "without POR: 3.7 s -> 3.3-3.5 s) and costs on narrow ones (collect-deadlock "
+                                                          "N=5: 8.1 s -> 9.4 s)")
       ("hash-compact", "store a 64-bit hash per state instead of the state: less memory, but not exhaustive "
                        "(the output gives the omission probability; exit 0 only says no violation was found)")
       ("store", po::value<std::string>()->value_name("KIND"),
